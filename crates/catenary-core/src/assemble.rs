@@ -1,0 +1,155 @@
+//! Global matrices of the catenary's linear structure in the resting frame: both wires' beam
+//! elements, mast springs, steady arms and clamp masses, and the consistent gravity load.
+//! Droppers are kept apart ([`DropperCoupling`]) because they switch (slack) and, in the moving
+//! frame, travel.
+//!
+//! ```text
+//! M = sum_e M_e + sum point masses m N^T N
+//! C = sum_e C_e                      (wire damping beta)
+//! K = sum_e K_e + sum_masts km N^T N + sum_steady_arms k N^T N
+//! ```
+//! The ends of the section are anchored: both wires pinned (w = 0) at the first and last mast,
+//! imposed as identity rows ([`BandedMatrix::constrain`]).
+
+use crate::element::beam::{beam_element, uniform_load, BeamSection, UniformDamping};
+use crate::element::point::SparseVector;
+use crate::linalg::BandedMatrix;
+use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
+use crate::scenario::{load::GRAVITY, Catenary, WireSpec};
+
+/// A dropper's coupling: elongation change `e = g . q` between carrier and contact wire.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DropperCoupling {
+    /// Position along the section (m).
+    pub position: f64,
+    /// `(w_carrier - w_contact)(position) = g . q`.
+    pub elongation: SparseVector,
+}
+
+/// The assembled linear structure of a catenary section.
+#[derive(Clone, Debug)]
+pub struct Structure {
+    pub mesh: Mesh,
+    /// Mass matrix (kg, kg m, kg m^2 blocks), constrained rows identity.
+    pub mass: BandedMatrix,
+    /// Damping matrix (N s/m), constrained rows zero.
+    pub damping: BandedMatrix,
+    /// Stiffness without droppers (N/m), constrained rows identity.
+    pub stiffness: BandedMatrix,
+    /// Consistent gravity load of wires and clamp masses (N), (n_dofs); zero if gravity is off.
+    pub gravity_load: Vec<f64>,
+    /// Pinned DOFs.
+    pub constrained: Vec<usize>,
+    /// Mast positions (m), (n_masts).
+    pub mast_positions: Vec<f64>,
+    /// Node at each mast, (n_masts).
+    pub mast_nodes: Vec<usize>,
+    /// Every dropper of the section, in order of position, (n_droppers).
+    pub droppers: Vec<DropperCoupling>,
+}
+
+fn section(w: &WireSpec) -> BeamSection {
+    BeamSection { mass_per_length: w.mass_per_length, bending_stiffness: w.bending_stiffness, tension: w.tension }
+}
+
+/// Adds a point mass m (kg) or spring k (N/m) on `wire` at x: `coef N^T N`.
+fn add_point(matrix: &mut BandedMatrix, mesh: &Mesh, x: f64, wire: Wire, coef: f64) {
+    let g = mesh.displacement_at(mesh.locate(x), wire);
+    matrix.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), coef);
+}
+
+/// Assembles one wire's beam elements into M, C, K and its gravity load.
+fn add_wire(s: &mut Structure, spec: &WireSpec, wire: Wire, gravity: f64) {
+    for e in 0..s.mesh.element_count() {
+        let h = s.mesh.element_length(e);
+        let el = beam_element(&section(spec), h, 0.0, &UniformDamping(spec.damping));
+        let dofs = s.mesh.element_dofs(e, wire);
+        for i in 0..4 {
+            for j in 0..4 {
+                s.mass.add(dofs[i], dofs[j], el.mass[i][j]);
+                s.damping.add(dofs[i], dofs[j], el.damping[i][j]);
+                s.stiffness.add(dofs[i], dofs[j], el.stiffness[i][j]);
+            }
+        }
+        let f = uniform_load(-spec.mass_per_length * gravity, h);
+        for i in 0..4 {
+            s.gravity_load[dofs[i]] += f[i];
+        }
+    }
+}
+
+impl Structure {
+    /// Assembles the catenary on `mesh` (which must cover the whole section).
+    pub fn assemble(catenary: &Catenary, mesh: Mesh, gravity: bool) -> Structure {
+        let n = mesh.dof_count();
+        let g = if gravity { GRAVITY } else { 0.0 };
+        let mast_positions: Vec<f64> = (0..=catenary.spans).map(|k| k as f64 * catenary.span_length).collect();
+        let mast_nodes = mast_positions.iter().map(|&x| mesh.locate(x)).map(|l| if l.xi > 0.0 { l.element + 1 } else { l.element }).collect();
+        let droppers = (0..catenary.spans)
+            .flat_map(|k| catenary.droppers.positions.iter().map(move |&x| k as f64 * catenary.span_length + x))
+            .map(|x| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
+            .collect();
+        let mut s = Structure {
+            mass: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
+            damping: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
+            stiffness: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
+            gravity_load: vec![0.0; n],
+            constrained: Vec::new(),
+            mast_positions,
+            mast_nodes,
+            droppers,
+            mesh,
+        };
+        add_wire(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
+        add_wire(&mut s, &catenary.contact_wire, Wire::Contact, g);
+        for k in 0..s.mast_positions.len() {
+            let x = s.mast_positions[k];
+            add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, catenary.masts.stiffness);
+            if let Some(arm) = &catenary.steady_arm {
+                add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, arm.stiffness);
+                add_point(&mut s.mass, &s.mesh, x, Wire::Contact, arm.mass);
+                s.add_weight(x, Wire::Contact, arm.mass * g);
+            }
+        }
+        let d = &catenary.droppers;
+        for k in 0..s.droppers.len() {
+            let x = s.droppers[k].position;
+            for (wire, m) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
+                if m > 0.0 {
+                    add_point(&mut s.mass, &s.mesh, x, wire, m);
+                    s.add_weight(x, wire, m * g);
+                }
+            }
+        }
+        // Anchored ends: both wires pinned at the first and last node.
+        let last = s.mesh.node_count() - 1;
+        for node in [0, last] {
+            for wire in Wire::BOTH {
+                s.constrained.push(s.mesh.displacement_dof(node, wire));
+            }
+        }
+        for &dof in &s.constrained.clone() {
+            s.mass.constrain(dof, 1.0);
+            s.damping.constrain(dof, 0.0);
+            s.stiffness.constrain(dof, 1.0);
+            s.gravity_load[dof] = 0.0;
+        }
+        s
+    }
+
+    fn add_weight(&mut self, x: f64, wire: Wire, weight: f64) {
+        let g = self.mesh.displacement_at(self.mesh.locate(x), wire);
+        g.scatter_add(-weight, &mut self.gravity_load);
+    }
+
+    pub fn dof_count(&self) -> usize {
+        self.mesh.dof_count()
+    }
+
+    /// Zeroes the constrained entries of a load vector.
+    pub fn zero_constrained(&self, f: &mut [f64]) {
+        for &d in &self.constrained {
+            f[d] = 0.0;
+        }
+    }
+}

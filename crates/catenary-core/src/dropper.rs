@@ -1,0 +1,59 @@
+//! Dropper law for the dynamic part (model.md section 7).
+//!
+//! With `F_lin = kd (l_s - l0)` the static linear-spring force and `T_s` the static tension
+//! (`F_lin`, or 0 for a statically slack one-sided dropper), the dynamic elongation `e = g . q`
+//! gives the tension `F_lin + kd e` while taut and 0 while slack. Relative to the static state the
+//! dropper therefore adds to the dynamic system
+//! ```text
+//! taut:  stiffness kd g g^T   and load -(F_lin - T_s) g      (zero for a statically taut dropper)
+//! slack: no stiffness         and load +T_s g                 (the released static pull)
+//! ```
+//! (the load on the DOFs of a tension T is `-T g`: down on the carrier, up on the contact wire).
+//! A one-sided dropper is taut exactly when `F_lin + kd e > 0`.
+
+use crate::element::point::SparseVector;
+
+/// One dropper of the dynamic model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dropper {
+    /// Dynamic elongation `e = g . q` (m).
+    pub elongation: SparseVector,
+    /// Axial stiffness kd (N/m).
+    pub stiffness: f64,
+    /// Static linear-spring force F_lin (N).
+    pub linear_static_force: f64,
+    /// Static tension T_s (N).
+    pub static_force: f64,
+    /// Tension only.
+    pub one_sided: bool,
+}
+
+impl Dropper {
+    /// Total tension (N) at dynamic elongation `e` in the given state.
+    #[inline]
+    pub fn tension(&self, e: f64, slack: bool) -> f64 {
+        if slack {
+            0.0
+        } else {
+            self.linear_static_force + self.stiffness * e
+        }
+    }
+
+    /// Whether the dropper is slack at dynamic elongation `e` (never for two-sided droppers).
+    #[inline]
+    pub fn is_slack_at(&self, e: f64) -> bool {
+        self.one_sided && self.linear_static_force + self.stiffness * e <= 0.0
+    }
+
+    /// Adds the dropper's dynamic load at predicted displacement `u` to `rhs`:
+    /// taut `-(F_lin - T_s) g - kd g (g . u)`, slack `+T_s g`.
+    #[inline]
+    pub fn add_load(&self, u: &[f64], slack: bool, rhs: &mut [f64]) {
+        let t = if slack {
+            -self.static_force
+        } else {
+            self.linear_static_force - self.static_force + self.stiffness * self.elongation.dot(u)
+        };
+        self.elongation.scatter_add(-t, rhs);
+    }
+}

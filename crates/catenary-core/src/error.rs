@@ -1,0 +1,66 @@
+//! Typed, located errors. Every message names what is wrong, the value, and what is allowed.
+
+/// A scenario that cannot be used: bad syntax, unknown or missing keys, wrong types, values out of
+/// their physical range, or settings that contradict each other.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// The text is not TOML, or a key is unknown, missing or of the wrong type.
+    #[error("{key}: {message}")]
+    Invalid { key: String, message: String },
+    /// A value outside its allowed range.
+    #[error("{key} = {value} is out of range: allowed {allowed}")]
+    OutOfRange { key: String, value: String, allowed: String },
+    /// A value that contradicts another setting.
+    #[error("{key}: {message}")]
+    Inconsistent { key: String, message: String },
+    /// No built-in scenario of that name.
+    #[error("unknown scenario `{name}`: not a file, and not one of the built-in scenarios ({available})")]
+    UnknownBuiltin { name: String, available: String },
+}
+
+impl ScenarioError {
+    /// The dotted key the error is about (`catenary.contact_wire.tension`), or the scenario name.
+    pub fn key(&self) -> &str {
+        match self {
+            ScenarioError::Invalid { key, .. }
+            | ScenarioError::OutOfRange { key, .. }
+            | ScenarioError::Inconsistent { key, .. } => key,
+            ScenarioError::UnknownBuiltin { name, .. } => name,
+        }
+    }
+
+    pub(crate) fn out_of_range(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        ScenarioError::OutOfRange { key: key.to_string(), value: value.to_string(), allowed: allowed.into() }
+    }
+
+    pub(crate) fn inconsistent(key: &str, message: impl Into<String>) -> Self {
+        ScenarioError::Inconsistent { key: key.to_string(), message: message.into() }
+    }
+}
+
+/// A model that cannot be built from a valid scenario (a physically impossible design).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The static equilibrium could not be found.
+    #[error("static equilibrium: {0}")]
+    Statics(String),
+    /// A system matrix could not be factored.
+    #[error("{matrix}: {source}")]
+    Factor { matrix: &'static str, source: crate::linalg::FactorError },
+}
+
+/// A time step that failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// The state became non-finite or exceeded the divergence limit.
+    #[error("numerical blow-up at step {step} (t = {time:.6} s): {reason}")]
+    Diverged { step: u64, time: f64, reason: String },
+    /// The effective matrix could not be factored during the run.
+    #[error("effective matrix not factorable at step {step} (t = {time:.6} s): {source}")]
+    Factor { step: u64, time: f64, source: crate::linalg::FactorError },
+    /// The scenario's duration has been simulated.
+    #[error("the run is complete at step {step} (t = {time:.6} s)")]
+    Finished { step: u64, time: f64 },
+}

@@ -1,0 +1,25 @@
+//! catenary-core: a finite-element model of a railway catenary (carrier and contact wire as
+//! pretensioned Euler–Bernoulli beams, droppers, masts) for real-time and offline
+//! pantograph–catenary simulation. Pure numerics: no Python, no file I/O.
+//!
+//! Pipeline, one module each:
+//! scenario ([`scenario`], TOML schema) -> mesh ([`mesh`]) -> elements ([`element`]) ->
+//! assembly ([`assemble`]) -> statics ([`statics`]) -> dynamics in the resting frame
+//! ([`resting`], with [`dropper`] laws and [`integrate`] Newmark on [`linalg`] banded LU) ->
+//! recording ([`record`]) -> run driver with timing ([`run`]).
+
+pub mod assemble;
+pub mod dropper;
+pub mod element;
+pub mod error;
+pub mod integrate;
+pub mod linalg;
+pub mod mesh;
+pub mod record;
+pub mod resting;
+pub mod run;
+pub mod scenario;
+pub mod statics;
+
+pub use error::{ModelError, ScenarioError, StepError};
+pub use scenario::Scenario;

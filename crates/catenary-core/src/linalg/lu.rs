@@ -1,0 +1,119 @@
+//! LU factorisation of a banded matrix without pivoting, in place, and the triangular solves.
+//!
+//! Newmark's effective matrix `M + gamma dt C + beta dt^2 K` is dominated by the mass matrix and
+//! (in the resting frame) symmetric positive definite, so Gaussian elimination without row exchanges
+//! is stable and keeps the band: L has kl sub-diagonals, U has ku super-diagonals. Cost: factor
+//! O(n kl ku), solve O(n (kl + ku)). A pivot that is tiny compared with its row is reported as an
+//! error rather than dividing by it.
+
+use super::banded::BandedMatrix;
+
+/// Why a factorisation failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FactorError {
+    /// Pivot `index` is zero, not finite, or below `1e-13` of its row's largest entry.
+    #[error("matrix is singular or not factorable without pivoting: pivot {index} is {value:e}")]
+    SingularPivot { index: usize, value: f64 },
+}
+
+/// Relative pivot threshold: smaller pivots mean the matrix is (numerically) singular.
+const PIVOT_TOLERANCE: f64 = 1e-13;
+
+/// A banded LU factorisation. Holds the factors in the band storage of the factored matrix
+/// (unit lower triangle implicit) and the reciprocal pivots.
+#[derive(Clone, Debug)]
+pub struct BandedLu {
+    factors: BandedMatrix,
+    /// 1 / U[i][i], (n).
+    inv_pivot: Vec<f64>,
+}
+
+impl BandedLu {
+    /// Allocates a factorisation workspace for matrices shaped like `shape`.
+    pub fn with_shape_of(shape: &BandedMatrix) -> Self {
+        Self {
+            factors: BandedMatrix::zeros(shape.dim(), shape.lower(), shape.upper()),
+            inv_pivot: vec![0.0; shape.dim()],
+        }
+    }
+
+    /// Factors a copy of `a` (allocating). Use [`BandedLu::refactor`] in loops.
+    pub fn factor(a: &BandedMatrix) -> Result<Self, FactorError> {
+        let mut lu = Self::with_shape_of(a);
+        lu.refactor(a)?;
+        Ok(lu)
+    }
+
+    pub fn dim(&self) -> usize {
+        self.factors.dim()
+    }
+
+    /// Factors `a` into this workspace without allocating.
+    pub fn refactor(&mut self, a: &BandedMatrix) -> Result<(), FactorError> {
+        self.factors.copy_from(a);
+        self.factor_in_place()
+    }
+
+    fn factor_in_place(&mut self) -> Result<(), FactorError> {
+        let n = self.factors.dim();
+        let kl = self.factors.lower();
+        let ku = self.factors.upper();
+        let w = self.factors.width();
+        for k in 0..n {
+            let scale = self.factors.row_max_abs(k);
+            let pivot = self.factors.get(k, k);
+            if !pivot.is_finite() || pivot.abs() <= PIVOT_TOLERANCE * scale || pivot == 0.0 {
+                return Err(FactorError::SingularPivot { index: k, value: pivot });
+            }
+            let inv = 1.0 / pivot;
+            self.inv_pivot[k] = inv;
+            let i_end = (k + kl).min(n - 1);
+            let j_end = (k + ku).min(n - 1);
+            let data = self.factors.raw_mut();
+            for i in k + 1..=i_end {
+                // Row i, column k: index i*w + (k + kl - i).
+                let lik_idx = i * w + (k + kl - i);
+                let lik = data[lik_idx] * inv;
+                data[lik_idx] = lik;
+                if lik != 0.0 {
+                    // A[i][j] -= lik * A[k][j] for j = k+1 ..= j_end: both rows contiguous.
+                    let ri = i * w + (k + 1 + kl - i);
+                    let rk = k * w + (k + 1 + kl - k);
+                    let len = j_end - k;
+                    for t in 0..len {
+                        data[ri + t] -= lik * data[rk + t];
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves A x = b in place (x holds b on entry).
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let n = self.factors.dim();
+        assert_eq!(x.len(), n);
+        let kl = self.factors.lower();
+        let ku = self.factors.upper();
+        // Forward substitution with the unit lower triangle.
+        for i in 0..n {
+            let j0 = i.saturating_sub(kl);
+            let row = self.factors.row(i);
+            let mut s = x[i];
+            for j in j0..i {
+                s -= row[j + kl - i] * x[j];
+            }
+            x[i] = s;
+        }
+        // Back substitution with U.
+        for i in (0..n).rev() {
+            let j1 = (i + ku).min(n - 1);
+            let row = self.factors.row(i);
+            let mut s = x[i];
+            for j in i + 1..=j1 {
+                s -= row[j + kl - i] * x[j];
+            }
+            x[i] = s * self.inv_pivot[i];
+        }
+    }
+}

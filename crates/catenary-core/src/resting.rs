@@ -1,0 +1,309 @@
+//! The catenary in resting (catenary-fixed) coordinates under a moving point force.
+//!
+//! Dynamic part `q = Q - Q_s` about the static sag Q_s (model.md section 4):
+//! ```text
+//! M q'' + C q' + (K + sum_taut kd g g^T) q = N_contact(x_p(t))^T F + dropper release loads
+//! ```
+//! stepped with Newmark. One-sided droppers are resolved inside every step: the step is repeated
+//! with the set of slack droppers updated until the set agrees with the new state, so every step
+//! ends consistent (no chattering between steps). The effective matrix is refactored only when
+//! the slack set differs from the one it was factored for.
+
+use crate::assemble::Structure;
+use crate::dropper::Dropper;
+use crate::element::point::SparseVector;
+use crate::error::{ModelError, StepError};
+use crate::integrate::Newmark;
+use crate::linalg::{BandedLu, BandedMatrix};
+use crate::mesh::{Mesh, Wire};
+use crate::scenario::{DropperKind, Scenario};
+use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
+
+/// Everything fixed during a run.
+#[derive(Clone, Debug)]
+pub struct RestingModel {
+    pub scenario: Scenario,
+    pub structure: Structure,
+    pub statics: StaticSolution,
+    pub droppers: Vec<Dropper>,
+    pub scheme: Newmark,
+    /// Time step dt (s).
+    pub time_step: f64,
+    /// Steps in the run.
+    pub step_count: u64,
+    /// Effective matrix with every dropper taut.
+    effective_all_taut: BandedMatrix,
+}
+
+/// The evolving state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestingState {
+    /// Steps taken.
+    pub step: u64,
+    /// Time t (s).
+    pub time: f64,
+    /// Dynamic displacement, velocity, acceleration (m, m/s, m/s^2 and rad, ...), (n_dofs).
+    pub displacement: Vec<f64>,
+    pub velocity: Vec<f64>,
+    pub acceleration: Vec<f64>,
+    /// Slack droppers, (n_droppers).
+    pub dropper_slack: Vec<bool>,
+    /// Element holding the load point (search hint).
+    pub load_element: usize,
+}
+
+/// Counters of the dropper active-set iteration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActiveSetStatistics {
+    /// Solves beyond the first, summed over steps.
+    pub extra_iterations: u64,
+    /// Steps whose set did not settle within the iteration limit.
+    pub unsettled_steps: u64,
+    /// Factorisations of the effective matrix (including the first).
+    pub factorizations: u64,
+    /// Dropper state changes between consecutive steps.
+    pub switches: u64,
+}
+
+/// Scratch memory of a step, sized once.
+#[derive(Clone, Debug)]
+struct Workspace {
+    u_pred: Vec<f64>,
+    v_pred: Vec<f64>,
+    rhs_base: Vec<f64>,
+    rhs: Vec<f64>,
+    effective: BandedMatrix,
+    lu: BandedLu,
+    factored_slack: Vec<bool>,
+    trial_slack: Vec<bool>,
+}
+
+/// A running resting-frame simulation.
+#[derive(Clone, Debug)]
+pub struct RestingSimulation {
+    pub model: RestingModel,
+    pub state: RestingState,
+    pub active_set: ActiveSetStatistics,
+    work: Workspace,
+}
+
+impl RestingModel {
+    /// Builds mesh, matrices and the static equilibrium from a validated scenario.
+    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+        let cat = &scenario.catenary;
+        let mut required: Vec<f64> = (0..=cat.spans).map(|k| k as f64 * cat.span_length).collect();
+        for k in 0..cat.spans {
+            required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
+        }
+        let mesh = Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length);
+        let structure = Structure::assemble(cat, mesh, scenario.load.gravity);
+        let lengths = dropper_lengths(&structure, cat)?;
+        let statics = solve_statics(&structure, cat, &lengths)?;
+        let one_sided = cat.droppers.kind == DropperKind::OneSided;
+        let droppers: Vec<Dropper> = structure
+            .droppers
+            .iter()
+            .enumerate()
+            .map(|(i, d)| Dropper {
+                elongation: d.elongation,
+                stiffness: cat.droppers.stiffness,
+                linear_static_force: statics.dropper_linear_force[i],
+                static_force: statics.dropper_force[i],
+                one_sided,
+            })
+            .collect();
+        let (gamma, beta) = scenario.integrator.gamma_beta();
+        let scheme = Newmark { gamma, beta };
+        let dt = scenario.integrator.time_step;
+        let (cm, cc, ck) = scheme.effective_coefficients(dt);
+        let mut effective_all_taut = structure.mass.clone();
+        effective_all_taut.set_linear_combination(&[(cm, &structure.mass), (cc, &structure.damping), (ck, &structure.stiffness)]);
+        for d in &droppers {
+            let g = &d.elongation;
+            effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
+        }
+        Ok(RestingModel {
+            scenario: scenario.clone(),
+            step_count: scenario.step_count(),
+            structure,
+            statics,
+            droppers,
+            scheme,
+            time_step: dt,
+            effective_all_taut,
+        })
+    }
+
+    pub fn dof_count(&self) -> usize {
+        self.structure.dof_count()
+    }
+    pub fn mesh(&self) -> &Mesh {
+        &self.structure.mesh
+    }
+
+    /// Load position at time t (m).
+    pub fn load_position(&self, t: f64) -> f64 {
+        self.scenario.load.start_position + self.scenario.load.speed * t
+    }
+
+    /// Effective matrix for a slack set, into `out`.
+    fn effective_matrix(&self, slack: &[bool], out: &mut BandedMatrix) {
+        out.copy_from(&self.effective_all_taut);
+        let (_, _, ck) = self.scheme.effective_coefficients(self.time_step);
+        for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| s) {
+            let g = &d.elongation;
+            out.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), -ck * d.stiffness);
+        }
+    }
+
+    /// Stiffness of the dynamic system for a slack set (allocates; for analysis and tests).
+    pub fn stiffness_with_droppers(&self, slack: &[bool]) -> BandedMatrix {
+        let mut k = self.structure.stiffness.clone();
+        for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| !s) {
+            let g = &d.elongation;
+            k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), d.stiffness);
+        }
+        k
+    }
+
+    /// The load vector of the moving force at time t, as a sparse vector (N).
+    fn load_vector(&self, t: f64, hint: usize) -> (SparseVector, usize) {
+        let x = self.load_position(t);
+        let loc = self.mesh().locate_from(hint, x);
+        let mut g = self.mesh().displacement_at(loc, Wire::Contact);
+        for c in &mut g.coef[..g.len] {
+            *c *= self.scenario.load.force;
+        }
+        (g, loc.element)
+    }
+}
+
+impl RestingSimulation {
+    /// Starts from the static state at rest with the load applied at t = 0.
+    pub fn new(model: RestingModel) -> Result<Self, ModelError> {
+        let n = model.dof_count();
+        let slack = model.statics.dropper_slack.clone();
+        let mut effective = model.effective_all_taut.clone();
+        model.effective_matrix(&slack, &mut effective);
+        let lu = BandedLu::factor(&effective).map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
+        let hint = model.mesh().locate(model.load_position(0.0)).element;
+        let (load, hint) = model.load_vector(0.0, hint);
+        // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load and slack release loads.
+        let mut a0 = vec![0.0; n];
+        load.scatter_add(1.0, &mut a0);
+        let zero = vec![0.0; n];
+        for (d, &s) in model.droppers.iter().zip(&slack) {
+            d.add_load(&zero, s, &mut a0);
+        }
+        model.structure.zero_constrained(&mut a0);
+        BandedLu::factor(&model.structure.mass)
+            .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
+            .solve_in_place(&mut a0);
+        let n_d = model.droppers.len();
+        let state = RestingState {
+            step: 0,
+            time: 0.0,
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: a0,
+            dropper_slack: slack.clone(),
+            load_element: hint,
+        };
+        let work = Workspace {
+            u_pred: vec![0.0; n],
+            v_pred: vec![0.0; n],
+            rhs_base: vec![0.0; n],
+            rhs: vec![0.0; n],
+            effective,
+            lu,
+            factored_slack: slack,
+            trial_slack: vec![false; n_d],
+        };
+        Ok(Self { model, state, active_set: ActiveSetStatistics { factorizations: 1, ..Default::default() }, work })
+    }
+
+    /// Builds the model and the simulation from a scenario.
+    pub fn from_scenario(scenario: &Scenario) -> Result<Self, ModelError> {
+        Self::new(RestingModel::build(scenario)?)
+    }
+
+    /// True once the scenario's duration has been simulated.
+    pub fn finished(&self) -> bool {
+        self.state.step >= self.model.step_count
+    }
+
+    /// Advances one time step. Allocates nothing.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let m = &self.model;
+        let w = &mut self.work;
+        let st = &mut self.state;
+        let dt = m.time_step;
+        let step = st.step + 1;
+        let t_new = step as f64 * dt;
+        // (u, v, a) -> (u*, v*); rhs_base = F(t') - C v* - K u*
+        m.scheme.predict(dt, &st.displacement, &st.velocity, &st.acceleration, &mut w.u_pred, &mut w.v_pred);
+        let (load, hint) = m.load_vector(t_new, st.load_element);
+        st.load_element = hint;
+        w.rhs_base.fill(0.0);
+        load.scatter_add(1.0, &mut w.rhs_base);
+        crate::integrate::newmark::residual(&m.structure.damping, &m.structure.stiffness, &w.u_pred, &w.v_pred, &mut w.rhs_base);
+        w.trial_slack.copy_from_slice(&st.dropper_slack);
+        let (_, _, ck) = m.scheme.effective_coefficients(dt);
+        let max_iterations = m.scenario.integrator.max_active_set_iterations;
+        let mut settled = false;
+        for iteration in 0..max_iterations {
+            if w.trial_slack != w.factored_slack {
+                m.effective_matrix(&w.trial_slack, &mut w.effective);
+                w.lu.refactor(&w.effective).map_err(|source| StepError::Factor { step, time: t_new, source })?;
+                w.factored_slack.copy_from_slice(&w.trial_slack);
+                self.active_set.factorizations += 1;
+            }
+            w.rhs.copy_from_slice(&w.rhs_base);
+            for (d, &s) in m.droppers.iter().zip(&w.trial_slack) {
+                d.add_load(&w.u_pred, s, &mut w.rhs);
+            }
+            m.structure.zero_constrained(&mut w.rhs);
+            w.lu.solve_in_place(&mut w.rhs);
+            // Consistency: e' = g . (u* + beta dt^2 a').
+            let mut changed = false;
+            for (d, s) in m.droppers.iter().zip(w.trial_slack.iter_mut()) {
+                if d.one_sided {
+                    let e = d.elongation.dot(&w.u_pred) + ck * d.elongation.dot(&w.rhs);
+                    let now = d.is_slack_at(e);
+                    if now != *s {
+                        *s = now;
+                        changed = true;
+                    }
+                }
+            }
+            if iteration > 0 {
+                self.active_set.extra_iterations += 1;
+            }
+            if !changed {
+                settled = true;
+                break;
+            }
+        }
+        if !settled {
+            // Accept the last solve (its set is the factored one, flipped back).
+            self.active_set.unsettled_steps += 1;
+            w.trial_slack.copy_from_slice(&w.factored_slack);
+        }
+        std::mem::swap(&mut st.acceleration, &mut w.rhs);
+        let largest = m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        self.active_set.switches += st.dropper_slack.iter().zip(&w.trial_slack).filter(|(a, b)| a != b).count() as u64;
+        st.dropper_slack.copy_from_slice(&w.trial_slack);
+        st.step = step;
+        st.time = t_new;
+        let limit = m.scenario.integrator.divergence_limit;
+        if !(largest <= limit) {
+            let reason = if largest.is_finite() {
+                format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
+            } else {
+                "the state is not finite".to_string()
+            };
+            return Err(StepError::Diverged { step, time: t_new, reason });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,28 @@
+//! Built-in scenarios, shipped as TOML text inside the library.
+
+use super::Scenario;
+use crate::ScenarioError;
+
+/// (name, TOML text) of every built-in scenario.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("paper-linear-resting", include_str!("../../scenarios/paper-linear-resting.toml")),
+    ("paper-nonlinear-resting", include_str!("../../scenarios/paper-nonlinear-resting.toml")),
+];
+
+/// Names of the built-in scenarios.
+pub fn names() -> Vec<&'static str> {
+    BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// TOML text of a built-in scenario.
+pub fn text(name: &str) -> Result<&'static str, ScenarioError> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).ok_or_else(|| ScenarioError::UnknownBuiltin {
+        name: name.to_string(),
+        available: names().join(", "),
+    })
+}
+
+/// A built-in scenario, parsed and validated.
+pub fn load(name: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_toml(text(name)?)
+}

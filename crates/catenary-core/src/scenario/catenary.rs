@@ -1,0 +1,124 @@
+//! `[catenary]`: wires, masts, droppers, steady arms. All quantities SI.
+
+use serde::{Deserialize, Serialize};
+
+/// One wire, modelled as a pretensioned Euler–Bernoulli beam.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WireSpec {
+    /// Mass per length rhoA (kg/m).
+    pub mass_per_length: f64,
+    /// Bending stiffness EI (N m^2).
+    pub bending_stiffness: f64,
+    /// Axial tension T (N).
+    pub tension: f64,
+    /// Velocity-proportional damping beta (kg/(s m) = N s/m^2).
+    pub damping: f64,
+}
+
+impl WireSpec {
+    /// Transverse wave speed of the string part, sqrt(T / rhoA) (m/s).
+    pub fn wave_speed(&self) -> f64 {
+        (self.tension / self.mass_per_length).sqrt()
+    }
+}
+
+/// Support of the carrier wire at every mast.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Masts {
+    /// Vertical stiffness of the carrier-wire support (N/m).
+    pub stiffness: f64,
+}
+
+/// How a dropper carries load.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DropperKind {
+    /// Linear spring in tension and compression (the linearised model).
+    TwoSided,
+    /// Tension only: slack, carrying nothing, when compressed.
+    OneSided,
+}
+
+/// Droppers of one span (the same in every span).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Droppers {
+    /// Positions along the span measured from the mast (m), strictly increasing, (n_droppers).
+    pub positions: Vec<f64>,
+    /// Axial stiffness of one dropper (N/m).
+    pub stiffness: f64,
+    /// Tension-only or linear.
+    pub kind: DropperKind,
+    /// Unstretched lengths (m), (n_droppers). Give these or `pre_sag`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unstretched_lengths: Option<Vec<f64>>,
+    /// Target contact-wire pre-sag at mid-span (m, positive downwards), parabolic along the span;
+    /// the unstretched lengths are computed from it. Give this or `unstretched_lengths`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pre_sag: Option<f64>,
+    /// Clamp mass on the carrier wire at each dropper (kg).
+    #[serde(default)]
+    pub clamp_mass_carrier: f64,
+    /// Clamp mass on the contact wire at each dropper (kg).
+    #[serde(default)]
+    pub clamp_mass_contact: f64,
+}
+
+/// Steady arm (registration) at every mast: a lumped mass on the contact wire and a vertical
+/// spring to the mast, unloaded at the contact wire's reference height.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteadyArm {
+    /// Lumped mass on the contact wire (kg).
+    pub mass: f64,
+    /// Vertical stiffness (N/m).
+    pub stiffness: f64,
+}
+
+/// The catenary: `spans` identical spans between masts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Catenary {
+    /// Distance between masts (m).
+    pub span_length: f64,
+    /// Number of spans of the simulated section.
+    pub spans: usize,
+    /// System height at the supports: carrier-wire support above the contact wire's reference
+    /// height (m).
+    pub encumbrance: f64,
+    pub carrier_wire: WireSpec,
+    pub contact_wire: WireSpec,
+    pub masts: Masts,
+    pub droppers: Droppers,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steady_arm: Option<SteadyArm>,
+}
+
+impl Catenary {
+    /// Length of the simulated section (m).
+    pub fn length(&self) -> f64 {
+        self.span_length * self.spans as f64
+    }
+
+    /// Smallest distance between neighbouring droppers, or a dropper and a mast, across the
+    /// periodic span (m).
+    pub fn smallest_dropper_spacing(&self) -> f64 {
+        let p = &self.droppers.positions;
+        if p.is_empty() {
+            return self.span_length;
+        }
+        let mut smallest = p[0] + (self.span_length - p[p.len() - 1]);
+        smallest = smallest.min(p[0]).min(self.span_length - p[p.len() - 1]);
+        for w in p.windows(2) {
+            smallest = smallest.min(w[1] - w[0]);
+        }
+        smallest
+    }
+
+    /// The slowest transverse wave speed of the two wires (m/s).
+    pub fn lowest_wave_speed(&self) -> f64 {
+        self.carrier_wire.wave_speed().min(self.contact_wire.wave_speed())
+    }
+}

@@ -1,0 +1,65 @@
+//! `[integrator]`: Newmark parameters, time step, duration, safeguards.
+
+use serde::{Deserialize, Serialize};
+
+/// Named Newmark parameter sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scheme {
+    /// gamma = 1/2, beta = 1/4: unconditionally stable, no numerical damping, energy conserving.
+    AverageAcceleration,
+    /// gamma = 1/2, beta = 1/6: third-order accurate phase, conditionally stable.
+    LinearAcceleration,
+    /// gamma = 0.6, beta = 0.3025 = (gamma + 1/2)^2 / 4: stable, damps high frequencies.
+    Damped,
+    /// `gamma` and `beta` given explicitly.
+    Custom,
+}
+
+/// Time integration settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Integrator {
+    /// Newmark parameter set.
+    #[serde(default = "default_scheme")]
+    pub scheme: Scheme,
+    /// Newmark gamma (only with scheme = "custom").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    /// Newmark beta (only with scheme = "custom").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// Time step dt (s).
+    pub time_step: f64,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// A displacement beyond this magnitude (m) is reported as numerical blow-up.
+    #[serde(default = "default_divergence_limit")]
+    pub divergence_limit: f64,
+    /// Most active-set iterations per step for one-sided droppers before the step is accepted with
+    /// the last set (counted in the run statistics).
+    #[serde(default = "default_active_set_iterations")]
+    pub max_active_set_iterations: u32,
+}
+
+fn default_scheme() -> Scheme {
+    Scheme::AverageAcceleration
+}
+fn default_divergence_limit() -> f64 {
+    10.0
+}
+fn default_active_set_iterations() -> u32 {
+    30
+}
+
+impl Integrator {
+    /// (gamma, beta) of the chosen scheme.
+    pub fn gamma_beta(&self) -> (f64, f64) {
+        match self.scheme {
+            Scheme::AverageAcceleration => (0.5, 0.25),
+            Scheme::LinearAcceleration => (0.5, 1.0 / 6.0),
+            Scheme::Damped => (0.6, 0.3025),
+            Scheme::Custom => (self.gamma.unwrap_or(0.5), self.beta.unwrap_or(0.25)),
+        }
+    }
+}

@@ -1,0 +1,88 @@
+//! The scenario schema (TOML), defined once here and used by Rust, Python and the CLI.
+//!
+//! Sections: [`catenary`] (wires, masts, droppers), [`mesh`](MeshSpec), [`load`] (moving force),
+//! [`integrator`] (Newmark), [`outputs`] (signals). Parsing rejects unknown keys, missing keys and
+//! wrong types with the dotted key path; [`validate`] then checks every physical range.
+pub mod builtin;
+pub mod catenary;
+pub mod integrator;
+pub mod load;
+pub mod outputs;
+mod parse;
+pub mod validate;
+
+use serde::{Deserialize, Serialize};
+
+pub use catenary::{Catenary, DropperKind, Droppers, Masts, SteadyArm, WireSpec};
+pub use integrator::{Integrator, Scheme};
+pub use load::Load;
+pub use outputs::{Outputs, Signal};
+
+/// Coordinates the catenary is simulated in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Frame {
+    /// Catenary-fixed coordinates: a finite catenary section, the load travels along it.
+    Resting,
+}
+
+/// Mesh settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// Longest element allowed (m); nodes are placed at masts and droppers and each gap between
+    /// them gets the fewest equal elements no longer than this.
+    pub target_element_length: f64,
+}
+
+/// A complete simulation case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short identifier.
+    #[serde(default)]
+    pub name: String,
+    /// One-line description.
+    #[serde(default)]
+    pub description: String,
+    /// Coordinate frame.
+    pub frame: Frame,
+    pub catenary: Catenary,
+    pub mesh: MeshSpec,
+    pub load: Load,
+    pub integrator: Integrator,
+    #[serde(default)]
+    pub outputs: Outputs,
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text.
+    pub fn from_toml(text: &str) -> Result<Scenario, crate::ScenarioError> {
+        Self::from_toml_with_overrides(text, &[])
+    }
+
+    /// Parses TOML text, then sets each `(dotted.key, toml_value)` override, then validates.
+    /// Overrides name existing or new keys (`integrator.duration`, `"2.0"`).
+    pub fn from_toml_with_overrides(text: &str, overrides: &[(String, String)]) -> Result<Scenario, crate::ScenarioError> {
+        let scenario = parse::parse(text, overrides)?;
+        validate::validate(&scenario)?;
+        Ok(scenario)
+    }
+
+    /// Parses and validates a scenario from JSON (the same schema; for programmatic construction).
+    pub fn from_json(text: &str) -> Result<Scenario, crate::ScenarioError> {
+        let scenario = parse::parse_json(text)?;
+        validate::validate(&scenario)?;
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML with every default filled in.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises to TOML")
+    }
+
+    /// Time steps in the run: duration / time_step, rounded.
+    pub fn step_count(&self) -> u64 {
+        (self.integrator.duration / self.integrator.time_step).round() as u64
+    }
+}

@@ -1,0 +1,90 @@
+//! `[outputs]`: which signals to record and how often.
+
+use serde::{Deserialize, Serialize};
+
+/// A recorded signal. Units in [`Signal::unit`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Signal {
+    /// Load position x_p(t) (m).
+    PantographPosition,
+    /// Dynamic contact-wire displacement at the contact point, upwards (m): uplift over the static sag.
+    ContactPointDisplacement,
+    /// Contact-wire height at the contact point, static + dynamic, above the reference height (m).
+    ContactPointHeight,
+    /// Rate of change of the contact-point displacement along the path, d/dt w(x_p(t), t) (m/s).
+    ContactPointVelocity,
+    /// Dynamic contact-wire displacement at each mast (m), (n_masts).
+    SupportUplift,
+    /// Dropper force, tension positive (N), (n_droppers).
+    DropperForce,
+    /// Dropper slack (1) or taut (0), (n_droppers).
+    DropperSlack,
+}
+
+impl Signal {
+    pub const ALL: [Signal; 7] = [
+        Signal::PantographPosition,
+        Signal::ContactPointDisplacement,
+        Signal::ContactPointHeight,
+        Signal::ContactPointVelocity,
+        Signal::SupportUplift,
+        Signal::DropperForce,
+        Signal::DropperSlack,
+    ];
+
+    /// The snake_case name used in files and APIs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Signal::PantographPosition => "pantograph_position",
+            Signal::ContactPointDisplacement => "contact_point_displacement",
+            Signal::ContactPointHeight => "contact_point_height",
+            Signal::ContactPointVelocity => "contact_point_velocity",
+            Signal::SupportUplift => "support_uplift",
+            Signal::DropperForce => "dropper_force",
+            Signal::DropperSlack => "dropper_slack",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Signal::PantographPosition
+            | Signal::ContactPointDisplacement
+            | Signal::ContactPointHeight
+            | Signal::SupportUplift => "m",
+            Signal::ContactPointVelocity => "m/s",
+            Signal::DropperForce => "N",
+            Signal::DropperSlack => "1",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Signal::PantographPosition => "load (pantograph) position along the catenary",
+            Signal::ContactPointDisplacement => "dynamic contact-wire displacement at the contact point, upwards, over the static sag",
+            Signal::ContactPointHeight => "contact-wire height at the contact point (static + dynamic) above the reference height",
+            Signal::ContactPointVelocity => "rate of change of the contact-point displacement along the load path",
+            Signal::SupportUplift => "dynamic contact-wire displacement at each mast, upwards (samples x masts)",
+            Signal::DropperForce => "dropper force, tension positive (samples x droppers)",
+            Signal::DropperSlack => "1 where the dropper is slack, 0 where taut (samples x droppers)",
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Interval between recorded samples (s); a whole multiple of the time step. Default: every step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_interval: Option<f64>,
+    /// Signals to record. Default: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signals: Option<Vec<Signal>>,
+}
+
+impl Outputs {
+    pub fn signals(&self) -> Vec<Signal> {
+        self.signals.clone().unwrap_or_else(|| Signal::ALL.to_vec())
+    }
+}

@@ -1,0 +1,191 @@
+//! Physical range and consistency checks of a parsed scenario. Each failure names the dotted key,
+//! the value and the allowed range.
+
+use super::{Scenario, Scheme, WireSpec};
+use crate::ScenarioError;
+
+type Check = Result<(), ScenarioError>;
+
+fn positive(key: &str, value: f64, unit: &str) -> Check {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::out_of_range(key, value, format!("> 0 {unit}")))
+    }
+}
+
+fn non_negative(key: &str, value: f64, unit: &str) -> Check {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::out_of_range(key, value, format!(">= 0 {unit}")))
+    }
+}
+
+fn within(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Check {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(ScenarioError::out_of_range(key, value, format!("{lo} ..= {hi} {unit}")))
+    }
+}
+
+fn wire(prefix: &str, w: &WireSpec) -> Check {
+    positive(&format!("{prefix}.mass_per_length"), w.mass_per_length, "kg/m")?;
+    non_negative(&format!("{prefix}.bending_stiffness"), w.bending_stiffness, "N m^2")?;
+    positive(&format!("{prefix}.tension"), w.tension, "N")?;
+    non_negative(&format!("{prefix}.damping"), w.damping, "kg/(s m)")
+}
+
+/// Checks every range and cross-setting constraint.
+pub fn validate(s: &Scenario) -> Check {
+    let c = &s.catenary;
+    within("catenary.span_length", c.span_length, 1.0, 1000.0, "m")?;
+    if c.spans == 0 || c.spans > 10_000 {
+        return Err(ScenarioError::out_of_range("catenary.spans", c.spans, "1 ..= 10000"));
+    }
+    within("catenary.encumbrance", c.encumbrance, 0.05, 10.0, "m")?;
+    wire("catenary.carrier_wire", &c.carrier_wire)?;
+    wire("catenary.contact_wire", &c.contact_wire)?;
+    positive("catenary.masts.stiffness", c.masts.stiffness, "N/m")?;
+    droppers(s)?;
+    if let Some(arm) = &c.steady_arm {
+        non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
+        positive("catenary.steady_arm.stiffness", arm.stiffness, "N/m")?;
+    }
+    mesh(s)?;
+    load(s)?;
+    integrator(s)?;
+    outputs(s)
+}
+
+fn droppers(s: &Scenario) -> Check {
+    let c = &s.catenary;
+    let d = &c.droppers;
+    for (i, &x) in d.positions.iter().enumerate() {
+        let key = format!("catenary.droppers.positions[{i}]");
+        if !(x.is_finite() && x > 0.0 && x < c.span_length) {
+            return Err(ScenarioError::out_of_range(&key, x, format!("strictly between 0 and the span length {} m", c.span_length)));
+        }
+        if i > 0 && x <= d.positions[i - 1] {
+            return Err(ScenarioError::out_of_range(&key, x, format!("> the previous position {} m (strictly increasing)", d.positions[i - 1])));
+        }
+    }
+    positive("catenary.droppers.stiffness", d.stiffness, "N/m")?;
+    non_negative("catenary.droppers.clamp_mass_carrier", d.clamp_mass_carrier, "kg")?;
+    non_negative("catenary.droppers.clamp_mass_contact", d.clamp_mass_contact, "kg")?;
+    match (&d.unstretched_lengths, d.pre_sag) {
+        (Some(_), Some(_)) => Err(ScenarioError::inconsistent(
+            "catenary.droppers",
+            "give either `unstretched_lengths` or `pre_sag` (the lengths are then computed), not both",
+        )),
+        (None, None) => Err(ScenarioError::inconsistent(
+            "catenary.droppers",
+            "missing `unstretched_lengths` (m, one per dropper) or `pre_sag` (m, target contact-wire sag at mid-span)",
+        )),
+        (Some(lengths), None) => {
+            if lengths.len() != d.positions.len() {
+                return Err(ScenarioError::inconsistent(
+                    "catenary.droppers.unstretched_lengths",
+                    format!("has {} entries, but there are {} dropper positions", lengths.len(), d.positions.len()),
+                ));
+            }
+            for (i, &l) in lengths.iter().enumerate() {
+                within(&format!("catenary.droppers.unstretched_lengths[{i}]"), l, 1e-3, 2.0 * c.encumbrance, "m (up to twice the encumbrance)")?;
+            }
+            Ok(())
+        }
+        (None, Some(pre_sag)) => within("catenary.droppers.pre_sag", pre_sag, -0.1 * c.encumbrance, 0.9 * c.encumbrance, "m (from -0.1 to 0.9 times the encumbrance)"),
+    }
+}
+
+fn mesh(s: &Scenario) -> Check {
+    let spacing = s.catenary.smallest_dropper_spacing();
+    let h = s.mesh.target_element_length;
+    positive("mesh.target_element_length", h, "m")?;
+    if h > spacing {
+        return Err(ScenarioError::out_of_range(
+            "mesh.target_element_length",
+            h,
+            format!("<= the smallest dropper spacing {spacing} m"),
+        ));
+    }
+    let elements = s.catenary.length() / h;
+    if elements > 2.0e6 {
+        return Err(ScenarioError::out_of_range(
+            "mesh.target_element_length",
+            h,
+            format!(">= {} m (at most 2e6 elements on the {} m section)", s.catenary.length() / 2.0e6, s.catenary.length()),
+        ));
+    }
+    Ok(())
+}
+
+fn load(s: &Scenario) -> Check {
+    let l = &s.load;
+    within("load.force", l.force, -1.0e5, 1.0e5, "N")?;
+    within("load.speed", l.speed, 0.0, 200.0, "m/s")?;
+    let length = s.catenary.length();
+    within("load.start_position", l.start_position, 0.0, length, "m (on the catenary section)")?;
+    let end = l.start_position + l.speed * s.integrator.duration;
+    if end > length {
+        let longest = if l.speed > 0.0 { (length - l.start_position) / l.speed } else { f64::INFINITY };
+        return Err(ScenarioError::out_of_range(
+            "integrator.duration",
+            s.integrator.duration,
+            format!("<= {longest:.6} s: the load must stay on the {length} m section (it would reach {end} m)"),
+        ));
+    }
+    Ok(())
+}
+
+fn integrator(s: &Scenario) -> Check {
+    let i = &s.integrator;
+    within("integrator.time_step", i.time_step, 1e-7, 1.0, "s")?;
+    positive("integrator.duration", i.duration, "s")?;
+    if i.duration < i.time_step {
+        return Err(ScenarioError::out_of_range("integrator.duration", i.duration, format!(">= the time step {} s", i.time_step)));
+    }
+    let steps = i.duration / i.time_step;
+    if steps > 1.0e9 {
+        return Err(ScenarioError::out_of_range("integrator.duration", i.duration, format!("<= {} s (at most 1e9 steps)", 1.0e9 * i.time_step)));
+    }
+    positive("integrator.divergence_limit", i.divergence_limit, "m")?;
+    if i.max_active_set_iterations == 0 || i.max_active_set_iterations > 1000 {
+        return Err(ScenarioError::out_of_range("integrator.max_active_set_iterations", i.max_active_set_iterations, "1 ..= 1000"));
+    }
+    match i.scheme {
+        Scheme::Custom => {
+            let gamma = i.gamma.ok_or_else(|| ScenarioError::inconsistent("integrator.gamma", "required with scheme = \"custom\""))?;
+            let beta = i.beta.ok_or_else(|| ScenarioError::inconsistent("integrator.beta", "required with scheme = \"custom\""))?;
+            within("integrator.gamma", gamma, 0.5, 1.0, "")?;
+            if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {
+                return Err(ScenarioError::out_of_range("integrator.beta", beta, "0 < beta <= 0.5"));
+            }
+            Ok(())
+        }
+        _ => {
+            if i.gamma.is_some() || i.beta.is_some() {
+                Err(ScenarioError::inconsistent("integrator", "`gamma` and `beta` are only read with scheme = \"custom\""))
+            } else {
+                Ok(())
+            }
+        }
+    }
+}
+
+fn outputs(s: &Scenario) -> Check {
+    if let Some(interval) = s.outputs.sample_interval {
+        let dt = s.integrator.time_step;
+        let ratio = interval / dt;
+        if !(interval.is_finite() && ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() < 1e-6 * ratio.max(1.0)) {
+            return Err(ScenarioError::out_of_range("outputs.sample_interval", interval, format!("a whole multiple of the time step {dt} s")));
+        }
+    }
+    if let Some(signals) = &s.outputs.signals {
+        if signals.is_empty() {
+            return Err(ScenarioError::out_of_range("outputs.signals", "[]", "at least one signal"));
+        }
+    }
+    Ok(())
+}

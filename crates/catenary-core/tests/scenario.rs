@@ -1,0 +1,72 @@
+//! Bad scenario input: each class gives its typed error naming the key, the value and what is allowed.
+
+use catenary_core::scenario::builtin;
+use catenary_core::{Scenario, ScenarioError};
+
+fn with(overrides: &[(&str, &str)]) -> Result<Scenario, ScenarioError> {
+    let o: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    Scenario::from_toml_with_overrides(builtin::text("paper-linear-resting").unwrap(), &o)
+}
+
+fn expect(overrides: &[(&str, &str)], key: &str, message_part: &str) {
+    let err = with(overrides).expect_err("must be rejected");
+    assert_eq!(err.key(), key, "{err}");
+    let text = err.to_string();
+    assert!(text.contains(message_part), "`{text}` lacks `{message_part}`");
+}
+
+#[test]
+fn every_builtin_parses_and_round_trips() {
+    for name in builtin::names() {
+        let s = builtin::load(name).unwrap();
+        assert_eq!(s.name, name);
+        assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s, "{name} round trip");
+    }
+}
+
+#[test]
+fn unknown_key_names_its_path() {
+    expect(&[("catenary.contact_wire.tensoin", "2e4")], "catenary.contact_wire.tensoin", "unknown field");
+}
+
+#[test]
+fn wrong_type_names_its_path() {
+    expect(&[("catenary.contact_wire.tension", "\"high\"")], "catenary.contact_wire.tension", "invalid type");
+}
+
+#[test]
+fn missing_key_names_its_table() {
+    let text = builtin::text("paper-linear-resting").unwrap().replace("tension = 15000.0           # N\ndamping = 0.2", "damping = 0.2");
+    let err = Scenario::from_toml(&text).unwrap_err();
+    assert_eq!(err.key(), "catenary.contact_wire", "{err}");
+    assert!(err.to_string().contains("missing field `tension`"), "{err}");
+}
+
+#[test]
+fn syntax_error_is_reported_with_position() {
+    let err = Scenario::from_toml("frame = \"resting\"\n[catenary\n").unwrap_err();
+    assert!(err.to_string().contains("line 2"), "{err}");
+}
+
+#[test]
+fn non_physical_values_name_key_value_and_range() {
+    expect(&[("catenary.carrier_wire.mass_per_length", "-0.6")], "catenary.carrier_wire.mass_per_length", "= -0.6 is out of range: allowed > 0 kg/m");
+    expect(&[("catenary.contact_wire.tension", "-15000")], "catenary.contact_wire.tension", "> 0 N");
+    expect(&[("integrator.time_step", "0")], "integrator.time_step", "= 0 is out of range");
+    expect(&[("integrator.time_step", "-0.001")], "integrator.time_step", "= -0.001");
+    expect(&[("catenary.droppers.stiffness", "nan")], "catenary.droppers.stiffness", "NaN");
+    expect(&[("mesh.target_element_length", "6.0")], "mesh.target_element_length", "<= the smallest dropper spacing 5 m");
+    expect(&[("catenary.droppers.positions", "[5.0, 15.0, 14.0]"), ("catenary.droppers.unstretched_lengths", "[0.8, 0.6, 0.6]")], "catenary.droppers.positions[2]", "strictly increasing");
+    expect(&[("catenary.droppers.unstretched_lengths", "[0.8]")], "catenary.droppers.unstretched_lengths", "has 1 entries");
+    expect(&[("integrator.duration", "40")], "integrator.duration", "the load must stay on the 2040 m section");
+    expect(&[("integrator.scheme", "\"custom\""), ("integrator.gamma", "0.4"), ("integrator.beta", "0.25")], "integrator.gamma", "0.5 ..= 1");
+    expect(&[("integrator.gamma", "0.6")], "integrator", "only read with scheme = \"custom\"");
+    expect(&[("outputs.sample_interval", "0.003")], "outputs.sample_interval", "whole multiple of the time step 0.0025 s");
+    expect(&[("frame", "\"flying\"")], "frame", "unknown variant `flying`");
+}
+
+#[test]
+fn unknown_builtin_lists_the_available_ones() {
+    let err = builtin::load("paper-linaer").unwrap_err();
+    assert!(err.to_string().contains("paper-linear-resting"), "{err}");
+}
