@@ -1,1 +1,186 @@
-use pyo3::prelude::*; #[pymodule] fn _core(_m: &Bound<PyModule>) -> PyResult<()> { Ok(()) }
+//! Thin PyO3 adapter over catenary-core: numpy arrays out, the GIL released while stepping, Rust
+//! errors mapped to Python exceptions. No logic of its own.
+
+use catenary_core::run::Run;
+use catenary_core::scenario::{builtin, Signal};
+use catenary_core::{ModelError, Scenario, ScenarioError, StepError};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+create_exception!(_core, CatenaryError, PyException, "Base of every catenary-rt error.");
+create_exception!(_core, CatenaryScenarioError, CatenaryError, "A scenario that cannot be used; `.key` names the setting.");
+create_exception!(_core, CatenaryModelError, CatenaryError, "A valid scenario describing a model that cannot be built.");
+create_exception!(_core, CatenaryStepError, CatenaryError, "A time step failed (numerical blow-up); `.step` and `.time` say where.");
+
+fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
+    let err = CatenaryScenarioError::new_err(e.to_string());
+    let _ = err.value(py).setattr("key", e.key());
+    err
+}
+
+fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
+    match e {
+        ModelError::Scenario(s) => scenario_error(py, s),
+        other => CatenaryModelError::new_err(other.to_string()),
+    }
+}
+
+fn step_error(py: Python<'_>, e: &StepError) -> PyErr {
+    let err = CatenaryStepError::new_err(e.to_string());
+    let (step, time) = match e {
+        StepError::Diverged { step, time, .. } | StepError::Factor { step, time, .. } | StepError::Finished { step, time } => (*step, *time),
+    };
+    let _ = err.value(py).setattr("step", step);
+    let _ = err.value(py).setattr("time", time);
+    err
+}
+
+fn parse(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Scenario> {
+    Scenario::from_toml_with_overrides(text, &overrides).map_err(|e| scenario_error(py, &e))
+}
+
+/// Names of the built-in scenarios.
+#[pyfunction]
+fn builtin_names() -> Vec<&'static str> {
+    builtin::names()
+}
+
+/// TOML text of a built-in scenario.
+#[pyfunction]
+fn builtin_text(py: Python<'_>, name: &str) -> PyResult<&'static str> {
+    builtin::text(name).map_err(|e| scenario_error(py, &e))
+}
+
+/// Validates TOML text with overrides; returns the normalised scenario as (TOML, JSON).
+#[pyfunction]
+#[pyo3(signature = (text, overrides=Vec::new()))]
+fn normalize_scenario(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<(String, String)> {
+    let s = parse(py, text, overrides)?;
+    let json = serde_json::to_string(&s).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok((s.to_toml(), json))
+}
+
+/// Validates a scenario given as JSON (the same schema); returns normalised TOML.
+#[pyfunction]
+fn scenario_from_json(py: Python<'_>, json: &str) -> PyResult<String> {
+    Scenario::from_json(json).map(|s| s.to_toml()).map_err(|e| scenario_error(py, &e))
+}
+
+/// (name, unit, description) of every signal.
+#[pyfunction]
+fn signal_info() -> Vec<(&'static str, &'static str, &'static str)> {
+    Signal::ALL.iter().map(|s| (s.name(), s.unit(), s.description())).collect()
+}
+
+/// A batch run of a scenario, advanced in chunks.
+#[pyclass(name = "Run", module = "catenary_rt._core", unsendable)]
+struct PyRun {
+    run: Run,
+}
+
+fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    v.to_vec().into_pyarray(py)
+}
+
+#[pymethods]
+impl PyRun {
+    #[new]
+    #[pyo3(signature = (text, overrides=Vec::new()))]
+    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Self> {
+        let scenario = parse(py, text, overrides)?;
+        let run = py.detach(|| Run::new(&scenario)).map_err(|e| model_error(py, &e))?;
+        Ok(PyRun { run })
+    }
+
+    /// Advances up to `max_steps` steps with the GIL released; returns the steps taken.
+    fn advance(&mut self, py: Python<'_>, max_steps: u64) -> PyResult<u64> {
+        let run = &mut self.run;
+        py.detach(|| run.advance(max_steps)).map_err(|e| step_error(py, &e))
+    }
+
+    #[getter]
+    fn remaining(&self) -> u64 {
+        self.run.remaining()
+    }
+
+    #[getter]
+    fn failure(&self) -> Option<String> {
+        self.run.failure.as_ref().map(|e| e.to_string())
+    }
+
+    /// Run statistics as a dict.
+    fn statistics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.run.statistics();
+        let d = PyDict::new(py);
+        d.set_item("dof", s.dof)?;
+        d.set_item("steps", s.steps)?;
+        d.set_item("planned_steps", s.planned_steps)?;
+        d.set_item("simulated_time_s", s.simulated_time_s)?;
+        d.set_item("wall_time_s", s.wall_time_s)?;
+        d.set_item("step_time_us_median", s.step_time_us_median)?;
+        d.set_item("step_time_us_p99", s.step_time_us_p99)?;
+        d.set_item("step_time_us_max", s.step_time_us_max)?;
+        d.set_item("active_set_extra_iterations", s.active_set.extra_iterations)?;
+        d.set_item("active_set_unsettled_steps", s.active_set.unsettled_steps)?;
+        d.set_item("factorizations", s.active_set.factorizations)?;
+        d.set_item("dropper_switches", s.active_set.switches)?;
+        Ok(d)
+    }
+
+    /// Recorded samples: {"time": (n,), signal: (n,) or (n, width)}.
+    fn recorded<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let rec = &self.run.recorder;
+        let d = PyDict::new(py);
+        d.set_item("time", array(py, &rec.time))?;
+        for ch in &rec.channels {
+            let a = array(py, &ch.values);
+            if ch.width == 1 {
+                d.set_item(ch.signal.name(), a)?;
+            } else {
+                d.set_item(ch.signal.name(), a.reshape([rec.len(), ch.width])?)?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// Model description: mesh, supports, droppers and the static state.
+    fn model_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = &self.run.simulation.model;
+        let st = &m.statics;
+        let mesh = m.mesh();
+        let d = PyDict::new(py);
+        d.set_item("dof", m.dof_count())?;
+        d.set_item("frame", "resting")?;
+        d.set_item("node_positions", array(py, &mesh.nodes))?;
+        d.set_item("mast_positions", array(py, &m.structure.mast_positions))?;
+        let dp: Vec<f64> = m.structure.droppers.iter().map(|x| x.position).collect();
+        d.set_item("dropper_positions", array(py, &dp))?;
+        d.set_item("dropper_unstretched_length", array(py, &st.unstretched_length))?;
+        d.set_item("static_dropper_force", array(py, &st.dropper_force))?;
+        let slack: Vec<f64> = st.dropper_slack.iter().map(|&s| s as u8 as f64).collect();
+        d.set_item("static_dropper_slack", array(py, &slack))?;
+        let per_wire = |offset: usize| -> Vec<f64> { (0..mesh.node_count()).map(|k| st.displacement[4 * k + offset]).collect() };
+        d.set_item("static_carrier_displacement", array(py, &per_wire(0)))?;
+        d.set_item("static_contact_displacement", array(py, &per_wire(2)))?;
+        d.set_item("time_step", m.time_step)?;
+        Ok(d)
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_text, m)?)?;
+    m.add_function(wrap_pyfunction!(normalize_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(signal_info, m)?)?;
+    m.add_class::<PyRun>()?;
+    m.add("CatenaryError", m.py().get_type::<CatenaryError>())?;
+    m.add("ScenarioError", m.py().get_type::<CatenaryScenarioError>())?;
+    m.add("ModelError", m.py().get_type::<CatenaryModelError>())?;
+    m.add("StepError", m.py().get_type::<CatenaryStepError>())?;
+    Ok(())
+}

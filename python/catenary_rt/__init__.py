@@ -1,0 +1,30 @@
+"""catenary-rt: real-time finite-element railway catenary model.
+
+    import catenary_rt as crt
+    scenario = crt.Scenario.builtin("paper-linear-resting")
+    result = crt.simulate(scenario)
+    result.contact_point_displacement, result.time       # numpy arrays, SI units
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .errors import CatenaryError, ModelError, ScenarioError, StepError
+from .result import Result
+from .scenario import Scenario, builtin_scenarios
+from .simulate import simulate
+
+try:
+    __version__ = version("catenary-rt")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0.0.0"
+
+__all__ = [
+    "CatenaryError",
+    "ModelError",
+    "Result",
+    "Scenario",
+    "ScenarioError",
+    "StepError",
+    "builtin_scenarios",
+    "simulate",
+]

@@ -1,0 +1,137 @@
+"""Command line: ``catenary-rt scenarios | show | simulate``.
+
+Exit codes: 0 success, 1 numerical blow-up (partial results saved), 2 bad input, 130 interrupted
+(partial results saved). ``--json`` prints one JSON object on stdout and nothing else there.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .errors import CatenaryError, ModelError, ScenarioError
+from .result import Result
+from .scenario import Scenario, builtin_scenarios
+from .simulate import simulate as run_simulation
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, help="Real-time finite-element railway catenary model.")
+
+EXIT_DIVERGED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+SetOption = Annotated[
+    Optional[list[str]],
+    typer.Option("--set", help="Override a scenario value: --set integrator.duration=2.0 (repeatable)."),
+]
+
+
+def _fail(message: str, code: int) -> None:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+def _parse_overrides(items: list[str] | None) -> dict[str, str]:
+    overrides = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            _fail(f"--set {item!r}: expected KEY=VALUE, like integrator.duration=2.0", EXIT_BAD_INPUT)
+        overrides[key.strip()] = value.strip()
+    return overrides
+
+
+def _scenario(name_or_path: str, overrides: list[str] | None) -> Scenario:
+    try:
+        scenario = Scenario.resolve(name_or_path)
+        return scenario.with_overrides(_parse_overrides(overrides)) if overrides else scenario
+    except OSError as err:
+        _fail(f"cannot read {name_or_path}: {err.strerror}", EXIT_BAD_INPUT)
+    except ScenarioError as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+
+
+@app.command()
+def scenarios(as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False) -> None:
+    """List the built-in scenarios."""
+    listing = builtin_scenarios()
+    if as_json:
+        typer.echo(json.dumps(listing, indent=2))
+        return
+    width = max(map(len, listing))
+    for name, description in listing.items():
+        typer.echo(f"{name:<{width}}  {description}")
+
+
+@app.command()
+def show(scenario: Annotated[str, typer.Argument(help="Scenario file or built-in name.")], set_: SetOption = None) -> None:
+    """Print a scenario as normalised TOML (every default filled in)."""
+    typer.echo(_scenario(scenario, set_).toml)
+
+
+def _print_summary(summary: dict, output: Path | None) -> None:
+    rtf = summary["real_time_factor"]
+    typer.echo(f"scenario        {summary['scenario']} ({summary['frame']} frame), status {summary['status']}")
+    typer.echo(f"model           {summary['dof']} DOF, {summary['steps']} of {summary['planned_steps']} steps of {summary['time_step_s']} s")
+    typer.echo(
+        f"time            {summary['wall_time_s']:.2f} s wall for {summary['simulated_time_s']:.3f} s simulated"
+        + (f" ({rtf:.1f}x real time)" if rtf else "")
+    )
+    typer.echo(f"step time       median {summary['step_time_us_median']:.1f} us, p99 {summary['step_time_us_p99']:.1f} us")
+    a = summary["active_set"]
+    typer.echo(f"droppers        {a['dropper_switches']} state switches, {a['factorizations']} factorisations")
+    for name, s in summary["signals"].items():
+        if s["min"] is not None:
+            typer.echo(f"{name:<28} min {s['min']: .6g}  max {s['max']: .6g}  mean {s['mean']: .6g}  {s['unit']}")
+    if output is not None:
+        typer.echo(f"results         {output}")
+
+
+@app.command()
+def simulate(
+    scenario: Annotated[str, typer.Argument(help="Scenario file or built-in name (see `catenary-rt scenarios`).")],
+    output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write results to this HDF5 file.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON summary on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    plot: Annotated[Optional[Path], typer.Option("--plot", help="Write a PNG of the contact-point displacement.")] = None,
+    set_: SetOption = None,
+) -> None:
+    """Run a scenario to its end and summarise it."""
+    from .progress import TerminalProgress
+
+    chosen = _scenario(scenario, set_)
+    try:
+        with TerminalProgress(f"simulating {chosen.name}", enabled=not quiet) as progress:
+            result: Result = run_simulation(chosen, progress=progress, check=False)
+    except ModelError as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    except ScenarioError as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    except CatenaryError as err:
+        _fail(str(err), EXIT_DIVERGED)
+    if output is not None:
+        result.save(output)
+    if plot is not None and result.time.size > 1:
+        result.plot(plot)
+    summary = result.summary()
+    summary["output"] = str(output) if output is not None else None
+    if as_json:
+        sys.stdout.write(json.dumps(summary) + "\n")
+    else:
+        _print_summary(summary, output)
+    if result.status == "diverged":
+        _fail(f"{result.failure}" + (f"; results up to the failure saved in {output}" if output else ""), EXIT_DIVERGED)
+    if result.status == "interrupted":
+        _fail("interrupted" + (f"; results so far saved in {output}" if output else ""), EXIT_INTERRUPTED)
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()

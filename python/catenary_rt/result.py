@@ -1,0 +1,144 @@
+"""Simulation results: numpy arrays in SI units, HDF5 files, summaries and plots."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .signals import MODEL_UNITS, SIGNALS
+
+#: File format version of the HDF5 results layout.
+FORMAT_VERSION = 1
+
+
+@dataclass
+class Result:
+    """Recorded signals of one run.
+
+    ``time`` (s) and ``signals[name]`` (units in ``catenary_rt.signals.SIGNALS``) are numpy arrays;
+    signals are also attributes (``result.contact_point_displacement``). ``status`` is
+    ``"complete"``, ``"diverged"`` or ``"interrupted"``; ``failure`` says why a run stopped early.
+    """
+
+    scenario_name: str
+    frame: str
+    scenario_toml: str
+    time: np.ndarray
+    signals: dict[str, np.ndarray]
+    model: dict[str, Any] = field(default_factory=dict)
+    statistics: dict[str, Any] = field(default_factory=dict)
+    status: str = "complete"
+    failure: str | None = None
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        signals = self.__dict__.get("signals", {})
+        if name in signals:
+            return signals[name]
+        raise AttributeError(name)
+
+    @property
+    def complete(self) -> bool:
+        return self.status == "complete"
+
+    def summary(self) -> dict[str, Any]:
+        """Run figures and, per signal, unit, min, max and mean (as in ``--json``)."""
+        stats = self.statistics
+        simulated = float(stats.get("simulated_time_s", 0.0))
+        wall = float(stats.get("wall_time_s", 0.0))
+        per_signal = {}
+        for name, values in self.signals.items():
+            v = np.asarray(values, dtype=float)
+            finite = v[np.isfinite(v)]
+            per_signal[name] = {
+                "unit": SIGNALS[name][0],
+                "min": float(finite.min()) if finite.size else None,
+                "max": float(finite.max()) if finite.size else None,
+                "mean": float(finite.mean()) if finite.size else None,
+            }
+        return {
+            "scenario": self.scenario_name,
+            "frame": self.frame,
+            "status": self.status,
+            "failure": self.failure,
+            "dof": int(stats.get("dof", 0)),
+            "steps": int(stats.get("steps", 0)),
+            "planned_steps": int(stats.get("planned_steps", 0)),
+            "time_step_s": float(self.model.get("time_step", 0.0)),
+            "simulated_time_s": simulated,
+            "wall_time_s": wall,
+            "real_time_factor": simulated / wall if wall > 0 else None,
+            "step_time_us_median": float(stats.get("step_time_us_median", 0.0)),
+            "step_time_us_p99": float(stats.get("step_time_us_p99", 0.0)),
+            "step_time_us_max": float(stats.get("step_time_us_max", 0.0)),
+            "active_set": {
+                "dropper_switches": int(stats.get("dropper_switches", 0)),
+                "extra_iterations": int(stats.get("active_set_extra_iterations", 0)),
+                "unsettled_steps": int(stats.get("active_set_unsettled_steps", 0)),
+                "factorizations": int(stats.get("factorizations", 0)),
+            },
+            "signals": per_signal,
+        }
+
+    def save(self, path: str | Path) -> Path:
+        """Writes an HDF5 file: ``/time``, ``/signals/<name>``, ``/model/<name>``, each with
+        ``unit`` and ``description`` attributes, and the normalised scenario as ``/scenario_toml``."""
+        import h5py
+
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".partial")
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format_version"] = FORMAT_VERSION
+            f.attrs["scenario_name"] = self.scenario_name
+            f.attrs["frame"] = self.frame
+            f.attrs["status"] = self.status
+            f.attrs["failure"] = self.failure or ""
+            f.create_dataset("scenario_toml", data=self.scenario_toml)
+            t = f.create_dataset("time", data=self.time)
+            t.attrs["unit"] = "s"
+            t.attrs["description"] = "sample time"
+            g = f.create_group("signals")
+            for name, values in self.signals.items():
+                d = g.create_dataset(name, data=values, compression="gzip", compression_opts=4)
+                d.attrs["unit"], d.attrs["description"] = SIGNALS[name]
+            m = f.create_group("model")
+            for name, values in self.model.items():
+                if name in MODEL_UNITS:
+                    d = m.create_dataset(name, data=values)
+                    d.attrs["unit"], d.attrs["description"] = MODEL_UNITS[name]
+                else:
+                    m.attrs[name] = values
+            s = f.create_group("statistics")
+            for key, value in self.statistics.items():
+                s.attrs[key] = value
+        tmp.replace(path)  # never leave a half-written file under the requested name
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> Result:
+        import h5py
+
+        with h5py.File(path, "r") as f:
+            model = {name: f["model"][name][()] for name in f["model"]}
+            model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
+            return cls(
+                scenario_name=str(f.attrs["scenario_name"]),
+                frame=str(f.attrs["frame"]),
+                scenario_toml=f["scenario_toml"][()].decode(),
+                time=f["time"][()],
+                signals={name: f["signals"][name][()] for name in f["signals"]},
+                model=model,
+                statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
+                status=str(f.attrs["status"]),
+                failure=str(f.attrs["failure"]) or None,
+            )
+
+    def plot(self, path: str | Path | None = None):
+        """Contact-point displacement over load position (and dropper slack, if recorded).
+        Writes a PNG when ``path`` is given; returns the matplotlib figure."""
+        from .plots import plot_result
+
+        return plot_result(self, path)

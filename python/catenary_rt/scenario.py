@@ -1,0 +1,88 @@
+"""Scenarios: TOML files or built-in names, validated by the Rust schema (the only definition)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import _core
+
+
+def builtin_scenarios() -> dict[str, str]:
+    """Built-in scenario names with their one-line descriptions."""
+    return {name: Scenario.builtin(name).description for name in _core.builtin_names()}
+
+
+def _toml_value(value: Any) -> str:
+    """A Python value as TOML value text (for overrides)."""
+    return json.dumps(value) if not isinstance(value, bool) else ("true" if value else "false")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario. ``text`` is the TOML it came from; ``toml`` the normalised TOML."""
+
+    text: str
+    overrides: tuple[tuple[str, str], ...] = ()
+    source: str = "<text>"
+    toml: str = field(init=False)
+    data: dict = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        normalized, as_json = _core.normalize_scenario(self.text, list(self.overrides))
+        object.__setattr__(self, "toml", normalized)
+        object.__setattr__(self, "data", json.loads(as_json))
+
+    @classmethod
+    def builtin(cls, name: str) -> Scenario:
+        return cls(_core.builtin_text(name), source=f"builtin:{name}")
+
+    @classmethod
+    def load(cls, path: str | Path) -> Scenario:
+        path = Path(path)
+        return cls(path.read_text(encoding="utf-8"), source=str(path))
+
+    @classmethod
+    def from_toml(cls, text: str) -> Scenario:
+        return cls(text)
+
+    @classmethod
+    def resolve(cls, name_or_path: str) -> Scenario:
+        """A file path if one exists there, else a built-in scenario name."""
+        path = Path(name_or_path)
+        if path.is_file():
+            return cls.load(path)
+        return cls.builtin(name_or_path)
+
+    def with_overrides(self, overrides: dict[str, Any] | None = None, **dotted: Any) -> Scenario:
+        """A copy with dotted keys set, e.g. ``with_overrides({"integrator.duration": 2.0})``.
+
+        String values are TOML text (``'"one_sided"'`` for a string, ``"[1, 2]"`` for an array);
+        other values are converted."""
+        items = dict(overrides or {}, **dotted)
+        extra = tuple((k, v if isinstance(v, str) else _toml_value(v)) for k, v in items.items())
+        return Scenario(self.text, self.overrides + extra, self.source)
+
+    @property
+    def name(self) -> str:
+        return self.data.get("name", "")
+
+    @property
+    def description(self) -> str:
+        return self.data.get("description", "")
+
+    @property
+    def frame(self) -> str:
+        return self.data["frame"]
+
+    @property
+    def time_step(self) -> float:
+        """Integrator time step (s)."""
+        return float(self.data["integrator"]["time_step"])
+
+    @property
+    def duration(self) -> float:
+        """Simulated time (s)."""
+        return float(self.data["integrator"]["duration"])

@@ -1,0 +1,71 @@
+"""Running a scenario: chunks of native steps (GIL released), progress, failure and interruption."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from . import _core
+from .errors import StepError
+from .result import Result
+from .scenario import Scenario
+
+#: Wall time aimed at per native chunk (s): short enough for a responsive progress bar and Ctrl-C.
+CHUNK_SECONDS = 0.2
+
+#: progress(steps_done, steps_planned)
+ProgressCallback = Callable[[int, int], None]
+
+
+def _collect(run: _core.Run, scenario: Scenario, status: str, failure: str | None) -> Result:
+    recorded = run.recorded()
+    t = recorded.pop("time")
+    info = run.model_info()
+    return Result(
+        scenario_name=scenario.name,
+        frame=info.pop("frame"),
+        scenario_toml=scenario.toml,
+        time=t,
+        signals=recorded,
+        model=info,
+        statistics=run.statistics(),
+        status=status,
+        failure=failure,
+    )
+
+
+def simulate(scenario: Scenario | str, *, progress: ProgressCallback | None = None, check: bool = True) -> Result:
+    """Runs a scenario (a ``Scenario``, a built-in name or a TOML path) to its end.
+
+    With ``check=True`` a numerical blow-up raises ``StepError`` whose ``.result`` holds everything
+    recorded up to the failing step, and Ctrl-C propagates as ``KeyboardInterrupt`` with the partial
+    result in its ``.result``. With ``check=False`` both return the partial result instead, with
+    ``status`` ``"diverged"`` or ``"interrupted"``.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.resolve(scenario)
+    run = _core.Run(scenario.text, list(scenario.overrides))
+    planned = run.statistics()["planned_steps"]
+    chunk = 16
+    try:
+        while run.remaining > 0:
+            started = time.perf_counter()
+            run.advance(chunk)
+            elapsed = time.perf_counter() - started
+            # Aim each chunk at CHUNK_SECONDS, growing at most 4x at a time.
+            chunk = max(1, min(chunk * 4, int(chunk * CHUNK_SECONDS / max(elapsed, 1e-6))))
+            if progress is not None:
+                progress(planned - run.remaining, planned)
+    except StepError as err:
+        result = _collect(run, scenario, "diverged", str(err))
+        if check:
+            err.result = result
+            raise
+        return result
+    except KeyboardInterrupt as err:
+        result = _collect(run, scenario, "interrupted", "interrupted by the user")
+        if check:
+            err.result = result
+            raise
+        return result
+    return _collect(run, scenario, "complete", None)

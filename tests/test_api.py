@@ -1,0 +1,101 @@
+"""Python API: scenarios, simulate, results, HDF5 files, errors."""
+
+import numpy as np
+import pytest
+
+import catenary_rt as crt
+
+
+def test_builtin_scenarios_are_listed_with_descriptions():
+    listing = crt.builtin_scenarios()
+    assert {"paper-linear-resting", "paper-nonlinear-resting"} <= set(listing)
+    assert all(listing.values())
+
+
+def test_simulate_returns_arrays_in_si_units(short_linear):
+    result = crt.simulate(short_linear)
+    n = int(round(0.5 / 0.0025)) + 1
+    assert result.complete and result.time.shape == (n,)
+    assert result.contact_point_displacement.shape == (n,)
+    assert result.support_uplift.shape == (n, 6)
+    assert result.dropper_force.shape == (n, 30)
+    np.testing.assert_allclose(result.pantograph_position, 60.0 + 60.0 * result.time)
+    # 100 N pushes the contact wire up by centimetres, never down at the contact point.
+    assert 0.01 < result.contact_point_displacement.max() < 0.2
+    assert result.contact_point_displacement.min() > -1e-3
+    s = result.summary()
+    assert s["dof"] == result.statistics["dof"] and s["steps"] == n - 1
+
+
+def test_sample_interval_and_signal_selection(short_linear):
+    scenario = short_linear.with_overrides(
+        {"outputs.sample_interval": 0.01, "outputs.signals": '["contact_point_displacement"]'}
+    )
+    result = crt.simulate(scenario)
+    assert set(result.signals) == {"contact_point_displacement"}
+    np.testing.assert_allclose(np.diff(result.time), 0.01)
+
+
+def test_one_sided_droppers_carry_no_compression(short_nonlinear):
+    result = crt.simulate(short_nonlinear.with_overrides({"load.force": 300.0}))
+    assert result.dropper_slack.max() == 1.0, "300 N must slacken droppers"
+    assert result.dropper_force.min() >= 0.0
+    assert np.all(result.dropper_force[result.dropper_slack > 0.5] == 0.0)
+
+
+def test_save_and_load_round_trip(tmp_path, short_linear):
+    import h5py
+
+    result = crt.simulate(short_linear)
+    path = result.save(tmp_path / "run.h5")
+    with h5py.File(path) as f:
+        assert f["time"].attrs["unit"] == "s"
+        assert f["signals/contact_point_displacement"].attrs["unit"] == "m"
+        assert f["signals/dropper_force"].attrs["unit"] == "N"
+        assert "contact-wire" in f["signals/contact_point_displacement"].attrs["description"]
+        assert f["model/dropper_unstretched_length"].attrs["unit"] == "m"
+        assert "[catenary.contact_wire]" in f["scenario_toml"][()].decode()
+    back = crt.Result.load(path)
+    assert back.status == "complete" and back.scenario_name == "paper-linear-resting"
+    np.testing.assert_array_equal(back.contact_point_displacement, result.contact_point_displacement)
+    # The stored scenario reproduces the run.
+    again = crt.simulate(crt.Scenario.from_toml(back.scenario_toml))
+    np.testing.assert_array_equal(again.contact_point_displacement, result.contact_point_displacement)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("catenary.contact_wire.tensoin", 2e4, "unknown field"),
+        ("catenary.contact_wire.tension", -1.0, "> 0 N"),
+        ("catenary.carrier_wire.mass_per_length", "\"heavy\"", "invalid type"),
+        ("integrator.time_step", 0.0, "out of range"),
+        ("mesh.target_element_length", 7.5, "smallest dropper spacing"),
+    ],
+)
+def test_bad_input_raises_scenario_error_naming_the_key(key, value, message):
+    with pytest.raises(crt.ScenarioError) as info:
+        crt.Scenario.builtin("paper-linear-resting").with_overrides({key: value})
+    assert info.value.key == key
+    assert message in str(info.value)
+    assert isinstance(info.value, crt.CatenaryError)
+
+
+def test_blow_up_raises_with_time_step_and_partial_result(short_linear):
+    # Linear-acceleration Newmark is only conditionally stable: dt = 2.5 ms is far above its limit
+    # 2 sqrt(3) / omega_max for 0.3 m elements, so the run must blow up and say when.
+    scenario = short_linear.with_overrides({"integrator.scheme": '"linear_acceleration"'})
+    with pytest.raises(crt.StepError) as info:
+        crt.simulate(scenario)
+    err = info.value
+    assert err.step > 0 and err.time == pytest.approx(err.step * 0.0025)
+    assert "blow-up" in str(err)
+    partial = err.result
+    assert partial.status == "diverged" and partial.time.size == err.step  # samples 0 .. step-1
+    assert np.all(np.isfinite(partial.contact_point_displacement))
+
+
+def test_unchecked_run_returns_the_partial_result(short_linear):
+    scenario = short_linear.with_overrides({"integrator.scheme": '"linear_acceleration"'})
+    result = crt.simulate(scenario, check=False)
+    assert result.status == "diverged" and "blow-up" in result.failure
