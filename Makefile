@@ -22,7 +22,7 @@ test-python:
 	$(PYTHON) -m pytest -q
 
 bench:
-	$(CARGO) bench --locked -p catenary-core
+	$(CARGO) bench --locked -p catenary-bench
 
 lint:
 	$(CARGO) fmt --all --check

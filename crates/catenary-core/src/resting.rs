@@ -117,7 +117,11 @@ impl RestingModel {
         let dt = scenario.integrator.time_step;
         let (cm, cc, ck) = scheme.effective_coefficients(dt);
         let mut effective_all_taut = structure.mass.clone();
-        effective_all_taut.set_linear_combination(&[(cm, &structure.mass), (cc, &structure.damping), (ck, &structure.stiffness)]);
+        effective_all_taut.set_linear_combination(&[
+            (cm, &structure.mass),
+            (cc, &structure.damping),
+            (ck, &structure.stiffness),
+        ]);
         for d in &droppers {
             let g = &d.elongation;
             effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
@@ -185,7 +189,8 @@ impl RestingSimulation {
         let slack = model.statics.dropper_slack.clone();
         let mut effective = model.effective_all_taut.clone();
         model.effective_matrix(&slack, &mut effective);
-        let lu = BandedLu::factor(&effective).map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
+        let lu =
+            BandedLu::factor(&effective).map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
         let hint = model.mesh().locate(model.load_position(0.0)).element;
         let (load, hint) = model.load_vector(0.0, hint);
         // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load and slack release loads.
@@ -246,7 +251,13 @@ impl RestingSimulation {
         st.load_element = hint;
         w.rhs_base.fill(0.0);
         load.scatter_add(1.0, &mut w.rhs_base);
-        crate::integrate::newmark::residual(&m.structure.damping, &m.structure.stiffness, &w.u_pred, &w.v_pred, &mut w.rhs_base);
+        crate::integrate::newmark::residual(
+            &m.structure.damping,
+            &m.structure.stiffness,
+            &w.u_pred,
+            &w.v_pred,
+            &mut w.rhs_base,
+        );
         w.trial_slack.copy_from_slice(&st.dropper_slack);
         let (_, _, ck) = m.scheme.effective_coefficients(dt);
         let max_iterations = m.scenario.integrator.max_active_set_iterations;
@@ -290,13 +301,14 @@ impl RestingSimulation {
             w.trial_slack.copy_from_slice(&w.factored_slack);
         }
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
-        let largest = m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        let largest =
+            m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
         self.active_set.switches += st.dropper_slack.iter().zip(&w.trial_slack).filter(|(a, b)| a != b).count() as u64;
         st.dropper_slack.copy_from_slice(&w.trial_slack);
         st.step = step;
         st.time = t_new;
         let limit = m.scenario.integrator.divergence_limit;
-        if !(largest <= limit) {
+        if largest.is_nan() || largest > limit {
             let reason = if largest.is_finite() {
                 format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
             } else {

@@ -78,7 +78,9 @@ impl Run {
                 return Err(e);
             }
             done += 1;
-            if self.simulation.state.step % self.timing_stride == 0 && self.step_times_us.len() < self.step_times_us.capacity() {
+            if self.simulation.state.step % self.timing_stride == 0
+                && self.step_times_us.len() < self.step_times_us.capacity()
+            {
                 self.step_times_us.push(elapsed.as_secs_f32() * 1e6);
             }
             self.recorder.observe(&self.simulation);

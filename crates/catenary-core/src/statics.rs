@@ -41,7 +41,11 @@ fn factor(matrix: &BandedMatrix) -> Result<BandedLu, ModelError> {
 
 /// Solves K Q = F with `prescribed` displacement DOFs (dof, value), eliminating them symmetrically.
 /// Returns Q and the reactions `(K Q - F)` at the prescribed DOFs.
-fn solve_prescribed(k: &BandedMatrix, f: &[f64], prescribed: &[(usize, f64)]) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
+fn solve_prescribed(
+    k: &BandedMatrix,
+    f: &[f64],
+    prescribed: &[(usize, f64)],
+) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
     let mut kc = k.clone();
     let mut rhs = f.to_vec();
     let mut imposed = vec![0.0; f.len()];
@@ -115,7 +119,9 @@ pub fn design_dropper_lengths(s: &Structure, catenary: &Catenary, pre_sag: f64) 
         .enumerate()
         .map(|(i, d)| {
             let node = s.mesh.node_at(d.position).expect("node at dropper");
-            catenary.encumbrance + load[s.mesh.displacement_dof(node, Wire::Carrier)] - prescribed[i].1 - tensions[i] / kd
+            catenary.encumbrance + load[s.mesh.displacement_dof(node, Wire::Carrier)]
+                - prescribed[i].1
+                - tensions[i] / kd
         })
         .collect())
 }
@@ -149,8 +155,12 @@ pub fn solve_statics(s: &Structure, catenary: &Catenary, unstretched: &[f64]) ->
         let lu = factor(&k)?;
         lu.solve_in_place(&mut f);
         let q = f;
-        let linear: Vec<f64> =
-            s.droppers.iter().zip(unstretched).map(|(d, &l0)| kd * (catenary.encumbrance + d.elongation.dot(&q) - l0)).collect();
+        let linear: Vec<f64> = s
+            .droppers
+            .iter()
+            .zip(unstretched)
+            .map(|(d, &l0)| kd * (catenary.encumbrance + d.elongation.dot(&q) - l0))
+            .collect();
         let new_slack: Vec<bool> = linear.iter().map(|&t| one_sided && t <= 0.0).collect();
         if new_slack == slack {
             let force = linear.iter().zip(&slack).map(|(&t, &sl)| if sl { 0.0 } else { t }).collect();

@@ -36,6 +36,9 @@ fn step_loop_does_not_allocate() {
     run.advance(u64::MAX).unwrap();
     let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
     let stats = run.statistics();
-    assert!(stats.active_set.switches > 0 && stats.active_set.factorizations > 1, "the run must switch droppers: {stats:?}");
+    assert!(
+        stats.active_set.switches > 0 && stats.active_set.factorizations > 1,
+        "the run must switch droppers: {stats:?}"
+    );
     assert_eq!(during, 0, "{during} allocations in {} steps", stats.steps);
 }

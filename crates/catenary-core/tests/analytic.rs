@@ -1,16 +1,17 @@
 //! The beam element against closed-form solutions of the pinned–pinned tensioned beam.
 
 mod common;
-use common::*;
 use catenary_core::element::hermite::GAUSS_6;
 use catenary_core::linalg::BandedLu;
+use common::*;
 use std::f64::consts::PI;
 
 /// omega_n = (n pi / L)^2 sqrt(EI / rhoA) sqrt(1 + T L^2 / (EI n^2 pi^2))
 fn closed_form_omega(n: usize, l: f64) -> f64 {
     let s = CONTACT_WIRE;
     let n = n as f64;
-    (n * PI / l).powi(2) * (s.bending_stiffness / s.mass_per_length).sqrt()
+    (n * PI / l).powi(2)
+        * (s.bending_stiffness / s.mass_per_length).sqrt()
         * (1.0 + s.tension * l * l / (s.bending_stiffness * n * n * PI * PI)).sqrt()
 }
 
@@ -90,10 +91,30 @@ fn element_matrices_match_textbook_closed_forms() {
     // Consistent mass rhoA h / 420 [156, 22h, 54, -13h; ...]; bending EI / h^3 [12, 6h, -12, 6h; ...];
     // geometric T / (30 h) [36, 3h, -36, 3h; 3h, 4h^2, -3h, -h^2; ...] (Przemieniecki).
     let (h, rho_a, ei, t) = (0.3, 1.068, 150.0, 15e3);
-    let el = beam_element(&BeamSection { mass_per_length: rho_a, bending_stiffness: ei, tension: t }, h, 0.0, &UniformDamping(0.0));
-    let m = [[156.0, 22.0 * h, 54.0, -13.0 * h], [22.0 * h, 4.0 * h * h, 13.0 * h, -3.0 * h * h], [54.0, 13.0 * h, 156.0, -22.0 * h], [-13.0 * h, -3.0 * h * h, -22.0 * h, 4.0 * h * h]];
-    let kb = [[12.0, 6.0 * h, -12.0, 6.0 * h], [6.0 * h, 4.0 * h * h, -6.0 * h, 2.0 * h * h], [-12.0, -6.0 * h, 12.0, -6.0 * h], [6.0 * h, 2.0 * h * h, -6.0 * h, 4.0 * h * h]];
-    let kg = [[36.0, 3.0 * h, -36.0, 3.0 * h], [3.0 * h, 4.0 * h * h, -3.0 * h, -h * h], [-36.0, -3.0 * h, 36.0, -3.0 * h], [3.0 * h, -h * h, -3.0 * h, 4.0 * h * h]];
+    let el = beam_element(
+        &BeamSection { mass_per_length: rho_a, bending_stiffness: ei, tension: t },
+        h,
+        0.0,
+        &UniformDamping(0.0),
+    );
+    let m = [
+        [156.0, 22.0 * h, 54.0, -13.0 * h],
+        [22.0 * h, 4.0 * h * h, 13.0 * h, -3.0 * h * h],
+        [54.0, 13.0 * h, 156.0, -22.0 * h],
+        [-13.0 * h, -3.0 * h * h, -22.0 * h, 4.0 * h * h],
+    ];
+    let kb = [
+        [12.0, 6.0 * h, -12.0, 6.0 * h],
+        [6.0 * h, 4.0 * h * h, -6.0 * h, 2.0 * h * h],
+        [-12.0, -6.0 * h, 12.0, -6.0 * h],
+        [6.0 * h, 2.0 * h * h, -6.0 * h, 4.0 * h * h],
+    ];
+    let kg = [
+        [36.0, 3.0 * h, -36.0, 3.0 * h],
+        [3.0 * h, 4.0 * h * h, -3.0 * h, -h * h],
+        [-36.0, -3.0 * h, 36.0, -3.0 * h],
+        [3.0 * h, -h * h, -3.0 * h, 4.0 * h * h],
+    ];
     for i in 0..4 {
         for j in 0..4 {
             let me = rho_a * h / 420.0 * m[i][j];

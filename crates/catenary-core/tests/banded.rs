@@ -8,16 +8,18 @@ use proptest::prelude::*;
 fn banded_strategy() -> impl Strategy<Value = (BandedMatrix, Vec<f64>)> {
     (1usize..120, 0usize..8, 0usize..8).prop_flat_map(|(n, kl, ku)| {
         let w = kl + ku + 1;
-        (proptest::collection::vec(-1.0f64..1.0, n * w), proptest::collection::vec(-1.0f64..1.0, n)).prop_map(move |(vals, b)| {
-            let mut a = BandedMatrix::zeros(n, kl, ku);
-            for i in 0..n {
-                for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
-                    a.set(i, j, vals[i * w + (j + kl - i)]);
+        (proptest::collection::vec(-1.0f64..1.0, n * w), proptest::collection::vec(-1.0f64..1.0, n)).prop_map(
+            move |(vals, b)| {
+                let mut a = BandedMatrix::zeros(n, kl, ku);
+                for i in 0..n {
+                    for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                        a.set(i, j, vals[i * w + (j + kl - i)]);
+                    }
+                    a.add(i, i, (kl + ku + 1) as f64);
                 }
-                a.add(i, i, (kl + ku + 1) as f64);
-            }
-            (a, b)
-        })
+                (a, b)
+            },
+        )
     })
 }
 

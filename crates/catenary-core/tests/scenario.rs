@@ -36,7 +36,9 @@ fn wrong_type_names_its_path() {
 
 #[test]
 fn missing_key_names_its_table() {
-    let text = builtin::text("paper-linear-resting").unwrap().replace("tension = 15000.0           # N\ndamping = 0.2", "damping = 0.2");
+    let text = builtin::text("paper-linear-resting")
+        .unwrap()
+        .replace("tension = 15000.0           # N\ndamping = 0.2", "damping = 0.2");
     let err = Scenario::from_toml(&text).unwrap_err();
     assert_eq!(err.key(), "catenary.contact_wire", "{err}");
     assert!(err.to_string().contains("missing field `tension`"), "{err}");
@@ -50,18 +52,45 @@ fn syntax_error_is_reported_with_position() {
 
 #[test]
 fn non_physical_values_name_key_value_and_range() {
-    expect(&[("catenary.carrier_wire.mass_per_length", "-0.6")], "catenary.carrier_wire.mass_per_length", "= -0.6 is out of range: allowed > 0 kg/m");
+    expect(
+        &[("catenary.carrier_wire.mass_per_length", "-0.6")],
+        "catenary.carrier_wire.mass_per_length",
+        "= -0.6 is out of range: allowed > 0 kg/m",
+    );
     expect(&[("catenary.contact_wire.tension", "-15000")], "catenary.contact_wire.tension", "> 0 N");
     expect(&[("integrator.time_step", "0")], "integrator.time_step", "= 0 is out of range");
     expect(&[("integrator.time_step", "-0.001")], "integrator.time_step", "= -0.001");
     expect(&[("catenary.droppers.stiffness", "nan")], "catenary.droppers.stiffness", "NaN");
-    expect(&[("mesh.target_element_length", "6.0")], "mesh.target_element_length", "<= the smallest dropper spacing 5 m");
-    expect(&[("catenary.droppers.positions", "[5.0, 15.0, 14.0]"), ("catenary.droppers.unstretched_lengths", "[0.8, 0.6, 0.6]")], "catenary.droppers.positions[2]", "strictly increasing");
-    expect(&[("catenary.droppers.unstretched_lengths", "[0.8]")], "catenary.droppers.unstretched_lengths", "has 1 entries");
+    expect(
+        &[("mesh.target_element_length", "6.0")],
+        "mesh.target_element_length",
+        "<= the smallest dropper spacing 5 m",
+    );
+    expect(
+        &[
+            ("catenary.droppers.positions", "[5.0, 15.0, 14.0]"),
+            ("catenary.droppers.unstretched_lengths", "[0.8, 0.6, 0.6]"),
+        ],
+        "catenary.droppers.positions[2]",
+        "strictly increasing",
+    );
+    expect(
+        &[("catenary.droppers.unstretched_lengths", "[0.8]")],
+        "catenary.droppers.unstretched_lengths",
+        "has 1 entries",
+    );
     expect(&[("integrator.duration", "40")], "integrator.duration", "the load must stay on the 2040 m section");
-    expect(&[("integrator.scheme", "\"custom\""), ("integrator.gamma", "0.4"), ("integrator.beta", "0.25")], "integrator.gamma", "0.5 ..= 1");
+    expect(
+        &[("integrator.scheme", "\"custom\""), ("integrator.gamma", "0.4"), ("integrator.beta", "0.25")],
+        "integrator.gamma",
+        "0.5 ..= 1",
+    );
     expect(&[("integrator.gamma", "0.6")], "integrator", "only read with scheme = \"custom\"");
-    expect(&[("outputs.sample_interval", "0.003")], "outputs.sample_interval", "whole multiple of the time step 0.0025 s");
+    expect(
+        &[("outputs.sample_interval", "0.003")],
+        "outputs.sample_interval",
+        "whole multiple of the time step 0.0025 s",
+    );
     expect(&[("frame", "\"flying\"")], "frame", "unknown variant `flying`");
 }
 

@@ -13,7 +13,10 @@ fn heights(model: &RestingModel, wire: Wire, x: f64) -> f64 {
 
 #[test]
 fn paper_catenary_sag_is_symmetric_and_matches_cable_formula() {
-    let s = paper("paper-nonlinear-resting", &[("catenary.spans", "7"), ("load.start_position", "0.0"), ("integrator.duration", "1.0")]);
+    let s = paper(
+        "paper-nonlinear-resting",
+        &[("catenary.spans", "7"), ("load.start_position", "0.0"), ("integrator.duration", "1.0")],
+    );
     let model = RestingModel::build(&s).unwrap();
     let c = &s.catenary;
     let (l, x0) = (c.span_length, 3.0 * c.span_length); // the central span

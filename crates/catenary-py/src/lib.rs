@@ -11,9 +11,24 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 create_exception!(_core, CatenaryError, PyException, "Base of every catenary-rt error.");
-create_exception!(_core, CatenaryScenarioError, CatenaryError, "A scenario that cannot be used; `.key` names the setting.");
-create_exception!(_core, CatenaryModelError, CatenaryError, "A valid scenario describing a model that cannot be built.");
-create_exception!(_core, CatenaryStepError, CatenaryError, "A time step failed (numerical blow-up); `.step` and `.time` say where.");
+create_exception!(
+    _core,
+    CatenaryScenarioError,
+    CatenaryError,
+    "A scenario that cannot be used; `.key` names the setting."
+);
+create_exception!(
+    _core,
+    CatenaryModelError,
+    CatenaryError,
+    "A valid scenario describing a model that cannot be built."
+);
+create_exception!(
+    _core,
+    CatenaryStepError,
+    CatenaryError,
+    "A time step failed (numerical blow-up); `.step` and `.time` say where."
+);
 
 fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
     let err = CatenaryScenarioError::new_err(e.to_string());
@@ -31,7 +46,9 @@ fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
 fn step_error(py: Python<'_>, e: &StepError) -> PyErr {
     let err = CatenaryStepError::new_err(e.to_string());
     let (step, time) = match e {
-        StepError::Diverged { step, time, .. } | StepError::Factor { step, time, .. } | StepError::Finished { step, time } => (*step, *time),
+        StepError::Diverged { step, time, .. }
+        | StepError::Factor { step, time, .. }
+        | StepError::Finished { step, time } => (*step, *time),
     };
     let _ = err.value(py).setattr("step", step);
     let _ = err.value(py).setattr("time", time);
@@ -162,7 +179,8 @@ impl PyRun {
         d.set_item("static_dropper_force", array(py, &st.dropper_force))?;
         let slack: Vec<f64> = st.dropper_slack.iter().map(|&s| s as u8 as f64).collect();
         d.set_item("static_dropper_slack", array(py, &slack))?;
-        let per_wire = |offset: usize| -> Vec<f64> { (0..mesh.node_count()).map(|k| st.displacement[4 * k + offset]).collect() };
+        let per_wire =
+            |offset: usize| -> Vec<f64> { (0..mesh.node_count()).map(|k| st.displacement[4 * k + offset]).collect() };
         d.set_item("static_carrier_displacement", array(py, &per_wire(0)))?;
         d.set_item("static_contact_displacement", array(py, &per_wire(2)))?;
         d.set_item("time_step", m.time_step)?;

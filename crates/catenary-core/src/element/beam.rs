@@ -80,8 +80,7 @@ pub fn beam_element(section: &BeamSection, h: f64, speed: f64, damping: &dyn Dam
                 mass[i][j] += jw * rho_a * nn;
                 damp[i][j] += jw * (beta_frame * nn - 2.0 * speed * rho_a * n_dn);
                 stiff[i][j] += jw
-                    * (section.bending_stiffness * s.d2n[i] * s.d2n[j]
-                        + effective_tension * s.dn[i] * s.dn[j]
+                    * (section.bending_stiffness * s.d2n[i] * s.d2n[j] + effective_tension * s.dn[i] * s.dn[j]
                         - speed * beta_material * n_dn);
             }
         }

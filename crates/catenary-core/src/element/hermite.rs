@@ -25,12 +25,7 @@ pub struct ShapeValues {
 pub fn shape(xi: f64, h: f64) -> ShapeValues {
     let a = 0.5 * h;
     let (m, p) = (1.0 - xi, 1.0 + xi);
-    let n = [
-        0.25 * m * m * (2.0 + xi),
-        0.25 * a * m * m * p,
-        0.25 * p * p * (2.0 - xi),
-        0.25 * a * p * p * (xi - 1.0),
-    ];
+    let n = [0.25 * m * m * (2.0 + xi), 0.25 * a * m * m * p, 0.25 * p * p * (2.0 - xi), 0.25 * a * p * p * (xi - 1.0)];
     // d/dxi, then divide by a.
     let dxi = [
         0.75 * (xi * xi - 1.0),
@@ -47,10 +42,10 @@ pub fn shape(xi: f64, h: f64) -> ShapeValues {
 /// Gauss–Legendre points and weights on [-1, 1]. Six points integrate polynomials up to degree 11
 /// exactly: the cubic-times-cubic mass products (degree 6) with a quintic damping profile inside.
 pub const GAUSS_6: [(f64, f64); 6] = [
-    (-0.932_469_514_203_152_1, 0.171_324_492_379_170_35),
+    (-0.932_469_514_203_152, 0.171_324_492_379_170_3),
     (-0.661_209_386_466_264_5, 0.360_761_573_048_138_6),
     (-0.238_619_186_083_196_9, 0.467_913_934_572_691_04),
     (0.238_619_186_083_196_9, 0.467_913_934_572_691_04),
     (0.661_209_386_466_264_5, 0.360_761_573_048_138_6),
-    (0.932_469_514_203_152_1, 0.171_324_492_379_170_35),
+    (0.932_469_514_203_152, 0.171_324_492_379_170_3),
 ];

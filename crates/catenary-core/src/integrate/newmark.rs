@@ -56,8 +56,8 @@ impl Newmark {
             u[i] = u_pred[i] + cu * a_new[i];
             v[i] = v_pred[i] + cv * a_new[i];
             let m = u[i].abs();
-            // `!(m <= largest)` is also true for NaN, which then sticks.
-            if !(m <= largest) {
+            // A NaN sticks, so that the caller sees a non-finite state.
+            if m.is_nan() || m > largest {
                 largest = m;
             }
         }
@@ -86,6 +86,7 @@ pub struct LinearNewmark {
 
 impl LinearNewmark {
     /// Builds the integrator and the consistent initial acceleration `M a0 = F0 - C v0 - K u0`.
+    #[allow(clippy::too_many_arguments)] // the system (M, C, K), its initial state and load: no natural grouping
     pub fn new(
         scheme: Newmark,
         dt: f64,
@@ -104,7 +105,20 @@ impl LinearNewmark {
         let mut a = f0.to_vec();
         residual(&damping, &stiffness, &u0, &v0, &mut a);
         BandedLu::factor(&mass)?.solve_in_place(&mut a);
-        Ok(Self { scheme, dt, mass, damping, stiffness, effective, u: u0, v: v0, a, u_pred: vec![0.0; n], v_pred: vec![0.0; n], rhs: vec![0.0; n] })
+        Ok(Self {
+            scheme,
+            dt,
+            mass,
+            damping,
+            stiffness,
+            effective,
+            u: u0,
+            v: v0,
+            a,
+            u_pred: vec![0.0; n],
+            v_pred: vec![0.0; n],
+            rhs: vec![0.0; n],
+        })
     }
 
     /// Advances one step with the load F at the new time. Allocates nothing.

@@ -16,10 +16,11 @@ pub fn names() -> Vec<&'static str> {
 
 /// TOML text of a built-in scenario.
 pub fn text(name: &str) -> Result<&'static str, ScenarioError> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).ok_or_else(|| ScenarioError::UnknownBuiltin {
-        name: name.to_string(),
-        available: names().join(", "),
-    })
+    BUILTIN
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| ScenarioError::UnknownBuiltin { name: name.to_string(), available: names().join(", ") })
 }
 
 /// A built-in scenario, parsed and validated.

@@ -63,7 +63,10 @@ impl Scenario {
 
     /// Parses TOML text, then sets each `(dotted.key, toml_value)` override, then validates.
     /// Overrides name existing or new keys (`integrator.duration`, `"2.0"`).
-    pub fn from_toml_with_overrides(text: &str, overrides: &[(String, String)]) -> Result<Scenario, crate::ScenarioError> {
+    pub fn from_toml_with_overrides(
+        text: &str,
+        overrides: &[(String, String)],
+    ) -> Result<Scenario, crate::ScenarioError> {
         let scenario = parse::parse(text, overrides)?;
         validate::validate(&scenario)?;
         Ok(scenario)

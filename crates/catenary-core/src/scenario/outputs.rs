@@ -61,8 +61,12 @@ impl Signal {
     pub fn description(self) -> &'static str {
         match self {
             Signal::PantographPosition => "load (pantograph) position along the catenary",
-            Signal::ContactPointDisplacement => "dynamic contact-wire displacement at the contact point, upwards, over the static sag",
-            Signal::ContactPointHeight => "contact-wire height at the contact point (static + dynamic) above the reference height",
+            Signal::ContactPointDisplacement => {
+                "dynamic contact-wire displacement at the contact point, upwards, over the static sag"
+            }
+            Signal::ContactPointHeight => {
+                "contact-wire height at the contact point (static + dynamic) above the reference height"
+            }
             Signal::ContactPointVelocity => "rate of change of the contact-point displacement along the load path",
             Signal::SupportUplift => "dynamic contact-wire displacement at each mast, upwards (samples x masts)",
             Signal::DropperForce => "dropper force, tension positive (samples x droppers)",

@@ -13,16 +13,17 @@ pub(super) fn parse(text: &str, overrides: &[(String, String)]) -> Result<Scenar
     }
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let key = e.path().to_string();
-        ScenarioError::Invalid { key: if key == "." { "(top level)".into() } else { key }, message: e.inner().message().to_string() }
+        ScenarioError::Invalid {
+            key: if key == "." { "(top level)".into() } else { key },
+            message: e.inner().message().to_string(),
+        }
     })
 }
 
 pub(super) fn parse_json(text: &str) -> Result<Scenario, ScenarioError> {
     let mut de = serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Invalid {
-        key: e.path().to_string(),
-        message: e.inner().to_string(),
-    })
+    serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| ScenarioError::Invalid { key: e.path().to_string(), message: e.inner().to_string() })
 }
 
 /// Sets `a.b.c = value` (value in TOML syntax; a bare word is taken as a string).
@@ -33,7 +34,10 @@ fn set_dotted(table: &mut toml::Table, key: &str, value: &str) -> Result<(), Sce
     };
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
-        return Err(ScenarioError::Invalid { key: key.into(), message: "an override key is dotted words, like integrator.duration".into() });
+        return Err(ScenarioError::Invalid {
+            key: key.into(),
+            message: "an override key is dotted words, like integrator.duration".into(),
+        });
     }
     let mut current = table;
     for part in &parts[..parts.len() - 1] {

@@ -65,10 +65,18 @@ fn droppers(s: &Scenario) -> Check {
     for (i, &x) in d.positions.iter().enumerate() {
         let key = format!("catenary.droppers.positions[{i}]");
         if !(x.is_finite() && x > 0.0 && x < c.span_length) {
-            return Err(ScenarioError::out_of_range(&key, x, format!("strictly between 0 and the span length {} m", c.span_length)));
+            return Err(ScenarioError::out_of_range(
+                &key,
+                x,
+                format!("strictly between 0 and the span length {} m", c.span_length),
+            ));
         }
         if i > 0 && x <= d.positions[i - 1] {
-            return Err(ScenarioError::out_of_range(&key, x, format!("> the previous position {} m (strictly increasing)", d.positions[i - 1])));
+            return Err(ScenarioError::out_of_range(
+                &key,
+                x,
+                format!("> the previous position {} m (strictly increasing)", d.positions[i - 1]),
+            ));
         }
     }
     positive("catenary.droppers.stiffness", d.stiffness, "N/m")?;
@@ -91,11 +99,23 @@ fn droppers(s: &Scenario) -> Check {
                 ));
             }
             for (i, &l) in lengths.iter().enumerate() {
-                within(&format!("catenary.droppers.unstretched_lengths[{i}]"), l, 1e-3, 2.0 * c.encumbrance, "m (up to twice the encumbrance)")?;
+                within(
+                    &format!("catenary.droppers.unstretched_lengths[{i}]"),
+                    l,
+                    1e-3,
+                    2.0 * c.encumbrance,
+                    "m (up to twice the encumbrance)",
+                )?;
             }
             Ok(())
         }
-        (None, Some(pre_sag)) => within("catenary.droppers.pre_sag", pre_sag, -0.1 * c.encumbrance, 0.9 * c.encumbrance, "m (from -0.1 to 0.9 times the encumbrance)"),
+        (None, Some(pre_sag)) => within(
+            "catenary.droppers.pre_sag",
+            pre_sag,
+            -0.1 * c.encumbrance,
+            0.9 * c.encumbrance,
+            "m (from -0.1 to 0.9 times the encumbrance)",
+        ),
     }
 }
 
@@ -115,7 +135,11 @@ fn mesh(s: &Scenario) -> Check {
         return Err(ScenarioError::out_of_range(
             "mesh.target_element_length",
             h,
-            format!(">= {} m (at most 2e6 elements on the {} m section)", s.catenary.length() / 2.0e6, s.catenary.length()),
+            format!(
+                ">= {} m (at most 2e6 elements on the {} m section)",
+                s.catenary.length() / 2.0e6,
+                s.catenary.length()
+            ),
         ));
     }
     Ok(())
@@ -144,20 +168,36 @@ fn integrator(s: &Scenario) -> Check {
     within("integrator.time_step", i.time_step, 1e-7, 1.0, "s")?;
     positive("integrator.duration", i.duration, "s")?;
     if i.duration < i.time_step {
-        return Err(ScenarioError::out_of_range("integrator.duration", i.duration, format!(">= the time step {} s", i.time_step)));
+        return Err(ScenarioError::out_of_range(
+            "integrator.duration",
+            i.duration,
+            format!(">= the time step {} s", i.time_step),
+        ));
     }
     let steps = i.duration / i.time_step;
     if steps > 1.0e9 {
-        return Err(ScenarioError::out_of_range("integrator.duration", i.duration, format!("<= {} s (at most 1e9 steps)", 1.0e9 * i.time_step)));
+        return Err(ScenarioError::out_of_range(
+            "integrator.duration",
+            i.duration,
+            format!("<= {} s (at most 1e9 steps)", 1.0e9 * i.time_step),
+        ));
     }
     positive("integrator.divergence_limit", i.divergence_limit, "m")?;
     if i.max_active_set_iterations == 0 || i.max_active_set_iterations > 1000 {
-        return Err(ScenarioError::out_of_range("integrator.max_active_set_iterations", i.max_active_set_iterations, "1 ..= 1000"));
+        return Err(ScenarioError::out_of_range(
+            "integrator.max_active_set_iterations",
+            i.max_active_set_iterations,
+            "1 ..= 1000",
+        ));
     }
     match i.scheme {
         Scheme::Custom => {
-            let gamma = i.gamma.ok_or_else(|| ScenarioError::inconsistent("integrator.gamma", "required with scheme = \"custom\""))?;
-            let beta = i.beta.ok_or_else(|| ScenarioError::inconsistent("integrator.beta", "required with scheme = \"custom\""))?;
+            let gamma = i
+                .gamma
+                .ok_or_else(|| ScenarioError::inconsistent("integrator.gamma", "required with scheme = \"custom\""))?;
+            let beta = i
+                .beta
+                .ok_or_else(|| ScenarioError::inconsistent("integrator.beta", "required with scheme = \"custom\""))?;
             within("integrator.gamma", gamma, 0.5, 1.0, "")?;
             if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {
                 return Err(ScenarioError::out_of_range("integrator.beta", beta, "0 < beta <= 0.5"));
@@ -166,7 +206,10 @@ fn integrator(s: &Scenario) -> Check {
         }
         _ => {
             if i.gamma.is_some() || i.beta.is_some() {
-                Err(ScenarioError::inconsistent("integrator", "`gamma` and `beta` are only read with scheme = \"custom\""))
+                Err(ScenarioError::inconsistent(
+                    "integrator",
+                    "`gamma` and `beta` are only read with scheme = \"custom\"",
+                ))
             } else {
                 Ok(())
             }
@@ -179,7 +222,11 @@ fn outputs(s: &Scenario) -> Check {
         let dt = s.integrator.time_step;
         let ratio = interval / dt;
         if !(interval.is_finite() && ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() < 1e-6 * ratio.max(1.0)) {
-            return Err(ScenarioError::out_of_range("outputs.sample_interval", interval, format!("a whole multiple of the time step {dt} s")));
+            return Err(ScenarioError::out_of_range(
+                "outputs.sample_interval",
+                interval,
+                format!("a whole multiple of the time step {dt} s"),
+            ));
         }
     }
     if let Some(signals) = &s.outputs.signals {

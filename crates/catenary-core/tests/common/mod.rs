@@ -81,7 +81,9 @@ pub fn generalized_eigen(k: &DMatrix<f64>, m: &DMatrix<f64>) -> (Vec<f64>, DMatr
     let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     let values = order.iter().map(|&i| eig.eigenvalues[i]).collect();
-    let vectors = DMatrix::from_columns(&order.iter().map(|&i| l_inv.transpose() * eig.eigenvectors.column(i)).collect::<Vec<DVector<f64>>>());
+    let vectors = DMatrix::from_columns(
+        &order.iter().map(|&i| l_inv.transpose() * eig.eigenvectors.column(i)).collect::<Vec<DVector<f64>>>(),
+    );
     (values, vectors)
 }
 
