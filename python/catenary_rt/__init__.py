@@ -12,6 +12,7 @@ from .errors import CatenaryError, ModelError, ScenarioError, StepError
 from .result import Result
 from .scenario import Scenario, builtin_scenarios
 from .simulate import simulate
+from .stepping import ContactPoint, Simulation
 
 try:
     __version__ = version("catenary-rt")
@@ -20,10 +21,12 @@ except PackageNotFoundError:  # running from a source tree without installation
 
 __all__ = [
     "CatenaryError",
+    "ContactPoint",
     "ModelError",
     "Result",
     "Scenario",
     "ScenarioError",
+    "Simulation",
     "StepError",
     "builtin_scenarios",
     "simulate",

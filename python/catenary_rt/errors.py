@@ -8,4 +8,9 @@
 
 from ._core import CatenaryError, ModelError, ScenarioError, StepError
 
-__all__ = ["CatenaryError", "ModelError", "ScenarioError", "StepError"]
+
+class CatenaryWarning(UserWarning):
+    """A valid scenario with a setting worth a second look (speed near the wave speed, ...)."""
+
+
+__all__ = ["CatenaryError", "CatenaryWarning", "ModelError", "ScenarioError", "StepError"]

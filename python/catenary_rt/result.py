@@ -75,6 +75,7 @@ class Result:
             "step_time_us_max": float(stats.get("step_time_us_max", 0.0)),
             "active_set": {
                 "dropper_switches": int(stats.get("dropper_switches", 0)),
+                "dropper_switch_reversals": int(stats.get("dropper_switch_reversals", 0)),
                 "extra_iterations": int(stats.get("active_set_extra_iterations", 0)),
                 "unsettled_steps": int(stats.get("active_set_unsettled_steps", 0)),
                 "factorizations": int(stats.get("factorizations", 0)),

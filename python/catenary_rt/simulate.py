@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable
 
 from . import _core
-from .errors import StepError
+from .errors import CatenaryWarning, StepError
 from .result import Result
 from .scenario import Scenario
 
@@ -45,6 +46,8 @@ def simulate(scenario: Scenario | str, *, progress: ProgressCallback | None = No
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     run = _core.Run(scenario.text, list(scenario.overrides))
+    for message in run.warnings:
+        warnings.warn(message, CatenaryWarning, stacklevel=2)
     planned = run.statistics()["planned_steps"]
     chunk = 16
     try:

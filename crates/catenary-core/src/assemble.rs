@@ -83,13 +83,14 @@ impl Structure {
     pub fn assemble(catenary: &Catenary, mesh: Mesh, gravity: bool) -> Structure {
         let n = mesh.dof_count();
         let g = if gravity { GRAVITY } else { 0.0 };
-        let mast_positions: Vec<f64> = (0..=catenary.spans).map(|k| k as f64 * catenary.span_length).collect();
+        let mast_positions: Vec<f64> =
+            (0..=catenary.section_spans()).map(|k| k as f64 * catenary.span_length).collect();
         let mast_nodes = mast_positions
             .iter()
             .map(|&x| mesh.locate(x))
             .map(|l| if l.xi > 0.0 { l.element + 1 } else { l.element })
             .collect();
-        let droppers = (0..catenary.spans)
+        let droppers = (0..catenary.section_spans())
             .flat_map(|k| catenary.droppers.positions.iter().map(move |&x| k as f64 * catenary.span_length + x))
             .map(|x| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
             .collect();

@@ -45,15 +45,15 @@ impl Dropper {
         self.one_sided && self.linear_static_force + self.stiffness * e <= 0.0
     }
 
-    /// Adds the dropper's dynamic load at predicted displacement `u` to `rhs`:
+    /// Adds `scale` times the dropper's dynamic load at displacement `u` to `rhs`:
     /// taut `-(F_lin - T_s) g - kd g (g . u)`, slack `+T_s g`.
     #[inline]
-    pub fn add_load(&self, u: &[f64], slack: bool, rhs: &mut [f64]) {
+    pub fn add_load(&self, u: &[f64], slack: bool, scale: f64, rhs: &mut [f64]) {
         let t = if slack {
             -self.static_force
         } else {
             self.linear_static_force - self.static_force + self.stiffness * self.elongation.dot(u)
         };
-        self.elongation.scatter_add(-t, rhs);
+        self.elongation.scatter_add(-scale * t, rhs);
     }
 }

@@ -15,10 +15,12 @@ pub mod error;
 pub mod integrate;
 pub mod linalg;
 pub mod mesh;
+pub mod moving;
 pub mod record;
 pub mod resting;
 pub mod run;
 pub mod scenario;
+pub mod simulation;
 pub mod statics;
 
 pub use error::{ModelError, ScenarioError, StepError};

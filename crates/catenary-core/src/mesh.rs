@@ -162,6 +162,14 @@ impl Mesh {
         g
     }
 
+    /// Interpolation vector of `wire`'s curvature d2w/dx2 at x.
+    pub fn curvature_at(&self, loc: Location, wire: Wire) -> SparseVector {
+        let s = shape(loc.xi, self.element_length(loc.element));
+        let mut g = SparseVector::EMPTY;
+        g.push4(self.element_dofs(loc.element, wire), s.d2n, 1.0);
+        g
+    }
+
     /// Dropper elongation vector at x: `(w_carrier - w_contact)(x) = g . q`.
     pub fn relative_displacement_at(&self, loc: Location) -> SparseVector {
         let s = shape(loc.xi, self.element_length(loc.element));

@@ -1,14 +1,13 @@
 //! Recording of output signals into buffers allocated before the run.
 
-use crate::mesh::Wire;
-use crate::resting::RestingSimulation;
-use crate::scenario::Signal;
+use crate::scenario::{Outputs, Signal};
+use crate::simulation::{Observation, Simulation};
 
 /// One recorded signal: `samples x width` values, row-major.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Channel {
     pub signal: Signal,
-    /// Values per sample (1, n_masts or n_droppers).
+    /// Values per sample (1, or the number of supports or droppers).
     pub width: usize,
     /// Recorded values (unit of the signal), (samples_recorded x width).
     pub values: Vec<f64>,
@@ -24,67 +23,56 @@ pub struct Recorder {
     /// Sample times (s), (samples_recorded).
     pub time: Vec<f64>,
     pub channels: Vec<Channel>,
+    scratch: Observation,
 }
 
 impl Recorder {
-    /// Sizes buffers for the whole run of `sim`.
-    pub fn for_simulation(sim: &RestingSimulation) -> Recorder {
-        let m = &sim.model;
-        let out = &m.scenario.outputs;
-        let every = out.sample_interval.map(|s| (s / m.time_step).round() as u64).unwrap_or(1).max(1);
-        let capacity = (m.step_count / every) as usize + 1;
-        let channels = out
+    /// Sizes buffers for the planned run of `sim`.
+    pub fn new(sim: &dyn Simulation, outputs: &Outputs) -> Recorder {
+        let every = outputs.sample_interval.map(|s| (s / sim.time_step()).round() as u64).unwrap_or(1).max(1);
+        let capacity = (sim.planned_steps() / every) as usize + 1;
+        let widths = sim.output_widths();
+        let channels = outputs
             .signals()
             .into_iter()
             .map(|signal| {
                 let width = match signal {
-                    Signal::SupportUplift => m.structure.mast_nodes.len(),
-                    Signal::DropperForce | Signal::DropperSlack => m.droppers.len(),
+                    Signal::SupportUplift => widths.supports,
+                    Signal::DropperForce | Signal::DropperSlack | Signal::DropperPosition => widths.droppers,
                     _ => 1,
                 };
                 Channel { signal, width, values: Vec::with_capacity(capacity * width) }
             })
             .collect();
-        Recorder { every, capacity, time: Vec::with_capacity(capacity), channels }
+        Recorder {
+            every,
+            capacity,
+            time: Vec::with_capacity(capacity),
+            channels,
+            scratch: Observation::with_widths(widths),
+        }
     }
 
     /// Records the current state if its step is a sampling step. Allocates nothing while within
     /// capacity (always, for a run of the scenario's length).
-    pub fn observe(&mut self, sim: &RestingSimulation) {
-        if sim.state.step % self.every != 0 || self.time.len() >= self.capacity {
+    pub fn observe(&mut self, sim: &dyn Simulation) {
+        if sim.step_index() % self.every != 0 || self.time.len() >= self.capacity {
             return;
         }
-        let m = &sim.model;
-        let st = &sim.state;
-        let mesh = m.mesh();
-        let x = m.load_position(st.time);
-        let loc = mesh.locate_from(st.load_element, x);
-        let g = mesh.displacement_at(loc, Wire::Contact);
-        self.time.push(st.time);
+        let o = &mut self.scratch;
+        sim.observe(o);
+        self.time.push(o.time);
         for ch in &mut self.channels {
             match ch.signal {
-                Signal::PantographPosition => ch.values.push(x),
-                Signal::ContactPointDisplacement => ch.values.push(g.dot(&st.displacement)),
-                Signal::ContactPointHeight => ch.values.push(g.dot(&st.displacement) + g.dot(&m.statics.displacement)),
-                Signal::ContactPointVelocity => {
-                    let slope = mesh.slope_at(loc, Wire::Contact);
-                    ch.values.push(g.dot(&st.velocity) + m.scenario.load.speed * slope.dot(&st.displacement));
-                }
-                Signal::SupportUplift => {
-                    for &node in &m.structure.mast_nodes {
-                        ch.values.push(st.displacement[mesh.displacement_dof(node, Wire::Contact)]);
-                    }
-                }
-                Signal::DropperForce => {
-                    for (d, &slack) in m.droppers.iter().zip(&st.dropper_slack) {
-                        ch.values.push(d.tension(d.elongation.dot(&st.displacement), slack));
-                    }
-                }
-                Signal::DropperSlack => {
-                    for &slack in &st.dropper_slack {
-                        ch.values.push(if slack { 1.0 } else { 0.0 });
-                    }
-                }
+                Signal::PantographPosition => ch.values.push(o.pantograph_position),
+                Signal::ContactPointDisplacement => ch.values.push(o.contact_point_displacement),
+                Signal::ContactPointHeight => ch.values.push(o.contact_point_height),
+                Signal::ContactPointVelocity => ch.values.push(o.contact_point_velocity),
+                Signal::ContactPointAcceleration => ch.values.push(o.contact_point_acceleration),
+                Signal::SupportUplift => ch.values.extend_from_slice(&o.support_uplift),
+                Signal::DropperForce => ch.values.extend_from_slice(&o.dropper_force),
+                Signal::DropperSlack => ch.values.extend_from_slice(&o.dropper_slack),
+                Signal::DropperPosition => ch.values.extend_from_slice(&o.dropper_position),
             }
         }
     }

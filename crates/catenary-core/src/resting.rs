@@ -13,10 +13,12 @@ use crate::assemble::Structure;
 use crate::dropper::Dropper;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
-use crate::integrate::Newmark;
+use crate::integrate::newmark::residual_scaled;
+use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix};
 use crate::mesh::{Mesh, Wire};
-use crate::scenario::{DropperKind, Scenario};
+use crate::scenario::{DropperKind, Frame, Scenario};
+use crate::simulation::{ActiveSetStatistics, ModelDescription, Observation, OutputWidths, Simulation};
 use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
 
 /// Everything fixed during a run.
@@ -50,19 +52,8 @@ pub struct RestingState {
     pub dropper_slack: Vec<bool>,
     /// Element holding the load point (search hint).
     pub load_element: usize,
-}
-
-/// Counters of the dropper active-set iteration.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ActiveSetStatistics {
-    /// Solves beyond the first, summed over steps.
-    pub extra_iterations: u64,
-    /// Steps whose set did not settle within the iteration limit.
-    pub unsettled_steps: u64,
-    /// Factorisations of the effective matrix (including the first).
-    pub factorizations: u64,
-    /// Dropper state changes between consecutive steps.
-    pub switches: u64,
+    /// Upward force at the load point (N).
+    pub contact_force: f64,
 }
 
 /// Scratch memory of a step, sized once.
@@ -76,6 +67,13 @@ struct Workspace {
     lu: BandedLu,
     factored_slack: Vec<bool>,
     trial_slack: Vec<bool>,
+    /// (1-af) F' + af F - am M a - af f_int: the step's known forces (N), (n_dofs).
+    known: Vec<f64>,
+    history: AlphaHistory,
+    /// The previous step's load vector.
+    last_load: SparseVector,
+    /// Step of each dropper's last state change (0: none), (n_droppers).
+    last_switch: Vec<u64>,
 }
 
 /// A running resting-frame simulation.
@@ -91,8 +89,8 @@ impl RestingModel {
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
-        let mut required: Vec<f64> = (0..=cat.spans).map(|k| k as f64 * cat.span_length).collect();
-        for k in 0..cat.spans {
+        let mut required: Vec<f64> = (0..=cat.section_spans()).map(|k| k as f64 * cat.span_length).collect();
+        for k in 0..cat.section_spans() {
             required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
         }
         let mesh = Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length);
@@ -112,8 +110,7 @@ impl RestingModel {
                 one_sided,
             })
             .collect();
-        let (gamma, beta) = scenario.integrator.gamma_beta();
-        let scheme = Newmark { gamma, beta };
+        let scheme = scenario.integrator.newmark();
         let dt = scenario.integrator.time_step;
         let (cm, cc, ck) = scheme.effective_coefficients(dt);
         let mut effective_all_taut = structure.mass.clone();
@@ -170,13 +167,13 @@ impl RestingModel {
         k
     }
 
-    /// The load vector of the moving force at time t, as a sparse vector (N).
-    fn load_vector(&self, t: f64, hint: usize) -> (SparseVector, usize) {
+    /// The load vector of a force (N) at the load point at time t, as a sparse vector (N).
+    fn load_vector(&self, t: f64, hint: usize, force: f64) -> (SparseVector, usize) {
         let x = self.load_position(t);
         let loc = self.mesh().locate_from(hint, x);
         let mut g = self.mesh().displacement_at(loc, Wire::Contact);
         for c in &mut g.coef[..g.len] {
-            *c *= self.scenario.load.force;
+            *c *= force;
         }
         (g, loc.element)
     }
@@ -192,15 +189,17 @@ impl RestingSimulation {
         let lu =
             BandedLu::factor(&effective).map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
         let hint = model.mesh().locate(model.load_position(0.0)).element;
-        let (load, hint) = model.load_vector(0.0, hint);
+        let force = model.scenario.load.force;
+        let (load, hint) = model.load_vector(0.0, hint, force);
         // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load and slack release loads.
         let mut a0 = vec![0.0; n];
         load.scatter_add(1.0, &mut a0);
         let zero = vec![0.0; n];
         for (d, &s) in model.droppers.iter().zip(&slack) {
-            d.add_load(&zero, s, &mut a0);
+            d.add_load(&zero, s, 1.0, &mut a0);
         }
         model.structure.zero_constrained(&mut a0);
+        let history = AlphaHistory::at_rest(&a0);
         BandedLu::factor(&model.structure.mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
             .solve_in_place(&mut a0);
@@ -213,6 +212,7 @@ impl RestingSimulation {
             acceleration: a0,
             dropper_slack: slack.clone(),
             load_element: hint,
+            contact_force: force,
         };
         let work = Workspace {
             u_pred: vec![0.0; n],
@@ -223,6 +223,10 @@ impl RestingSimulation {
             lu,
             factored_slack: slack,
             trial_slack: vec![false; n_d],
+            known: vec![0.0; n],
+            history,
+            last_load: load,
+            last_switch: vec![0; n_d],
         };
         Ok(Self { model, state, active_set: ActiveSetStatistics { factorizations: 1, ..Default::default() }, work })
     }
@@ -245,21 +249,21 @@ impl RestingSimulation {
         let dt = m.time_step;
         let step = st.step + 1;
         let t_new = step as f64 * dt;
-        // (u, v, a) -> (u*, v*); rhs_base = F(t') - C v* - K u*
-        m.scheme.predict(dt, &st.displacement, &st.velocity, &st.acceleration, &mut w.u_pred, &mut w.v_pred);
-        let (load, hint) = m.load_vector(t_new, st.load_element);
+        // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
+        // rhs_base = known - (1-af) (C v* + K u*).
+        let s = &m.scheme;
+        let weight = s.new_force_weight();
+        s.predict(dt, &st.displacement, &st.velocity, &st.acceleration, &mut w.u_pred, &mut w.v_pred);
+        let (load, hint) = m.load_vector(t_new, st.load_element, st.contact_force);
         st.load_element = hint;
-        w.rhs_base.fill(0.0);
-        load.scatter_add(1.0, &mut w.rhs_base);
-        crate::integrate::newmark::residual(
-            &m.structure.damping,
-            &m.structure.stiffness,
-            &w.u_pred,
-            &w.v_pred,
-            &mut w.rhs_base,
-        );
+        w.known.fill(0.0);
+        load.scatter_add(weight, &mut w.known);
+        w.last_load.scatter_add(s.alpha_f, &mut w.known);
+        w.history.subtract_old(s, &mut w.known);
+        w.rhs_base.copy_from_slice(&w.known);
+        residual_scaled(&m.structure.damping, &m.structure.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
         w.trial_slack.copy_from_slice(&st.dropper_slack);
-        let (_, _, ck) = m.scheme.effective_coefficients(dt);
+        let du_da = s.displacement_coefficient(dt);
         let max_iterations = m.scenario.integrator.max_active_set_iterations;
         let mut settled = false;
         for iteration in 0..max_iterations {
@@ -270,8 +274,8 @@ impl RestingSimulation {
                 self.active_set.factorizations += 1;
             }
             w.rhs.copy_from_slice(&w.rhs_base);
-            for (d, &s) in m.droppers.iter().zip(&w.trial_slack) {
-                d.add_load(&w.u_pred, s, &mut w.rhs);
+            for (d, &slack) in m.droppers.iter().zip(&w.trial_slack) {
+                d.add_load(&w.u_pred, slack, weight, &mut w.rhs);
             }
             m.structure.zero_constrained(&mut w.rhs);
             w.lu.solve_in_place(&mut w.rhs);
@@ -279,7 +283,7 @@ impl RestingSimulation {
             let mut changed = false;
             for (d, s) in m.droppers.iter().zip(w.trial_slack.iter_mut()) {
                 if d.one_sided {
-                    let e = d.elongation.dot(&w.u_pred) + ck * d.elongation.dot(&w.rhs);
+                    let e = d.elongation.dot(&w.u_pred) + du_da * d.elongation.dot(&w.rhs);
                     let now = d.is_slack_at(e);
                     if now != *s {
                         *s = now;
@@ -301,10 +305,19 @@ impl RestingSimulation {
             w.trial_slack.copy_from_slice(&w.factored_slack);
         }
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
-        let largest =
-            m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
-        self.active_set.switches += st.dropper_slack.iter().zip(&w.trial_slack).filter(|(a, b)| a != b).count() as u64;
-        st.dropper_slack.copy_from_slice(&w.trial_slack);
+        let largest = s.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration);
+        w.last_load = load;
+        for (i, (old, new)) in st.dropper_slack.iter_mut().zip(&w.trial_slack).enumerate() {
+            if old != new {
+                self.active_set.switches += 1;
+                if w.last_switch[i] + 1 == step {
+                    self.active_set.reversals += 1;
+                }
+                w.last_switch[i] = step;
+                *old = *new;
+            }
+        }
         st.step = step;
         st.time = t_new;
         let limit = m.scenario.integrator.divergence_limit;
@@ -317,5 +330,87 @@ impl RestingSimulation {
             return Err(StepError::Diverged { step, time: t_new, reason });
         }
         Ok(())
+    }
+}
+
+impl Simulation for RestingSimulation {
+    fn frame(&self) -> Frame {
+        Frame::Resting
+    }
+    fn dof_count(&self) -> usize {
+        self.model.dof_count()
+    }
+    fn time_step(&self) -> f64 {
+        self.model.time_step
+    }
+    fn planned_steps(&self) -> u64 {
+        self.model.step_count
+    }
+    fn step_index(&self) -> u64 {
+        self.state.step
+    }
+    fn step(&mut self) -> Result<(), StepError> {
+        RestingSimulation::step(self)
+    }
+    fn set_contact_force(&mut self, force: f64) {
+        self.state.contact_force = force;
+    }
+    fn contact_force(&self) -> f64 {
+        self.state.contact_force
+    }
+    fn output_widths(&self) -> OutputWidths {
+        OutputWidths { supports: self.model.structure.mast_nodes.len(), droppers: self.model.droppers.len() }
+    }
+    fn observe(&self, out: &mut Observation) {
+        let m = &self.model;
+        let st = &self.state;
+        let mesh = m.mesh();
+        let x = m.load_position(st.time);
+        let loc = mesh.locate_from(st.load_element, x);
+        let g = mesh.displacement_at(loc, Wire::Contact);
+        let slope = mesh.slope_at(loc, Wire::Contact);
+        let curvature = mesh.curvature_at(loc, Wire::Contact);
+        let v = m.scenario.load.speed;
+        out.time = st.time;
+        out.pantograph_position = x;
+        out.contact_point_displacement = g.dot(&st.displacement);
+        out.contact_point_height = out.contact_point_displacement + g.dot(&m.statics.displacement);
+        // Along the path x_p(t) = x0 + v t: d/dt w = w_t + v w', d2/dt2 w = w_tt + 2 v w_t' + v^2 w''.
+        out.contact_point_velocity = g.dot(&st.velocity) + v * slope.dot(&st.displacement);
+        out.contact_point_acceleration =
+            g.dot(&st.acceleration) + 2.0 * v * slope.dot(&st.velocity) + v * v * curvature.dot(&st.displacement);
+        for (u, &node) in out.support_uplift.iter_mut().zip(&m.structure.mast_nodes) {
+            *u = st.displacement[mesh.displacement_dof(node, Wire::Contact)];
+        }
+        for (i, (d, &slack)) in m.droppers.iter().zip(&st.dropper_slack).enumerate() {
+            out.dropper_force[i] = d.tension(d.elongation.dot(&st.displacement), slack);
+            out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
+            out.dropper_position[i] = m.structure.droppers[i].position;
+        }
+    }
+    fn active_set(&self) -> ActiveSetStatistics {
+        self.active_set
+    }
+    fn describe(&self) -> ModelDescription {
+        let m = &self.model;
+        let st = &m.statics;
+        let mesh = m.mesh();
+        let per_wire = |wire: Wire| -> Vec<f64> {
+            (0..mesh.node_count()).map(|k| st.displacement[mesh.displacement_dof(k, wire)]).collect()
+        };
+        ModelDescription {
+            frame: "resting",
+            dof: m.dof_count(),
+            time_step: m.time_step,
+            node_positions: mesh.nodes.clone(),
+            mast_positions: m.structure.mast_positions.clone(),
+            dropper_positions: m.structure.droppers.iter().map(|d| d.position).collect(),
+            dropper_unstretched_length: st.unstretched_length.clone(),
+            static_dropper_force: st.dropper_force.clone(),
+            static_dropper_slack: st.dropper_slack.iter().map(|&s| s as u8 as f64).collect(),
+            static_positions: mesh.nodes.clone(),
+            static_carrier_displacement: per_wire(Wire::Carrier),
+            static_contact_displacement: per_wire(Wire::Contact),
+        }
     }
 }

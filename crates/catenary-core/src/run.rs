@@ -5,8 +5,8 @@ use std::time::{Duration, Instant};
 
 use crate::error::{ModelError, StepError};
 use crate::record::Recorder;
-use crate::resting::{ActiveSetStatistics, RestingSimulation};
 use crate::scenario::Scenario;
+use crate::simulation::{build, ActiveSetStatistics, Simulation};
 
 /// Most per-step timings kept (4 MiB of f32); longer runs keep every k-th step.
 const MAX_TIMED_STEPS: u64 = 1 << 20;
@@ -33,7 +33,7 @@ pub struct RunStatistics {
 
 /// A simulation run with its recorder.
 pub struct Run {
-    pub simulation: RestingSimulation,
+    pub simulation: Box<dyn Simulation>,
     pub recorder: Recorder,
     /// Per-step compute time (µs) of every `timing_stride`-th step.
     step_times_us: Vec<f32>,
@@ -45,10 +45,10 @@ pub struct Run {
 
 impl Run {
     pub fn new(scenario: &Scenario) -> Result<Run, ModelError> {
-        let simulation = RestingSimulation::from_scenario(scenario)?;
-        let mut recorder = Recorder::for_simulation(&simulation);
-        recorder.observe(&simulation);
-        let planned = simulation.model.step_count;
+        let simulation = build(scenario)?;
+        let mut recorder = Recorder::new(simulation.as_ref(), &scenario.outputs);
+        recorder.observe(simulation.as_ref());
+        let planned = simulation.planned_steps();
         let timing_stride = planned.div_ceil(MAX_TIMED_STEPS).max(1);
         let step_times_us = Vec::with_capacity((planned / timing_stride + 1) as usize);
         Ok(Run { simulation, recorder, step_times_us, timing_stride, wall: Duration::ZERO, failure: None })
@@ -56,7 +56,7 @@ impl Run {
 
     /// Steps still to go.
     pub fn remaining(&self) -> u64 {
-        self.simulation.model.step_count.saturating_sub(self.simulation.state.step)
+        self.simulation.planned_steps().saturating_sub(self.simulation.step_index())
     }
 
     /// Advances up to `max_steps` steps (stopping at the end of the scenario). Returns the steps
@@ -78,12 +78,12 @@ impl Run {
                 return Err(e);
             }
             done += 1;
-            if self.simulation.state.step % self.timing_stride == 0
+            if self.simulation.step_index() % self.timing_stride == 0
                 && self.step_times_us.len() < self.step_times_us.capacity()
             {
                 self.step_times_us.push(elapsed.as_secs_f32() * 1e6);
             }
-            self.recorder.observe(&self.simulation);
+            self.recorder.observe(self.simulation.as_ref());
         }
         self.wall += started.elapsed();
         Ok(done)
@@ -104,17 +104,17 @@ impl Run {
             let k = ((times.len() - 1) as f64 * q).round() as usize;
             times[k] as f64
         };
-        let sim = &self.simulation;
+        let sim = self.simulation.as_ref();
         RunStatistics {
-            dof: sim.model.dof_count(),
-            steps: sim.state.step,
-            planned_steps: sim.model.step_count,
-            simulated_time_s: sim.state.time,
+            dof: sim.dof_count(),
+            steps: sim.step_index(),
+            planned_steps: sim.planned_steps(),
+            simulated_time_s: sim.time(),
             wall_time_s: self.wall.as_secs_f64(),
             step_time_us_median: pick(0.5),
             step_time_us_p99: pick(0.99),
             step_time_us_max: pick(1.0),
-            active_set: sim.active_set,
+            active_set: sim.active_set(),
         }
     }
 }

@@ -129,7 +129,7 @@ pub fn design_dropper_lengths(s: &Structure, catenary: &Catenary, pre_sag: f64) 
 /// Unstretched lengths of every dropper of the section: given per span, or designed from pre-sag.
 pub fn dropper_lengths(s: &Structure, catenary: &Catenary) -> Result<Vec<f64>, ModelError> {
     match (&catenary.droppers.unstretched_lengths, catenary.droppers.pre_sag) {
-        (Some(per_span), _) => Ok((0..catenary.spans).flat_map(|_| per_span.iter().copied()).collect()),
+        (Some(per_span), _) => Ok((0..catenary.section_spans()).flat_map(|_| per_span.iter().copied()).collect()),
         (None, Some(pre_sag)) => design_dropper_lengths(s, catenary, pre_sag),
         (None, None) => unreachable!("validated: lengths or pre-sag"),
     }

@@ -2,7 +2,8 @@
 //! errors mapped to Python exceptions. No logic of its own.
 
 use catenary_core::run::Run;
-use catenary_core::scenario::{builtin, Signal};
+use catenary_core::scenario::{builtin, Frame, Signal};
+use catenary_core::simulation::{build, Observation, Simulation};
 use catenary_core::{ModelError, Scenario, ScenarioError, StepError};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
 use pyo3::create_exception;
@@ -96,6 +97,7 @@ fn signal_info() -> Vec<(&'static str, &'static str, &'static str)> {
 #[pyclass(name = "Run", module = "catenary_rt._core", unsendable)]
 struct PyRun {
     run: Run,
+    warnings: Vec<String>,
 }
 
 fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
@@ -109,7 +111,7 @@ impl PyRun {
     fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Self> {
         let scenario = parse(py, text, overrides)?;
         let run = py.detach(|| Run::new(&scenario)).map_err(|e| model_error(py, &e))?;
-        Ok(PyRun { run })
+        Ok(PyRun { run, warnings: scenario.warnings() })
     }
 
     /// Advances up to `max_steps` steps with the GIL released; returns the steps taken.
@@ -144,6 +146,7 @@ impl PyRun {
         d.set_item("active_set_unsettled_steps", s.active_set.unsettled_steps)?;
         d.set_item("factorizations", s.active_set.factorizations)?;
         d.set_item("dropper_switches", s.active_set.switches)?;
+        d.set_item("dropper_switch_reversals", s.active_set.reversals)?;
         Ok(d)
     }
 
@@ -165,26 +168,133 @@ impl PyRun {
 
     /// Model description: mesh, supports, droppers and the static state.
     fn model_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let m = &self.run.simulation.model;
-        let st = &m.statics;
-        let mesh = m.mesh();
+        describe(py, self.run.simulation.as_ref())
+    }
+
+    /// Non-fatal remarks on the scenario.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+}
+
+fn describe<'py>(py: Python<'py>, sim: &dyn Simulation) -> PyResult<Bound<'py, PyDict>> {
+    let m = sim.describe();
+    let d = PyDict::new(py);
+    d.set_item("dof", m.dof)?;
+    d.set_item("frame", m.frame)?;
+    d.set_item("time_step", m.time_step)?;
+    for (name, values) in [
+        ("node_positions", &m.node_positions),
+        ("mast_positions", &m.mast_positions),
+        ("dropper_positions", &m.dropper_positions),
+        ("dropper_unstretched_length", &m.dropper_unstretched_length),
+        ("static_dropper_force", &m.static_dropper_force),
+        ("static_dropper_slack", &m.static_dropper_slack),
+        ("static_positions", &m.static_positions),
+        ("static_carrier_displacement", &m.static_carrier_displacement),
+        ("static_contact_displacement", &m.static_contact_displacement),
+    ] {
+        d.set_item(name, array(py, values))?;
+    }
+    Ok(d)
+}
+
+/// Step-wise simulation for co-simulation: set the contact force, advance, read the contact point.
+#[pyclass(name = "Stepper", module = "catenary_rt._core", unsendable)]
+struct PyStepper {
+    sim: Box<dyn Simulation>,
+    observation: Observation,
+}
+
+#[pymethods]
+impl PyStepper {
+    #[new]
+    #[pyo3(signature = (text, overrides=Vec::new()))]
+    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Self> {
+        let scenario = parse(py, text, overrides)?;
+        let sim = py.detach(|| build(&scenario)).map_err(|e| model_error(py, &e))?;
+        let observation = Observation::with_widths(sim.output_widths());
+        Ok(PyStepper { sim, observation })
+    }
+
+    /// Advances `steps` steps natively (GIL released) with the current contact force.
+    #[pyo3(signature = (steps=1))]
+    fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+        let sim = &mut self.sim;
+        py.detach(|| (0..steps).try_for_each(|_| sim.step())).map_err(|e| step_error(py, &e))
+    }
+
+    #[getter]
+    fn contact_force(&self) -> f64 {
+        self.sim.contact_force()
+    }
+    #[setter]
+    fn set_contact_force(&mut self, force: f64) -> PyResult<()> {
+        if !force.is_finite() {
+            return Err(PyValueError::new_err(format!("contact_force = {force}: must be a finite force in N")));
+        }
+        self.sim.set_contact_force(force);
+        Ok(())
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+    #[getter]
+    fn step_index(&self) -> u64 {
+        self.sim.step_index()
+    }
+    #[getter]
+    fn time_step(&self) -> f64 {
+        self.sim.time_step()
+    }
+    #[getter]
+    fn dof(&self) -> usize {
+        self.sim.dof_count()
+    }
+    #[getter]
+    fn frame(&self) -> &'static str {
+        match self.sim.frame() {
+            Frame::Resting => "resting",
+            Frame::Moving => "moving",
+        }
+    }
+
+    /// Current outputs: scalars and (for vector signals) numpy arrays.
+    fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.sim.observe(&mut self.observation);
+        let o = &self.observation;
         let d = PyDict::new(py);
-        d.set_item("dof", m.dof_count())?;
-        d.set_item("frame", "resting")?;
-        d.set_item("node_positions", array(py, &mesh.nodes))?;
-        d.set_item("mast_positions", array(py, &m.structure.mast_positions))?;
-        let dp: Vec<f64> = m.structure.droppers.iter().map(|x| x.position).collect();
-        d.set_item("dropper_positions", array(py, &dp))?;
-        d.set_item("dropper_unstretched_length", array(py, &st.unstretched_length))?;
-        d.set_item("static_dropper_force", array(py, &st.dropper_force))?;
-        let slack: Vec<f64> = st.dropper_slack.iter().map(|&s| s as u8 as f64).collect();
-        d.set_item("static_dropper_slack", array(py, &slack))?;
-        let per_wire =
-            |offset: usize| -> Vec<f64> { (0..mesh.node_count()).map(|k| st.displacement[4 * k + offset]).collect() };
-        d.set_item("static_carrier_displacement", array(py, &per_wire(0)))?;
-        d.set_item("static_contact_displacement", array(py, &per_wire(2)))?;
-        d.set_item("time_step", m.time_step)?;
+        d.set_item("time", o.time)?;
+        d.set_item("pantograph_position", o.pantograph_position)?;
+        d.set_item("contact_point_displacement", o.contact_point_displacement)?;
+        d.set_item("contact_point_height", o.contact_point_height)?;
+        d.set_item("contact_point_velocity", o.contact_point_velocity)?;
+        d.set_item("contact_point_acceleration", o.contact_point_acceleration)?;
+        d.set_item("support_uplift", array(py, &o.support_uplift))?;
+        d.set_item("dropper_force", array(py, &o.dropper_force))?;
+        d.set_item("dropper_slack", array(py, &o.dropper_slack))?;
+        d.set_item("dropper_position", array(py, &o.dropper_position))?;
         Ok(d)
+    }
+
+    /// (displacement m, velocity m/s, acceleration m/s^2) of the contact point.
+    fn contact_point(&mut self) -> (f64, f64, f64) {
+        self.sim.observe(&mut self.observation);
+        let o = &self.observation;
+        (o.contact_point_displacement, o.contact_point_velocity, o.contact_point_acceleration)
+    }
+
+    /// Dropper switch counters: (switches, reversals on the next step).
+    fn dropper_switches(&self) -> (u64, u64) {
+        let a = self.sim.active_set();
+        (a.switches, a.reversals)
+    }
+
+    fn model_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        describe(py, self.sim.as_ref())
     }
 }
 
@@ -196,6 +306,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(signal_info, m)?)?;
     m.add_class::<PyRun>()?;
+    m.add_class::<PyStepper>()?;
     m.add("CatenaryError", m.py().get_type::<CatenaryError>())?;
     m.add("ScenarioError", m.py().get_type::<CatenaryScenarioError>())?;
     m.add("ModelError", m.py().get_type::<CatenaryModelError>())?;

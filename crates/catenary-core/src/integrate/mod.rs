@@ -1,3 +1,3 @@
 //! Time integration: Newmark's method in effective-stiffness (acceleration) form.
 pub mod newmark;
-pub use newmark::{LinearNewmark, Newmark};
+pub use newmark::{AlphaHistory, LinearNewmark, Newmark};

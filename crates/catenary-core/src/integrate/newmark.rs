@@ -1,32 +1,78 @@
-//! Newmark's method, model.md section 5, in acceleration form:
+//! Newmark's method, model.md section 5, in acceleration form, generalised to the generalized-alpha
+//! method of Chung & Hulbert (1993), which weights the equation of motion between t_n and t_n+1:
 //! ```text
 //! u* = u + dt v + dt^2 (1/2 - beta) a          (predictor)
 //! v* = v + dt (1 - gamma) a
-//! (M + gamma dt C + beta dt^2 K) a' = F' - C v* - K u*
+//! (1-am) M a' + am M a + (1-af) (C v' + K' u') + af f_int = (1-af) F' + af F
+//! => [(1-am) M + (1-af) gamma dt C + (1-af) beta dt^2 K'] a'
+//!        = (1-af) F' + af F - am M a - af f_int - (1-af) (C v* + K' u*)
 //! u' = u* + beta dt^2 a'                       (corrector)
 //! v' = v* + gamma dt a'
 //! ```
-//! `// (u, v, a, F') -> (u', v', a')`. Unconditionally stable for linear time-invariant systems when
-//! gamma >= 1/2 and beta >= (2 gamma + 1)^2 / 16.
+//! `// (u, v, a, F') -> (u', v', a')`, with `f_int = C v + K u` the internal force of the previous
+//! step (its own, possibly different, K: travelling supports, slack droppers). am = af = 0 is plain
+//! Newmark: unconditionally stable for linear time-invariant systems when gamma >= 1/2 and
+//! beta >= (2 gamma + 1)^2 / 16. Generalized-alpha with spectral radius rho_inf in [0, 1]
+//! (`am = (2 rho - 1)/(rho + 1)`, `af = rho/(rho + 1)`, `gamma = 1/2 - am + af`,
+//! `beta = (1 - am + af)^2 / 4`) is second-order accurate and damps the highest frequencies by
+//! the factor rho_inf per step while leaving the resolved ones almost untouched; rho_inf = 1 is the
+//! average-acceleration rule.
 
 use crate::linalg::{BandedLu, BandedMatrix, FactorError};
 
-/// Newmark parameters.
+/// Newmark / generalized-alpha parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Newmark {
     pub gamma: f64,
     pub beta: f64,
+    /// Weight of the old acceleration in the inertia term (0 for Newmark).
+    pub alpha_m: f64,
+    /// Weight of the old state in the internal and external forces (0 for Newmark).
+    pub alpha_f: f64,
 }
 
 impl Newmark {
-    /// gamma = 1/2, beta = 1/4: trapezoidal rule, energy conserving.
-    pub fn average_acceleration() -> Self {
-        Newmark { gamma: 0.5, beta: 0.25 }
+    /// Plain Newmark with (gamma, beta).
+    pub fn newmark(gamma: f64, beta: f64) -> Self {
+        Newmark { gamma, beta, alpha_m: 0.0, alpha_f: 0.0 }
     }
 
-    /// Coefficients (of M, C, K) of the effective matrix `M + gamma dt C + beta dt^2 K`.
+    /// gamma = 1/2, beta = 1/4: trapezoidal rule, energy conserving.
+    pub fn average_acceleration() -> Self {
+        Self::newmark(0.5, 0.25)
+    }
+
+    /// Generalized-alpha with high-frequency spectral radius `rho_inf` in [0, 1].
+    pub fn generalized_alpha(rho_inf: f64) -> Self {
+        let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+        let alpha_f = rho_inf / (rho_inf + 1.0);
+        let gamma = 0.5 - alpha_m + alpha_f;
+        let beta = 0.25 * (1.0 - alpha_m + alpha_f).powi(2);
+        // Written with Chung & Hulbert's signs: their alpha_m, alpha_f weight the *old* values.
+        Newmark { gamma, beta, alpha_m, alpha_f }
+    }
+
+    /// True when the old state enters the step (generalized-alpha), so that the history of
+    /// [`AlphaHistory`] must be kept.
+    pub fn uses_history(&self) -> bool {
+        self.alpha_m != 0.0 || self.alpha_f != 0.0
+    }
+
+    /// Coefficients (of M, C, K) of the effective matrix
+    /// `(1-am) M + (1-af) gamma dt C + (1-af) beta dt^2 K`.
     pub fn effective_coefficients(&self, dt: f64) -> (f64, f64, f64) {
-        (1.0, self.gamma * dt, self.beta * dt * dt)
+        let f = 1.0 - self.alpha_f;
+        (1.0 - self.alpha_m, f * self.gamma * dt, f * self.beta * dt * dt)
+    }
+
+    /// u' = u* + beta dt^2 a': the new displacement's dependence on the new acceleration.
+    pub fn displacement_coefficient(&self, dt: f64) -> f64 {
+        self.beta * dt * dt
+    }
+
+    /// Weight (1 - af) of the new internal and external forces.
+    pub fn new_force_weight(&self) -> f64 {
+        1.0 - self.alpha_f
     }
 
     /// True when the scheme is unconditionally stable for linear time-invariant systems.
@@ -65,6 +111,45 @@ impl Newmark {
     }
 }
 
+/// What generalized-alpha carries from one step to the next: M a_n and f_int,n = C v_n + K_n u_n.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlphaHistory {
+    /// M a_n (N), (n).
+    pub mass_acceleration: Vec<f64>,
+    /// f_int,n (N), (n).
+    pub internal_force: Vec<f64>,
+}
+
+impl AlphaHistory {
+    /// History at rest with `M a_0 = F_0`: f_int,0 = 0, M a_0 = F_0.
+    pub fn at_rest(initial_load: &[f64]) -> Self {
+        AlphaHistory { mass_acceleration: initial_load.to_vec(), internal_force: vec![0.0; initial_load.len()] }
+    }
+
+    /// known -= am M a_n + af f_int,n. `known` holds `(1-af) F' + af F` on entry.
+    pub fn subtract_old(&self, scheme: &Newmark, known: &mut [f64]) {
+        if !scheme.uses_history() {
+            return;
+        }
+        for i in 0..known.len() {
+            known[i] -= scheme.alpha_m * self.mass_acceleration[i] + scheme.alpha_f * self.internal_force[i];
+        }
+    }
+
+    /// After the solve: M a' and f_int' = (known - (1-am) M a') / (1-af), from the weighted
+    /// equation of motion, without forming K' u'.
+    pub fn advance(&mut self, scheme: &Newmark, mass: &BandedMatrix, known: &[f64], acceleration: &[f64]) {
+        if !scheme.uses_history() {
+            return;
+        }
+        mass.mul_vec(acceleration, &mut self.mass_acceleration);
+        let (cm, f) = (1.0 - scheme.alpha_m, 1.0 - scheme.alpha_f);
+        for i in 0..known.len() {
+            self.internal_force[i] = (known[i] - cm * self.mass_acceleration[i]) / f;
+        }
+    }
+}
+
 /// A linear time-invariant system `M u'' + C u' + K u = F(t)` integrated with Newmark: the
 /// reference implementation for tests and for systems without switching couplings.
 pub struct LinearNewmark {
@@ -82,6 +167,9 @@ pub struct LinearNewmark {
     u_pred: Vec<f64>,
     v_pred: Vec<f64>,
     rhs: Vec<f64>,
+    known: Vec<f64>,
+    last_force: Vec<f64>,
+    history: AlphaHistory,
 }
 
 impl LinearNewmark {
@@ -102,8 +190,13 @@ impl LinearNewmark {
         let mut k_eff = mass.clone();
         k_eff.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
         let effective = BandedLu::factor(&k_eff)?;
+        // M a0 = F0 - C v0 - K u0; the history holds M a0 and f_int,0 = C v0 + K u0 = F0 - M a0.
         let mut a = f0.to_vec();
         residual(&damping, &stiffness, &u0, &v0, &mut a);
+        let mut history = AlphaHistory::at_rest(&a);
+        for (fi, (f, ma)) in history.internal_force.iter_mut().zip(f0.iter().zip(&a)) {
+            *fi = f - ma;
+        }
         BandedLu::factor(&mass)?.solve_in_place(&mut a);
         Ok(Self {
             scheme,
@@ -118,17 +211,34 @@ impl LinearNewmark {
             u_pred: vec![0.0; n],
             v_pred: vec![0.0; n],
             rhs: vec![0.0; n],
+            known: vec![0.0; n],
+            last_force: f0.to_vec(),
+            history,
         })
     }
 
     /// Advances one step with the load F at the new time. Allocates nothing.
     pub fn step(&mut self, force_new: &[f64]) {
-        self.scheme.predict(self.dt, &self.u, &self.v, &self.a, &mut self.u_pred, &mut self.v_pred);
-        self.rhs.copy_from_slice(force_new);
-        residual(&self.damping, &self.stiffness, &self.u_pred, &self.v_pred, &mut self.rhs);
+        let s = self.scheme;
+        s.predict(self.dt, &self.u, &self.v, &self.a, &mut self.u_pred, &mut self.v_pred);
+        for i in 0..self.known.len() {
+            self.known[i] = (1.0 - s.alpha_f) * force_new[i] + s.alpha_f * self.last_force[i];
+        }
+        self.history.subtract_old(&s, &mut self.known);
+        self.rhs.copy_from_slice(&self.known);
+        residual_scaled(
+            &self.damping,
+            &self.stiffness,
+            &self.u_pred,
+            &self.v_pred,
+            s.new_force_weight(),
+            &mut self.rhs,
+        );
         self.effective.solve_in_place(&mut self.rhs);
         std::mem::swap(&mut self.a, &mut self.rhs);
-        self.scheme.correct(self.dt, &self.u_pred, &self.v_pred, &self.a, &mut self.u, &mut self.v);
+        s.correct(self.dt, &self.u_pred, &self.v_pred, &self.a, &mut self.u, &mut self.v);
+        self.history.advance(&s, &self.mass, &self.known, &self.a);
+        self.last_force.copy_from_slice(force_new);
     }
 
     /// Kinetic plus strain energy, `v^T M v / 2 + u^T K u / 2` (J).
@@ -139,8 +249,20 @@ impl LinearNewmark {
 
 /// f -= C v + K u.
 pub fn residual(damping: &BandedMatrix, stiffness: &BandedMatrix, u: &[f64], v: &[f64], f: &mut [f64]) {
-    damping.mul_vec_scaled_add(-1.0, v, 1.0, f);
-    stiffness.mul_vec_scaled_add(-1.0, u, 1.0, f);
+    residual_scaled(damping, stiffness, u, v, 1.0, f);
+}
+
+/// f -= scale (C v + K u).
+pub fn residual_scaled(
+    damping: &BandedMatrix,
+    stiffness: &BandedMatrix,
+    u: &[f64],
+    v: &[f64],
+    scale: f64,
+    f: &mut [f64],
+) {
+    damping.mul_vec_scaled_add(-scale, v, 1.0, f);
+    stiffness.mul_vec_scaled_add(-scale, u, 1.0, f);
 }
 
 /// x^T A x.

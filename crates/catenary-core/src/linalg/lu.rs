@@ -54,6 +54,18 @@ impl BandedLu {
         self.factor_in_place()
     }
 
+    /// Factors `base` plus whatever `modify` adds to it, with a single copy of the band: the
+    /// effective matrix of a step is a constant part plus a few travelling couplings.
+    pub fn refactor_modified(
+        &mut self,
+        base: &BandedMatrix,
+        modify: impl FnOnce(&mut BandedMatrix),
+    ) -> Result<(), FactorError> {
+        self.factors.copy_from(base);
+        modify(&mut self.factors);
+        self.factor_in_place()
+    }
+
     fn factor_in_place(&mut self) -> Result<(), FactorError> {
         let n = self.factors.dim();
         let kl = self.factors.lower();

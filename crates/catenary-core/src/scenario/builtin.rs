@@ -5,6 +5,8 @@ use crate::ScenarioError;
 
 /// (name, TOML text) of every built-in scenario.
 pub const BUILTIN: &[(&str, &str)] = &[
+    ("paper-linear", include_str!("../../scenarios/paper-linear.toml")),
+    ("paper-nonlinear", include_str!("../../scenarios/paper-nonlinear.toml")),
     ("paper-linear-resting", include_str!("../../scenarios/paper-linear-resting.toml")),
     ("paper-nonlinear-resting", include_str!("../../scenarios/paper-nonlinear-resting.toml")),
 ];

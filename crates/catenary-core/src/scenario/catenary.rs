@@ -77,14 +77,17 @@ pub struct SteadyArm {
     pub stiffness: f64,
 }
 
-/// The catenary: `spans` identical spans between masts.
+/// The catenary: identical spans between masts; `spans` of them in the resting frame, an endless
+/// periodic line in the moving frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Catenary {
     /// Distance between masts (m).
     pub span_length: f64,
-    /// Number of spans of the simulated section.
-    pub spans: usize,
+    /// Number of spans of the simulated section (resting frame only; the moving frame's line is
+    /// endless and periodic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spans: Option<usize>,
     /// System height at the supports: carrier-wire support above the contact wire's reference
     /// height (m).
     pub encumbrance: f64,
@@ -97,9 +100,14 @@ pub struct Catenary {
 }
 
 impl Catenary {
-    /// Length of the simulated section (m).
+    /// Spans of the resting-frame section (validated to be present there).
+    pub fn section_spans(&self) -> usize {
+        self.spans.expect("resting-frame scenarios are validated to give catenary.spans")
+    }
+
+    /// Length of the simulated resting-frame section (m).
     pub fn length(&self) -> f64 {
-        self.span_length * self.spans as f64
+        self.span_length * self.section_spans() as f64
     }
 
     /// Smallest distance between neighbouring droppers, or a dropper and a mast, across the

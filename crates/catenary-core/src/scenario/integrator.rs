@@ -14,6 +14,9 @@ pub enum Scheme {
     Damped,
     /// `gamma` and `beta` given explicitly.
     Custom,
+    /// Generalized-alpha (Chung & Hulbert) with `spectral_radius` rho_inf: second order, damps the
+    /// highest frequencies by rho_inf per step.
+    GeneralizedAlpha,
 }
 
 /// Time integration settings.
@@ -29,6 +32,9 @@ pub struct Integrator {
     /// Newmark beta (only with scheme = "custom").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beta: Option<f64>,
+    /// High-frequency spectral radius rho_inf in [0, 1] (only with scheme = "generalized_alpha").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spectral_radius: Option<f64>,
     /// Time step dt (s).
     pub time_step: f64,
     /// Simulated time (s).
@@ -52,14 +58,21 @@ fn default_active_set_iterations() -> u32 {
     30
 }
 
+/// rho_inf when scheme = "generalized_alpha" gives none.
+pub const DEFAULT_SPECTRAL_RADIUS: f64 = 0.9;
+
 impl Integrator {
-    /// (gamma, beta) of the chosen scheme.
-    pub fn gamma_beta(&self) -> (f64, f64) {
+    /// The integrator parameters of the chosen scheme.
+    pub fn newmark(&self) -> crate::integrate::Newmark {
+        use crate::integrate::Newmark;
         match self.scheme {
-            Scheme::AverageAcceleration => (0.5, 0.25),
-            Scheme::LinearAcceleration => (0.5, 1.0 / 6.0),
-            Scheme::Damped => (0.6, 0.3025),
-            Scheme::Custom => (self.gamma.unwrap_or(0.5), self.beta.unwrap_or(0.25)),
+            Scheme::AverageAcceleration => Newmark::average_acceleration(),
+            Scheme::LinearAcceleration => Newmark::newmark(0.5, 1.0 / 6.0),
+            Scheme::Damped => Newmark::newmark(0.6, 0.3025),
+            Scheme::Custom => Newmark::newmark(self.gamma.unwrap_or(0.5), self.beta.unwrap_or(0.25)),
+            Scheme::GeneralizedAlpha => {
+                Newmark::generalized_alpha(self.spectral_radius.unwrap_or(DEFAULT_SPECTRAL_RADIUS))
+            }
         }
     }
 }

@@ -7,6 +7,7 @@ pub mod builtin;
 pub mod catenary;
 pub mod integrator;
 pub mod load;
+pub mod moving_frame;
 pub mod outputs;
 mod parse;
 pub mod validate;
@@ -16,6 +17,7 @@ use serde::{Deserialize, Serialize};
 pub use catenary::{Catenary, DropperKind, Droppers, Masts, SteadyArm, WireSpec};
 pub use integrator::{Integrator, Scheme};
 pub use load::Load;
+pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
 
 /// Coordinates the catenary is simulated in.
@@ -24,6 +26,9 @@ pub use outputs::{Outputs, Signal};
 pub enum Frame {
     /// Catenary-fixed coordinates: a finite catenary section, the load travels along it.
     Resting,
+    /// Pantograph-fixed coordinates: an endless periodic catenary travels through a short domain
+    /// around the load (the real-time model).
+    Moving,
 }
 
 /// Mesh settings.
@@ -51,6 +56,9 @@ pub struct Scenario {
     pub mesh: MeshSpec,
     pub load: Load,
     pub integrator: Integrator,
+    /// Moving-frame domain (frame = "moving" only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moving_frame: Option<MovingFrameSpec>,
     #[serde(default)]
     pub outputs: Outputs,
 }
@@ -82,6 +90,11 @@ impl Scenario {
     /// The scenario as TOML with every default filled in.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises to TOML")
+    }
+
+    /// Non-fatal remarks on a valid scenario (for example a speed close to the wave speed).
+    pub fn warnings(&self) -> Vec<String> {
+        validate::warnings(self)
     }
 
     /// Time steps in the run: duration / time_step, rounded.

@@ -14,23 +14,30 @@ pub enum Signal {
     ContactPointHeight,
     /// Rate of change of the contact-point displacement along the path, d/dt w(x_p(t), t) (m/s).
     ContactPointVelocity,
+    /// Second derivative of the contact-point displacement along the path (m/s^2).
+    ContactPointAcceleration,
     /// Dynamic contact-wire displacement at each mast (m), (n_masts).
     SupportUplift,
     /// Dropper force, tension positive (N), (n_droppers).
     DropperForce,
     /// Dropper slack (1) or taut (0), (n_droppers).
     DropperSlack,
+    /// Dropper position along the line (m), (n_droppers): fixed in the resting frame, the droppers
+    /// currently in the domain (ordered by position, NaN-padded) in the moving frame.
+    DropperPosition,
 }
 
 impl Signal {
-    pub const ALL: [Signal; 7] = [
+    pub const ALL: [Signal; 9] = [
         Signal::PantographPosition,
         Signal::ContactPointDisplacement,
         Signal::ContactPointHeight,
         Signal::ContactPointVelocity,
+        Signal::ContactPointAcceleration,
         Signal::SupportUplift,
         Signal::DropperForce,
         Signal::DropperSlack,
+        Signal::DropperPosition,
     ];
 
     /// The snake_case name used in files and APIs.
@@ -40,9 +47,11 @@ impl Signal {
             Signal::ContactPointDisplacement => "contact_point_displacement",
             Signal::ContactPointHeight => "contact_point_height",
             Signal::ContactPointVelocity => "contact_point_velocity",
+            Signal::ContactPointAcceleration => "contact_point_acceleration",
             Signal::SupportUplift => "support_uplift",
             Signal::DropperForce => "dropper_force",
             Signal::DropperSlack => "dropper_slack",
+            Signal::DropperPosition => "dropper_position",
         }
     }
 
@@ -51,8 +60,10 @@ impl Signal {
             Signal::PantographPosition
             | Signal::ContactPointDisplacement
             | Signal::ContactPointHeight
-            | Signal::SupportUplift => "m",
+            | Signal::SupportUplift
+            | Signal::DropperPosition => "m",
             Signal::ContactPointVelocity => "m/s",
+            Signal::ContactPointAcceleration => "m/s^2",
             Signal::DropperForce => "N",
             Signal::DropperSlack => "1",
         }
@@ -68,9 +79,11 @@ impl Signal {
                 "contact-wire height at the contact point (static + dynamic) above the reference height"
             }
             Signal::ContactPointVelocity => "rate of change of the contact-point displacement along the load path",
-            Signal::SupportUplift => "dynamic contact-wire displacement at each mast, upwards (samples x masts)",
+            Signal::ContactPointAcceleration => "second derivative of the contact-point displacement along the load path",
+            Signal::SupportUplift => "dynamic contact-wire displacement at each mast (resting frame) or at the mast nearest the load (moving frame), upwards (samples x masts)",
             Signal::DropperForce => "dropper force, tension positive (samples x droppers)",
             Signal::DropperSlack => "1 where the dropper is slack, 0 where taut (samples x droppers)",
+            Signal::DropperPosition => "dropper position along the line; in the moving frame the droppers in the domain, NaN-padded (samples x droppers)",
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Physical range and consistency checks of a parsed scenario. Each failure names the dotted key,
 //! the value and the allowed range.
 
-use super::{Scenario, Scheme, WireSpec};
+use super::{Frame, Scenario, Scheme, WireSpec};
 use crate::ScenarioError;
 
 type Check = Result<(), ScenarioError>;
@@ -41,14 +41,12 @@ fn wire(prefix: &str, w: &WireSpec) -> Check {
 pub fn validate(s: &Scenario) -> Check {
     let c = &s.catenary;
     within("catenary.span_length", c.span_length, 1.0, 1000.0, "m")?;
-    if c.spans == 0 || c.spans > 10_000 {
-        return Err(ScenarioError::out_of_range("catenary.spans", c.spans, "1 ..= 10000"));
-    }
     within("catenary.encumbrance", c.encumbrance, 0.05, 10.0, "m")?;
     wire("catenary.carrier_wire", &c.carrier_wire)?;
     wire("catenary.contact_wire", &c.contact_wire)?;
     positive("catenary.masts.stiffness", c.masts.stiffness, "N/m")?;
     droppers(s)?;
+    frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
         positive("catenary.steady_arm.stiffness", arm.stiffness, "N/m")?;
@@ -57,6 +55,101 @@ pub fn validate(s: &Scenario) -> Check {
     load(s)?;
     integrator(s)?;
     outputs(s)
+}
+
+/// Speeds above this fraction of the lowest wave speed are warned about (EN 50119: 70 %).
+pub const WAVE_SPEED_WARNING_FRACTION: f64 = 0.7;
+
+fn frame(s: &Scenario) -> Check {
+    let c = &s.catenary;
+    match s.frame {
+        Frame::Resting => {
+            let spans = c.spans.ok_or_else(|| {
+                ScenarioError::inconsistent(
+                    "catenary.spans",
+                    "required with frame = \"resting\" (the number of spans of the section)",
+                )
+            })?;
+            if spans == 0 || spans > 10_000 {
+                return Err(ScenarioError::out_of_range("catenary.spans", spans, "1 ..= 10000"));
+            }
+            if s.moving_frame.is_some() {
+                return Err(ScenarioError::inconsistent("moving_frame", "only read with frame = \"moving\""));
+            }
+            Ok(())
+        }
+        Frame::Moving => {
+            if c.spans.is_some() {
+                return Err(ScenarioError::inconsistent(
+                    "catenary.spans",
+                    "not used with frame = \"moving\": the moving frame simulates an endless periodic catenary",
+                ));
+            }
+            let m = s.moving_frame.as_ref().ok_or_else(|| {
+                ScenarioError::inconsistent(
+                    "moving_frame",
+                    "table required with frame = \"moving\" (at least interior_length)",
+                )
+            })?;
+            within(
+                "moving_frame.interior_length",
+                m.interior_length,
+                2.0 * s.mesh.target_element_length.max(0.0),
+                100.0 * c.span_length,
+                "m",
+            )?;
+            within("moving_frame.sponge_length", m.sponge_length, 0.0, 100.0 * c.span_length, "m")?;
+            within("moving_frame.sponge_damping", m.sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
+            within("moving_frame.sponge_exponent", m.sponge_exponent, 0.0, 10.0, "")?;
+            within(
+                "moving_frame.fade_length",
+                m.fade_length,
+                0.0,
+                m.sponge_length + 0.5 * m.interior_length,
+                "m (up to the sponge length plus half the interior)",
+            )?;
+            let wave = c.lowest_wave_speed();
+            if !(s.load.speed < wave) {
+                return Err(ScenarioError::out_of_range("load.speed", s.load.speed, format!("< {wave:.2} m/s, the lowest wave speed sqrt(T / rhoA) of the wires: the moving-frame model needs T > rhoA v^2")));
+            }
+            if c.droppers.clamp_mass_carrier > 0.0
+                || c.droppers.clamp_mass_contact > 0.0
+                || c.steady_arm.is_some_and(|a| a.mass > 0.0)
+            {
+                return Err(ScenarioError::inconsistent("catenary", "point masses (dropper clamps, steady-arm mass) travel through the moving frame and are not supported there yet; use frame = \"resting\""));
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Non-fatal remarks.
+pub fn warnings(s: &Scenario) -> Vec<String> {
+    let mut out = Vec::new();
+    let wave = s.catenary.lowest_wave_speed();
+    if s.load.speed > WAVE_SPEED_WARNING_FRACTION * wave {
+        out.push(format!(
+            "load.speed = {} m/s is {:.0} % of the lowest wave speed {wave:.1} m/s; EN 50119 limits operating speed to 70 %",
+            s.load.speed,
+            100.0 * s.load.speed / wave
+        ));
+    }
+    if s.frame == Frame::Moving && !s.integrator.newmark().uses_history() && s.integrator.newmark().gamma <= 0.5 {
+        out.push(
+            "integrator.scheme has no numerical dissipation: in the moving frame, supports travelling through the mesh \
+             excite the highest modes parametrically and the run may blow up; scheme = \"generalized_alpha\" with \
+             spectral_radius <= 0.8 damps them (docs/moving-frame.md)"
+                .to_string(),
+        );
+    }
+    if let Scheme::Custom = s.integrator.scheme {
+        let n = s.integrator.newmark();
+        let (g, b) = (n.gamma, n.beta);
+        if b < (2.0 * g + 1.0).powi(2) / 16.0 {
+            out.push(format!("Newmark gamma = {g}, beta = {b} is only conditionally stable"));
+        }
+    }
+    out
 }
 
 fn droppers(s: &Scenario) -> Check {
@@ -130,16 +223,15 @@ fn mesh(s: &Scenario) -> Check {
             format!("<= the smallest dropper spacing {spacing} m"),
         ));
     }
-    let elements = s.catenary.length() / h;
-    if elements > 2.0e6 {
+    let length = match (s.frame, &s.moving_frame) {
+        (Frame::Moving, Some(m)) => m.domain_length(),
+        _ => s.catenary.length(),
+    };
+    if length / h > 2.0e6 {
         return Err(ScenarioError::out_of_range(
             "mesh.target_element_length",
             h,
-            format!(
-                ">= {} m (at most 2e6 elements on the {} m section)",
-                s.catenary.length() / 2.0e6,
-                s.catenary.length()
-            ),
+            format!(">= {} m (at most 2e6 elements on the {length} m domain)", length / 2.0e6),
         ));
     }
     Ok(())
@@ -149,6 +241,9 @@ fn load(s: &Scenario) -> Check {
     let l = &s.load;
     within("load.force", l.force, -1.0e5, 1.0e5, "N")?;
     within("load.speed", l.speed, 0.0, 200.0, "m/s")?;
+    if s.frame == Frame::Moving {
+        return within("load.start_position", l.start_position, -1.0e9, 1.0e9, "m");
+    }
     let length = s.catenary.length();
     within("load.start_position", l.start_position, 0.0, length, "m (on the catenary section)")?;
     let end = l.start_position + l.speed * s.integrator.duration;
@@ -189,6 +284,15 @@ fn integrator(s: &Scenario) -> Check {
             i.max_active_set_iterations,
             "1 ..= 1000",
         ));
+    }
+    if i.spectral_radius.is_some() && i.scheme != Scheme::GeneralizedAlpha {
+        return Err(ScenarioError::inconsistent(
+            "integrator.spectral_radius",
+            "only read with scheme = \"generalized_alpha\"",
+        ));
+    }
+    if let Some(rho) = i.spectral_radius {
+        within("integrator.spectral_radius", rho, 0.0, 1.0, "")?;
     }
     match i.scheme {
         Scheme::Custom => {

@@ -1,0 +1,475 @@
+//! The catenary in moving, pantograph-fixed coordinates (model.md section 2): the real-time model.
+//!
+//! With `zeta = x - v t`, each wire obeys (prime = d/dzeta)
+//! ```text
+//! rhoA w_tt + beta w_t - 2 v rhoA w_t' + EI w'''' - (T - rhoA v^2) w'' - beta v w' = f
+//! ```
+//! on a short domain around the pantograph (fixed at zeta_p): the interior plus a sponge layer on
+//! either side ([`sponge`]), clamped at the outer ends. Masts, steady arms and droppers travel
+//! through it at -v ([`travelling`]); the dynamic part about the periodic static sag
+//! ([`periodic`]) is integrated with Newmark. The effective matrix is the constant beam part plus
+//! the couplings of the supports now in the domain, refactored once per step (O(n) for the band)
+//! and again only when a one-sided dropper changes state inside the step's active-set iteration.
+
+pub mod periodic;
+pub mod sponge;
+pub mod travelling;
+
+use crate::element::beam::beam_element;
+use crate::element::beam::BeamSection;
+use crate::element::point::SparseVector;
+use crate::error::{ModelError, StepError};
+use crate::integrate::newmark::residual_scaled;
+use crate::integrate::{AlphaHistory, Newmark};
+use crate::linalg::{BandedLu, BandedMatrix};
+use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
+use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario, WireSpec};
+use crate::simulation::{ActiveSetStatistics, ModelDescription, Observation, OutputWidths, Simulation};
+use periodic::PeriodicStatics;
+use sponge::SpongeDamping;
+use travelling::{PatternEntry, SupportKind, Travelling};
+
+/// Everything fixed during a moving-frame run.
+#[derive(Clone, Debug)]
+pub struct MovingModel {
+    pub scenario: Scenario,
+    pub spec: MovingFrameSpec,
+    /// Uniform mesh over the domain (zeta, m).
+    pub mesh: Mesh,
+    /// Pantograph position zeta_p (m) = the load's line position at t = 0.
+    pub pantograph: f64,
+    /// Mass, damping (wire + sponge + gyroscopic) and stiffness (beams) matrices; constrained
+    /// rows identity (M, K) or zero (C).
+    pub mass: BandedMatrix,
+    pub damping: BandedMatrix,
+    pub stiffness: BandedMatrix,
+    pub constrained: Vec<usize>,
+    pub statics: PeriodicStatics,
+    pub scheme: Newmark,
+    /// Time step dt (s).
+    pub time_step: f64,
+    pub step_count: u64,
+    /// M + gamma dt C + beta dt^2 K without supports.
+    effective_base: BandedMatrix,
+    /// Displacement vector at the pantograph (contact wire).
+    contact_point: SparseVector,
+}
+
+fn section(w: &WireSpec) -> BeamSection {
+    BeamSection { mass_per_length: w.mass_per_length, bending_stiffness: w.bending_stiffness, tension: w.tension }
+}
+
+impl MovingModel {
+    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+        let cat = &scenario.catenary;
+        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let pantograph = scenario.load.start_position;
+        let half = 0.5 * spec.domain_length();
+        let elements = ((spec.domain_length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
+        let mesh = Mesh::uniform(pantograph - half, pantograph + half, elements);
+        let n = mesh.dof_count();
+        let speed = scenario.load.speed;
+        let mut mass = BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
+        let mut damping = mass.clone();
+        let mut stiffness = mass.clone();
+        for (wire, w) in [(Wire::Carrier, &cat.carrier_wire), (Wire::Contact, &cat.contact_wire)] {
+            for e in 0..mesh.element_count() {
+                let profile = SpongeDamping {
+                    wire: w.damping,
+                    max: spec.sponge_damping,
+                    exponent: spec.sponge_exponent,
+                    length: spec.sponge_length,
+                    inner_left: pantograph - 0.5 * spec.interior_length,
+                    inner_right: pantograph + 0.5 * spec.interior_length,
+                    variant: spec.sponge_variant,
+                    element_start: mesh.nodes[e],
+                };
+                let el = beam_element(&section(w), mesh.element_length(e), speed, &profile);
+                let dofs = mesh.element_dofs(e, wire);
+                for i in 0..4 {
+                    for j in 0..4 {
+                        mass.add(dofs[i], dofs[j], el.mass[i][j]);
+                        damping.add(dofs[i], dofs[j], el.damping[i][j]);
+                        stiffness.add(dofs[i], dofs[j], el.stiffness[i][j]);
+                    }
+                }
+            }
+        }
+        let mut constrained = Vec::new();
+        for node in [0, mesh.node_count() - 1] {
+            for wire in Wire::BOTH {
+                let d = mesh.displacement_dof(node, wire);
+                constrained.push(d);
+                if spec.end_condition == EndCondition::Clamped {
+                    constrained.push(d + 1);
+                }
+            }
+        }
+        for &d in &constrained {
+            mass.constrain(d, 1.0);
+            damping.constrain(d, 0.0);
+            stiffness.constrain(d, 1.0);
+        }
+        let statics = PeriodicStatics::solve(cat, scenario.mesh.target_element_length, scenario.load.gravity)?;
+        let scheme = scenario.integrator.newmark();
+        let dt = scenario.integrator.time_step;
+        let (cm, cc, ck) = scheme.effective_coefficients(dt);
+        let mut effective_base = mass.clone();
+        effective_base.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
+        let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
+        Ok(MovingModel {
+            scenario: scenario.clone(),
+            spec,
+            mesh,
+            pantograph,
+            mass,
+            damping,
+            stiffness,
+            constrained,
+            statics,
+            scheme,
+            time_step: dt,
+            step_count: scenario.step_count(),
+            effective_base,
+            contact_point,
+        })
+    }
+
+    pub fn dof_count(&self) -> usize {
+        self.mesh.dof_count()
+    }
+
+    /// Line position of the pantograph at time t (m).
+    pub fn load_position(&self, t: f64) -> f64 {
+        self.pantograph + self.scenario.load.speed * t
+    }
+
+    /// The support pattern of one span, ordered by position.
+    fn pattern(&self) -> Vec<PatternEntry> {
+        let cat = &self.scenario.catenary;
+        let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
+        if let Some(arm) = cat.steady_arm {
+            p.push(PatternEntry { offset: 0.0, kind: SupportKind::SteadyArm { stiffness: arm.stiffness } });
+        }
+        for (index, &offset) in cat.droppers.positions.iter().enumerate() {
+            p.push(PatternEntry { offset, kind: SupportKind::Dropper { index } });
+        }
+        p
+    }
+
+    fn zero_constrained(&self, f: &mut [f64]) {
+        for &d in &self.constrained {
+            f[d] = 0.0;
+        }
+    }
+}
+
+/// The evolving state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MovingState {
+    pub step: u64,
+    /// Time t (s).
+    pub time: f64,
+    /// Dynamic displacement, velocity, acceleration in the moving frame, (n_dofs).
+    pub displacement: Vec<f64>,
+    pub velocity: Vec<f64>,
+    pub acceleration: Vec<f64>,
+    /// Upward force at the contact point (N).
+    pub contact_force: f64,
+}
+
+#[derive(Clone, Debug)]
+struct Workspace {
+    u_pred: Vec<f64>,
+    v_pred: Vec<f64>,
+    rhs_base: Vec<f64>,
+    rhs: Vec<f64>,
+    lu: BandedLu,
+    /// Trial slack flag per active dropper, and the set of the last solve (capacity: most
+    /// droppers in the domain).
+    trial_slack: Vec<bool>,
+    solved_slack: Vec<bool>,
+    /// (1-af) F' + af F - am M a - af f_int (N), (n_dofs).
+    known: Vec<f64>,
+    history: AlphaHistory,
+    /// The previous step's contact force (N).
+    last_force: f64,
+}
+
+/// A running moving-frame simulation.
+#[derive(Clone, Debug)]
+pub struct MovingSimulation {
+    pub model: MovingModel,
+    pub state: MovingState,
+    pub supports: Travelling,
+    pub active_set: ActiveSetStatistics,
+    work: Workspace,
+}
+
+impl MovingSimulation {
+    pub fn new(model: MovingModel) -> Result<Self, ModelError> {
+        let n = model.dof_count();
+        let cat = &model.scenario.catenary;
+        let mut supports = Travelling::new(
+            model.pattern(),
+            cat.span_length,
+            model.scenario.load.speed,
+            model.spec.fade_length,
+            model.spec.domain_length(),
+            model.statics.linear_force.clone(),
+            model.statics.force.clone(),
+            model.statics.slack.clone(),
+            cat.droppers.stiffness,
+            cat.droppers.kind == DropperKind::OneSided,
+        );
+        supports.update(&model.mesh, 0.0);
+        // M a0 = F0: at rest in the static state, only the contact force (and the release loads of
+        // statically slack droppers, which carry no static force) act.
+        let force = model.scenario.load.force;
+        let mut a0 = vec![0.0; n];
+        model.contact_point.scatter_add(force, &mut a0);
+        model.zero_constrained(&mut a0);
+        let history = AlphaHistory::at_rest(&a0);
+        BandedLu::factor(&model.mass)
+            .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
+            .solve_in_place(&mut a0);
+        let work = Workspace {
+            u_pred: vec![0.0; n],
+            v_pred: vec![0.0; n],
+            rhs_base: vec![0.0; n],
+            rhs: vec![0.0; n],
+            lu: BandedLu::with_shape_of(&model.mass),
+            trial_slack: Vec::with_capacity(supports.dropper_capacity()),
+            solved_slack: Vec::with_capacity(supports.dropper_capacity()),
+            known: vec![0.0; n],
+            history,
+            last_force: force,
+        };
+        let state = MovingState {
+            step: 0,
+            time: 0.0,
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: a0,
+            contact_force: force,
+        };
+        Ok(MovingSimulation { model, state, supports, active_set: ActiveSetStatistics::default(), work })
+    }
+
+    pub fn from_scenario(scenario: &Scenario) -> Result<Self, ModelError> {
+        Self::new(MovingModel::build(scenario)?)
+    }
+
+    pub fn finished(&self) -> bool {
+        self.state.step >= self.model.step_count
+    }
+
+    /// Factors the effective matrix for the supports now in the domain and the trial slack set.
+    fn factor(&mut self, step: u64, time: f64) -> Result<(), StepError> {
+        let m = &self.model;
+        let (_, _, ck) = m.scheme.effective_coefficients(m.time_step);
+        let supports = &self.supports;
+        let trial = &self.work.trial_slack;
+        self.work
+            .lu
+            .refactor_modified(&m.effective_base, |k| {
+                for s in &supports.springs {
+                    k.add_outer(s.g.dofs(), s.g.coefs(), s.g.dofs(), s.g.coefs(), ck * s.stiffness);
+                }
+                for (d, &slack) in supports.droppers.iter().zip(trial) {
+                    if !slack {
+                        let g = &d.law.elongation;
+                        k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.law.stiffness);
+                    }
+                }
+            })
+            .map_err(|source| StepError::Factor { step, time, source })?;
+        self.active_set.factorizations += 1;
+        Ok(())
+    }
+
+    /// Advances one time step. Allocates nothing.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let dt = self.model.time_step;
+        let step = self.state.step + 1;
+        let t_new = step as f64 * dt;
+        self.supports.update(&self.model.mesh, t_new);
+        {
+            let (m, w, st) = (&self.model, &mut self.work, &self.state);
+            // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
+            // rhs_base = known - (1-af) (C v* + K(t') u*) for the beams and springs.
+            let s = &m.scheme;
+            let weight = s.new_force_weight();
+            s.predict(dt, &st.displacement, &st.velocity, &st.acceleration, &mut w.u_pred, &mut w.v_pred);
+            w.known.fill(0.0);
+            m.contact_point.scatter_add(weight * st.contact_force + s.alpha_f * w.last_force, &mut w.known);
+            w.history.subtract_old(s, &mut w.known);
+            w.rhs_base.copy_from_slice(&w.known);
+            residual_scaled(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+            for sp in &self.supports.springs {
+                sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
+            }
+            w.trial_slack.clear();
+            w.trial_slack.extend(self.supports.droppers.iter().map(|d| self.supports.ring_slack[d.slot]));
+        }
+        let du_da = self.model.scheme.displacement_coefficient(dt);
+        let weight = self.model.scheme.new_force_weight();
+        let max_iterations = self.model.scenario.integrator.max_active_set_iterations;
+        let mut settled = false;
+        for iteration in 0..max_iterations {
+            // The supports moved, and each further iteration has a changed set: factor every time.
+            self.factor(step, t_new)?;
+            let (m, w) = (&self.model, &mut self.work);
+            w.rhs.copy_from_slice(&w.rhs_base);
+            for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
+                d.law.add_load(&w.u_pred, s, weight, &mut w.rhs);
+            }
+            m.zero_constrained(&mut w.rhs);
+            w.lu.solve_in_place(&mut w.rhs);
+            w.solved_slack.clear();
+            w.solved_slack.extend_from_slice(&w.trial_slack);
+            let mut changed = false;
+            for (d, s) in self.supports.droppers.iter().zip(w.trial_slack.iter_mut()) {
+                if d.law.one_sided {
+                    let e = d.law.elongation.dot(&w.u_pred) + du_da * d.law.elongation.dot(&w.rhs);
+                    let now = d.law.is_slack_at(e);
+                    if now != *s {
+                        *s = now;
+                        changed = true;
+                    }
+                }
+            }
+            if iteration > 0 {
+                self.active_set.extra_iterations += 1;
+            }
+            if !changed {
+                settled = true;
+                break;
+            }
+        }
+        if !settled {
+            // Accept the last solve with the set it was solved for.
+            self.active_set.unsettled_steps += 1;
+            let w = &mut self.work;
+            w.trial_slack.clear();
+            w.trial_slack.extend_from_slice(&w.solved_slack);
+        }
+        let (m, w, st) = (&self.model, &mut self.work, &mut self.state);
+        std::mem::swap(&mut st.acceleration, &mut w.rhs);
+        let largest =
+            m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        w.history.advance(&m.scheme, &m.mass, &w.known, &st.acceleration);
+        w.last_force = st.contact_force;
+        for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
+            if self.supports.ring_slack[d.slot] != s {
+                self.active_set.switches += 1;
+                if self.supports.ring_last_switch[d.slot] + 1 == step {
+                    self.active_set.reversals += 1;
+                }
+                self.supports.ring_slack[d.slot] = s;
+                self.supports.ring_last_switch[d.slot] = step;
+            }
+        }
+        st.step = step;
+        st.time = t_new;
+        let limit = m.scenario.integrator.divergence_limit;
+        if largest.is_nan() || largest > limit {
+            let reason = if largest.is_finite() {
+                format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
+            } else {
+                "the state is not finite".to_string()
+            };
+            return Err(StepError::Diverged { step, time: t_new, reason });
+        }
+        Ok(())
+    }
+}
+
+impl Simulation for MovingSimulation {
+    fn frame(&self) -> Frame {
+        Frame::Moving
+    }
+    fn dof_count(&self) -> usize {
+        self.model.dof_count()
+    }
+    fn time_step(&self) -> f64 {
+        self.model.time_step
+    }
+    fn planned_steps(&self) -> u64 {
+        self.model.step_count
+    }
+    fn step_index(&self) -> u64 {
+        self.state.step
+    }
+    fn step(&mut self) -> Result<(), StepError> {
+        MovingSimulation::step(self)
+    }
+    fn set_contact_force(&mut self, force: f64) {
+        self.state.contact_force = force;
+    }
+    fn contact_force(&self) -> f64 {
+        self.state.contact_force
+    }
+    fn output_widths(&self) -> OutputWidths {
+        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity() }
+    }
+    fn observe(&self, out: &mut Observation) {
+        let m = &self.model;
+        let st = &self.state;
+        let g = &m.contact_point;
+        let x = m.load_position(st.time);
+        out.time = st.time;
+        out.pantograph_position = x;
+        // zeta_p is fixed: the frame time derivatives are the rates along the load path.
+        out.contact_point_displacement = g.dot(&st.displacement);
+        out.contact_point_height = out.contact_point_displacement + m.statics.displacement(Wire::Contact, x);
+        out.contact_point_velocity = g.dot(&st.velocity);
+        out.contact_point_acceleration = g.dot(&st.acceleration);
+        // Contact wire at the mast nearest the pantograph.
+        let l = m.scenario.catenary.span_length;
+        let mast = (x / l).round() * l - m.scenario.load.speed * st.time;
+        let mast = mast.clamp(m.mesh.start(), m.mesh.end());
+        out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
+        for i in 0..out.dropper_force.len() {
+            match self.supports.droppers.get(i) {
+                Some(d) => {
+                    let slack = self.supports.ring_slack[d.slot];
+                    let e = d.law.elongation.dot(&st.displacement);
+                    // The full (unfaded) tension of the dropper at that elongation.
+                    let f = d.law.stiffness / self.supports.dropper_stiffness;
+                    out.dropper_force[i] = if f > 0.0 { d.law.tension(e, slack) / f } else { f64::NAN };
+                    out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
+                    out.dropper_position[i] = d.position;
+                }
+                None => {
+                    out.dropper_force[i] = f64::NAN;
+                    out.dropper_slack[i] = f64::NAN;
+                    out.dropper_position[i] = f64::NAN;
+                }
+            }
+        }
+    }
+    fn active_set(&self) -> ActiveSetStatistics {
+        self.active_set
+    }
+    fn describe(&self) -> ModelDescription {
+        let m = &self.model;
+        let cat = &m.scenario.catenary;
+        let l = cat.span_length;
+        let positions: Vec<f64> = (0..=120).map(|k| l * k as f64 / 120.0).collect();
+        ModelDescription {
+            frame: "moving",
+            dof: m.dof_count(),
+            time_step: m.time_step,
+            node_positions: m.mesh.nodes.clone(),
+            mast_positions: vec![0.0],
+            dropper_positions: cat.droppers.positions.clone(),
+            dropper_unstretched_length: m.statics.unstretched_length.clone(),
+            static_dropper_force: m.statics.force.clone(),
+            static_dropper_slack: m.statics.slack.iter().map(|&s| s as u8 as f64).collect(),
+            static_carrier_displacement: positions.iter().map(|&x| m.statics.displacement(Wire::Carrier, x)).collect(),
+            static_contact_displacement: positions.iter().map(|&x| m.statics.displacement(Wire::Contact, x)).collect(),
+            static_positions: positions,
+        }
+    }
+}

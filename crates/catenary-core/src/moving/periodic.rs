@@ -1,0 +1,61 @@
+//! Static state of the endless periodic catenary, taken from the central span of a five-span
+//! resting-frame section: dropper forces for the dynamic dropper law and the static sag for
+//! heights. Two spans of catenary on either side make the central span periodic to round-off
+//! (the masts decouple the spans; measured: dropper forces of spans 2 and 3 of seven differ < 1e-9).
+
+use crate::assemble::Structure;
+use crate::error::ModelError;
+use crate::mesh::{Mesh, Wire};
+use crate::scenario::Catenary;
+use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
+
+/// Spans of the auxiliary section, and the one used.
+const SECTION_SPANS: usize = 5;
+const CENTRAL_SPAN: usize = 2;
+
+/// The static solution of one period of the catenary.
+#[derive(Clone, Debug)]
+pub struct PeriodicStatics {
+    pub span_length: f64,
+    /// Auxiliary section mesh and static solution.
+    mesh: Mesh,
+    solution: StaticSolution,
+    /// Per dropper of a span: F_lin (N), T_s (N), slack, unstretched length (m), (n_droppers_per_span).
+    pub linear_force: Vec<f64>,
+    pub force: Vec<f64>,
+    pub slack: Vec<bool>,
+    pub unstretched_length: Vec<f64>,
+}
+
+impl PeriodicStatics {
+    pub fn solve(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
+        let mut section = catenary.clone();
+        section.spans = Some(SECTION_SPANS);
+        let l = section.span_length;
+        let mut required: Vec<f64> = (0..=SECTION_SPANS).map(|k| k as f64 * l).collect();
+        for k in 0..SECTION_SPANS {
+            required.extend(section.droppers.positions.iter().map(|&x| k as f64 * l + x));
+        }
+        let mesh = Mesh::with_required_nodes(0.0, section.length(), &required, target_element_length);
+        let structure = Structure::assemble(&section, mesh, gravity);
+        let lengths = dropper_lengths(&structure, &section)?;
+        let solution = solve_statics(&structure, &section, &lengths)?;
+        let n = section.droppers.positions.len();
+        let span = CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n;
+        Ok(PeriodicStatics {
+            span_length: l,
+            linear_force: solution.dropper_linear_force[span.clone()].to_vec(),
+            force: solution.dropper_force[span.clone()].to_vec(),
+            slack: solution.dropper_slack[span.clone()].to_vec(),
+            unstretched_length: solution.unstretched_length[span].to_vec(),
+            mesh: structure.mesh,
+            solution,
+        })
+    }
+
+    /// Static displacement of `wire` at line position x (m), periodic in the span.
+    pub fn displacement(&self, wire: Wire, x: f64) -> f64 {
+        let local = CENTRAL_SPAN as f64 * self.span_length + x.rem_euclid(self.span_length);
+        self.mesh.displacement_at(self.mesh.locate(local), wire).dot(&self.solution.displacement)
+    }
+}

@@ -1,0 +1,183 @@
+//! Masts, steady arms and droppers travelling through the moving-frame domain at -v.
+//!
+//! A support at line position x sits at `zeta = x - v t`. The supports inside the domain are
+//! enumerated every step from the periodic pattern of one span; each one's coupling is evaluated
+//! through the shape functions at its current position and scaled by a smooth fade factor near the
+//! domain ends, so that supports enter and leave without a jump in stiffness. Dropper states
+//! (slack or taut) follow the dropper, kept in a ring indexed by the dropper's global number.
+
+use crate::dropper::Dropper;
+use crate::element::point::SparseVector;
+use crate::mesh::{Mesh, Wire};
+
+/// One kind of support of the periodic pattern.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SupportKind {
+    /// Carrier-wire support spring (N/m).
+    Mast { stiffness: f64 },
+    /// Contact-wire support spring (N/m).
+    SteadyArm { stiffness: f64 },
+    /// Dropper `index` of the span.
+    Dropper { index: usize },
+}
+
+/// A support of the periodic pattern: position within the span (m) and kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatternEntry {
+    pub offset: f64,
+    pub kind: SupportKind,
+}
+
+/// A spring coupling currently in the domain (mast or steady arm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpringCoupling {
+    /// Displacement vector at the support: w(zeta) = g . q.
+    pub g: SparseVector,
+    /// Faded stiffness (N/m).
+    pub stiffness: f64,
+}
+
+/// A dropper currently in the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActiveDropper {
+    /// Dropper law with faded stiffness and static forces.
+    pub law: Dropper,
+    /// Global dropper number along the line.
+    pub id: i64,
+    /// Ring slot of its state.
+    pub slot: usize,
+    /// Position along the line x (m).
+    pub position: f64,
+}
+
+/// Smooth 0 -> 1 over `length` from either domain end (quintic smoothstep: C2 continuous, so the
+/// stiffness and its first two derivatives in time enter without jumps).
+pub fn fade(zeta: f64, start: f64, end: f64, length: f64) -> f64 {
+    let d = (zeta - start).min(end - zeta);
+    if d <= 0.0 {
+        return 0.0;
+    }
+    if length <= 0.0 || d >= length {
+        return 1.0;
+    }
+    let u = d / length;
+    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+}
+
+/// The travelling supports and the dropper-state ring.
+#[derive(Clone, Debug)]
+pub struct Travelling {
+    pub pattern: Vec<PatternEntry>,
+    pub span_length: f64,
+    /// Train speed v (m/s).
+    pub speed: f64,
+    pub fade_length: f64,
+    pub droppers_per_span: usize,
+    /// Static dropper data per dropper of a span: F_lin, T_s (N), slack.
+    pub linear_force: Vec<f64>,
+    pub static_force: Vec<f64>,
+    pub static_slack: Vec<bool>,
+    pub dropper_stiffness: f64,
+    pub one_sided: bool,
+    /// Supports in the domain now (capacity fixed at build).
+    pub springs: Vec<SpringCoupling>,
+    pub droppers: Vec<ActiveDropper>,
+    /// Ring of dropper states: global id occupying each slot (-1: none) and its slack flag.
+    ring_id: Vec<i64>,
+    pub ring_slack: Vec<bool>,
+    /// Step of each slot's last state change (0: none).
+    pub ring_last_switch: Vec<u64>,
+}
+
+impl Travelling {
+    #[allow(clippy::too_many_arguments)] // the pattern, its static data and the domain: built once
+    pub fn new(
+        pattern: Vec<PatternEntry>,
+        span_length: f64,
+        speed: f64,
+        fade_length: f64,
+        domain_length: f64,
+        linear_force: Vec<f64>,
+        static_force: Vec<f64>,
+        static_slack: Vec<bool>,
+        dropper_stiffness: f64,
+        one_sided: bool,
+    ) -> Self {
+        let droppers_per_span = linear_force.len();
+        let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
+        let springs_per_span = pattern.len() - droppers_per_span;
+        let max_droppers = spans_in_domain * droppers_per_span;
+        let ring = max_droppers + droppers_per_span + 1;
+        Travelling {
+            pattern,
+            span_length,
+            speed,
+            fade_length,
+            droppers_per_span,
+            linear_force,
+            static_force,
+            static_slack,
+            dropper_stiffness,
+            one_sided,
+            springs: Vec::with_capacity(spans_in_domain * springs_per_span),
+            droppers: Vec::with_capacity(max_droppers),
+            ring_id: vec![-1; ring],
+            ring_slack: vec![false; ring],
+            ring_last_switch: vec![0; ring],
+        }
+    }
+
+    /// Most droppers that can be in the domain at once.
+    pub fn dropper_capacity(&self) -> usize {
+        self.droppers.capacity()
+    }
+
+    /// Enumerates the supports inside the domain at time t. Droppers entering get their static
+    /// state. Allocates nothing.
+    pub fn update(&mut self, mesh: &Mesh, t: f64) {
+        self.springs.clear();
+        self.droppers.clear();
+        let (start, end) = (mesh.start(), mesh.end());
+        let shift = self.speed * t;
+        let l = self.span_length;
+        // Spans whose supports can be inside: x = j L + offset, zeta = x - v t in (start, end).
+        let j_first = ((start + shift) / l).floor() as i64 - 1;
+        let j_last = ((end + shift) / l).ceil() as i64;
+        for j in j_first..=j_last {
+            for entry in &self.pattern {
+                let x = j as f64 * l + entry.offset;
+                let zeta = x - shift;
+                let f = fade(zeta, start, end, self.fade_length);
+                if f <= 0.0 {
+                    continue;
+                }
+                let loc = mesh.locate(zeta);
+                match entry.kind {
+                    SupportKind::Mast { stiffness } => self
+                        .springs
+                        .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Carrier), stiffness: f * stiffness }),
+                    SupportKind::SteadyArm { stiffness } => self
+                        .springs
+                        .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Contact), stiffness: f * stiffness }),
+                    SupportKind::Dropper { index } => {
+                        let id = j * self.droppers_per_span as i64 + index as i64;
+                        let slot = id.rem_euclid(self.ring_id.len() as i64) as usize;
+                        if self.ring_id[slot] != id {
+                            self.ring_id[slot] = id;
+                            self.ring_slack[slot] = self.static_slack[index];
+                            self.ring_last_switch[slot] = 0;
+                        }
+                        let law = Dropper {
+                            elongation: mesh.relative_displacement_at(loc),
+                            stiffness: f * self.dropper_stiffness,
+                            linear_static_force: f * self.linear_force[index],
+                            static_force: f * self.static_force[index],
+                            one_sided: self.one_sided,
+                        };
+                        self.droppers.push(ActiveDropper { law, id, slot, position: x });
+                    }
+                }
+            }
+        }
+    }
+}

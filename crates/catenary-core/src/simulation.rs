@@ -1,0 +1,127 @@
+//! What every simulation (resting or moving frame) offers the run driver, the recorder and the
+//! step-wise co-simulation API. `observe` writes into buffers sized once, so recording allocates
+//! nothing in the loop.
+
+use crate::error::{ModelError, StepError};
+use crate::scenario::{Frame, Scenario};
+
+/// Counters of the dropper active-set iteration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActiveSetStatistics {
+    /// Solves beyond the first, summed over steps.
+    pub extra_iterations: u64,
+    /// Steps whose set did not settle within the iteration limit.
+    pub unsettled_steps: u64,
+    /// Factorisations of the effective matrix (including the first).
+    pub factorizations: u64,
+    /// Dropper state changes between consecutive steps.
+    pub switches: u64,
+    /// Switches undone on the very next step (chattering).
+    pub reversals: u64,
+}
+
+/// Widths of the vector-valued outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OutputWidths {
+    /// Values of `support_uplift` per sample.
+    pub supports: usize,
+    /// Values of the dropper signals per sample.
+    pub droppers: usize,
+}
+
+/// One sample of every output, written by [`Simulation::observe`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observation {
+    /// Time t (s).
+    pub time: f64,
+    /// Load position along the line x_p (m).
+    pub pantograph_position: f64,
+    /// Dynamic contact-wire displacement at the contact point (m).
+    pub contact_point_displacement: f64,
+    /// Static + dynamic contact-wire height at the contact point (m).
+    pub contact_point_height: f64,
+    /// d/dt and d^2/dt^2 of the contact-point displacement along the load path (m/s, m/s^2).
+    pub contact_point_velocity: f64,
+    pub contact_point_acceleration: f64,
+    /// Contact-wire dynamic displacement at supports (m), (widths.supports).
+    pub support_uplift: Vec<f64>,
+    /// Dropper tension (N), slack flag (1/0) and position along the line (m), (widths.droppers);
+    /// NaN where fewer droppers than the width are present (moving frame).
+    pub dropper_force: Vec<f64>,
+    pub dropper_slack: Vec<f64>,
+    pub dropper_position: Vec<f64>,
+}
+
+impl Observation {
+    pub fn with_widths(w: OutputWidths) -> Self {
+        Observation {
+            time: 0.0,
+            pantograph_position: 0.0,
+            contact_point_displacement: 0.0,
+            contact_point_height: 0.0,
+            contact_point_velocity: 0.0,
+            contact_point_acceleration: 0.0,
+            support_uplift: vec![0.0; w.supports],
+            dropper_force: vec![0.0; w.droppers],
+            dropper_slack: vec![0.0; w.droppers],
+            dropper_position: vec![0.0; w.droppers],
+        }
+    }
+}
+
+/// Static description of a model (for files and the Python API; allocates).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ModelDescription {
+    pub frame: &'static str,
+    pub dof: usize,
+    /// Time step (s).
+    pub time_step: f64,
+    /// Mesh node positions (m; zeta in the moving frame), (n_nodes).
+    pub node_positions: Vec<f64>,
+    /// Mast positions along the line (m; those of one span in the moving frame).
+    pub mast_positions: Vec<f64>,
+    /// Dropper positions along the line (m; those of one span in the moving frame).
+    pub dropper_positions: Vec<f64>,
+    /// Unstretched dropper lengths (m), static dropper tension (N), static slack (1/0).
+    pub dropper_unstretched_length: Vec<f64>,
+    pub static_dropper_force: Vec<f64>,
+    pub static_dropper_slack: Vec<f64>,
+    /// Static wire displacements from their reference lines at `static_positions` (m).
+    pub static_positions: Vec<f64>,
+    pub static_carrier_displacement: Vec<f64>,
+    pub static_contact_displacement: Vec<f64>,
+}
+
+/// A catenary simulation advanced step by step.
+pub trait Simulation: Send {
+    fn frame(&self) -> Frame;
+    fn dof_count(&self) -> usize;
+    /// Time step dt (s).
+    fn time_step(&self) -> f64;
+    /// Steps the scenario's duration asks for.
+    fn planned_steps(&self) -> u64;
+    /// Steps taken.
+    fn step_index(&self) -> u64;
+    /// Time t (s).
+    fn time(&self) -> f64 {
+        self.step_index() as f64 * self.time_step()
+    }
+    /// Advances one step. Allocates nothing.
+    fn step(&mut self) -> Result<(), StepError>;
+    /// Upward force on the contact wire at the contact point for the coming steps (N).
+    fn set_contact_force(&mut self, force: f64);
+    fn contact_force(&self) -> f64;
+    fn output_widths(&self) -> OutputWidths;
+    /// Writes the current outputs. Allocates nothing.
+    fn observe(&self, out: &mut Observation);
+    fn active_set(&self) -> ActiveSetStatistics;
+    fn describe(&self) -> ModelDescription;
+}
+
+/// Builds the simulation the scenario's frame asks for.
+pub fn build(scenario: &Scenario) -> Result<Box<dyn Simulation>, ModelError> {
+    Ok(match scenario.frame {
+        Frame::Resting => Box::new(crate::resting::RestingSimulation::from_scenario(scenario)?),
+        Frame::Moving => Box::new(crate::moving::MovingSimulation::from_scenario(scenario)?),
+    })
+}

@@ -1,0 +1,80 @@
+"""Step-wise simulation for co-simulation and hardware-in-the-loop: set the contact force, advance,
+read the contact point. The same Rust stepping code serves the batch ``simulate``."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _core
+from .scenario import Scenario
+
+
+class ContactPoint(NamedTuple):
+    """Contact-wire motion at the contact point (dynamic part, upwards)."""
+
+    displacement: float  #: m
+    velocity: float  #: m/s, along the pantograph's path
+    acceleration: float  #: m/s^2, along the pantograph's path
+
+
+class Simulation:
+    """A catenary advanced step by step; the contact force is an input.
+
+    >>> sim = Simulation("paper-linear")
+    >>> sim.step(contact_force=112.0)      # one step of sim.time_step seconds
+    ContactPoint(displacement=..., velocity=..., acceleration=...)
+    """
+
+    def __init__(self, scenario: Scenario | str) -> None:
+        if not isinstance(scenario, Scenario):
+            scenario = Scenario.resolve(scenario)
+        self.scenario = scenario
+        self._stepper = _core.Stepper(scenario.text, list(scenario.overrides))
+
+    @property
+    def time(self) -> float:
+        """Simulated time (s)."""
+        return self._stepper.time
+
+    @property
+    def time_step(self) -> float:
+        """Step length (s)."""
+        return self._stepper.time_step
+
+    @property
+    def dof(self) -> int:
+        return self._stepper.dof
+
+    @property
+    def frame(self) -> str:
+        return self._stepper.frame
+
+    @property
+    def contact_force(self) -> float:
+        """Upward force on the contact wire at the contact point for the coming steps (N)."""
+        return self._stepper.contact_force
+
+    @contact_force.setter
+    def contact_force(self, value: float) -> None:
+        self._stepper.contact_force = float(value)
+
+    def step(self, contact_force: float | None = None, steps: int = 1) -> ContactPoint:
+        """Advances ``steps`` steps (natively, GIL released) with the given or current contact force."""
+        if contact_force is not None:
+            self.contact_force = contact_force
+        self._stepper.advance(int(steps))
+        return self.contact_point()
+
+    def contact_point(self) -> ContactPoint:
+        return ContactPoint(*self._stepper.contact_point())
+
+    def observe(self) -> dict[str, float | np.ndarray]:
+        """Every output signal now (units as in ``catenary_rt.signals.SIGNALS``)."""
+        return self._stepper.observe()
+
+    @property
+    def dropper_switches(self) -> tuple[int, int]:
+        """(dropper state switches, switches undone on the next step) so far."""
+        return self._stepper.dropper_switches()
