@@ -8,7 +8,7 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .errors import CatenaryError, ModelError, ScenarioError, StepError
+from .errors import CatenaryError, CatenaryWarning, ModelError, ScenarioError, StepError
 from .result import Result
 from .scenario import Scenario, builtin_scenarios
 from .simulate import simulate
@@ -21,6 +21,7 @@ except PackageNotFoundError:  # running from a source tree without installation
 
 __all__ = [
     "CatenaryError",
+    "CatenaryWarning",
     "ContactPoint",
     "ModelError",
     "Result",

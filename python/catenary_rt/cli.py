@@ -26,7 +26,9 @@ EXIT_INTERRUPTED = 130
 
 SetOption = Annotated[
     Optional[list[str]],
-    typer.Option("--set", help="Override a scenario value: --set integrator.duration=2.0 (repeatable)."),
+    typer.Option(
+        "--set", help="Override a scenario value: --set integrator.duration=2.0; an empty value removes the key (repeatable)."
+    ),
 ]
 
 

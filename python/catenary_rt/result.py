@@ -107,9 +107,9 @@ class Result:
                 d.attrs["unit"], d.attrs["description"] = SIGNALS[name]
             m = f.create_group("model")
             for name, values in self.model.items():
-                if name in MODEL_UNITS:
+                if isinstance(values, np.ndarray):
                     d = m.create_dataset(name, data=values)
-                    d.attrs["unit"], d.attrs["description"] = MODEL_UNITS[name]
+                    d.attrs["unit"], d.attrs["description"] = MODEL_UNITS.get(name, ("", ""))
                 else:
                     m.attrs[name] = values
             s = f.create_group("statistics")

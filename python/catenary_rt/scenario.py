@@ -60,9 +60,11 @@ class Scenario:
         """A copy with dotted keys set, e.g. ``with_overrides({"integrator.duration": 2.0})``.
 
         String values are TOML text (``'"one_sided"'`` for a string, ``"[1, 2]"`` for an array);
-        other values are converted."""
+        other values are converted; ``None`` removes the key."""
         items = dict(overrides or {}, **dotted)
-        extra = tuple((k, v if isinstance(v, str) else _toml_value(v)) for k, v in items.items())
+        extra = tuple(
+            (k, "" if v is None else v if isinstance(v, str) else _toml_value(v)) for k, v in items.items()
+        )
         return Scenario(self.text, self.overrides + extra, self.source)
 
     @property

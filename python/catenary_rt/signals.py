@@ -15,6 +15,7 @@ MODEL_UNITS: dict[str, tuple[str, str]] = {
     "dropper_unstretched_length": ("m", "unstretched dropper lengths"),
     "static_dropper_force": ("N", "static dropper tension"),
     "static_dropper_slack": ("1", "1 where the dropper is slack in the static state"),
-    "static_carrier_displacement": ("m", "static carrier-wire displacement from its reference line at each node"),
-    "static_contact_displacement": ("m", "static contact-wire displacement from its reference height at each node"),
+    "static_positions": ("m", "line positions of the static displacements (nodes; one span in the moving frame)"),
+    "static_carrier_displacement": ("m", "static carrier-wire displacement from its reference line at static_positions"),
+    "static_contact_displacement": ("m", "static contact-wire displacement from its reference height at static_positions"),
 }

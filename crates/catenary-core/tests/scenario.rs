@@ -99,3 +99,17 @@ fn unknown_builtin_lists_the_available_ones() {
     let err = builtin::load("paper-linaer").unwrap_err();
     assert!(err.to_string().contains("paper-linear-resting"), "{err}");
 }
+
+#[test]
+fn an_empty_override_removes_the_key() {
+    let text = builtin::text("paper-linear").unwrap();
+    let o = |k: &str, v: &str| (k.to_string(), v.to_string());
+    let s = Scenario::from_toml_with_overrides(
+        text,
+        &[o("integrator.scheme", "average_acceleration"), o("integrator.spectral_radius", "")],
+    )
+    .unwrap();
+    assert_eq!(s.integrator.spectral_radius, None);
+    let err = Scenario::from_toml_with_overrides(text, &[o("integrator.scheme", "average_acceleration")]).unwrap_err();
+    assert_eq!(err.key(), "integrator.spectral_radius");
+}

@@ -26,13 +26,25 @@ pub(super) fn parse_json(text: &str) -> Result<Scenario, ScenarioError> {
         .map_err(|e| ScenarioError::Invalid { key: e.path().to_string(), message: e.inner().to_string() })
 }
 
-/// Sets `a.b.c = value` (value in TOML syntax; a bare word is taken as a string).
+/// Sets `a.b.c = value` (value in TOML syntax; a bare word is taken as a string); an empty value
+/// removes the key.
 fn set_dotted(table: &mut toml::Table, key: &str, value: &str) -> Result<(), ScenarioError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    if value.trim().is_empty() {
+        let mut current = table;
+        for part in &parts[..parts.len() - 1] {
+            match current.get_mut(*part).and_then(|v| v.as_table_mut()) {
+                Some(t) => current = t,
+                None => return Ok(()),
+            }
+        }
+        current.remove(parts[parts.len() - 1]);
+        return Ok(());
+    }
     let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
         Ok(mut t) => t.remove("v").expect("just parsed"),
         Err(_) => toml::Value::String(value.to_string()),
     };
-    let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
         return Err(ScenarioError::Invalid {
             key: key.into(),

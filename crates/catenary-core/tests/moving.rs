@@ -1,0 +1,131 @@
+//! The moving-frame model against the resting frame and closed forms.
+
+mod common;
+use catenary_core::element::beam::{beam_element, BeamSection, UniformDamping};
+use catenary_core::moving::{MovingModel, MovingSimulation};
+use catenary_core::simulation::Simulation;
+use catenary_core::{Scenario, ScenarioError};
+use common::scenarios::paper;
+
+fn moving(overrides: &[(&str, &str)]) -> Scenario {
+    paper("paper-linear", overrides)
+}
+
+#[test]
+fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
+    let s = moving(&[
+        ("load.speed", "0.0"),
+        ("moving_frame.sponge_damping", "0.0"),
+        ("moving_frame.interior_length", "30.0"),
+    ]);
+    let m = MovingModel::build(&s).unwrap();
+    // Independent assembly of the resting-frame beam matrices on the same mesh.
+    let n = m.dof_count();
+    let mut mass = vec![0.0; n * n];
+    let mut damp = vec![0.0; n * n];
+    let mut stiff = vec![0.0; n * n];
+    for (wire, spec) in [
+        (catenary_core::mesh::Wire::Carrier, s.catenary.carrier_wire),
+        (catenary_core::mesh::Wire::Contact, s.catenary.contact_wire),
+    ] {
+        let section = BeamSection {
+            mass_per_length: spec.mass_per_length,
+            bending_stiffness: spec.bending_stiffness,
+            tension: spec.tension,
+        };
+        for e in 0..m.mesh.element_count() {
+            let el = beam_element(&section, m.mesh.element_length(e), 0.0, &UniformDamping(spec.damping));
+            let d = m.mesh.element_dofs(e, wire);
+            for i in 0..4 {
+                for j in 0..4 {
+                    mass[d[i] * n + d[j]] += el.mass[i][j];
+                    damp[d[i] * n + d[j]] += el.damping[i][j];
+                    stiff[d[i] * n + d[j]] += el.stiffness[i][j];
+                }
+            }
+        }
+    }
+    for (name, ours, reference) in [("M", &m.mass, &mass), ("C", &m.damping, &damp), ("K", &m.stiffness, &stiff)] {
+        let ours = ours.to_dense();
+        for i in (0..n).filter(|i| !m.constrained.contains(i)) {
+            for j in (0..n).filter(|j| !m.constrained.contains(j)) {
+                // Same terms summed in the same order: exactly equal.
+                assert_eq!(ours[i * n + j], reference[i * n + j], "{name}[{i}][{j}]");
+            }
+        }
+    }
+}
+
+/// Pinned–pinned beam with tension T under an upward point load P at c (closed form, see analytic.rs).
+fn closed_form(p: f64, c: f64, l: f64, x: f64, ei: f64, t: f64) -> f64 {
+    let k = (t / ei).sqrt();
+    let (a, b) = if x <= c { (x, l - c) } else { (l - x, c) };
+    let ratio = (k * (a + b - l)).exp() * (1.0 - (-2.0 * k * b).exp()) * (1.0 - (-2.0 * k * a).exp())
+        / (2.0 * (1.0 - (-2.0 * k * l).exp()));
+    p / t * (a * b / l - ratio / k)
+}
+
+/// Steady contact-point deflection of bare wires (supports negligible) under 100 N at 60 m/s.
+fn steady_deflection(variant: &str) -> f64 {
+    let s = moving(&[
+        ("catenary.droppers.stiffness", "1e-9"),
+        ("catenary.masts.stiffness", "1e-9"),
+        ("catenary.carrier_wire.damping", "0.0"),
+        ("catenary.contact_wire.damping", "0.0"),
+        ("load.gravity", "false"),
+        ("moving_frame.interior_length", "1.0"),
+        ("moving_frame.sponge_length", "20.0"),
+        ("moving_frame.sponge_damping", "40.0"),
+        ("moving_frame.sponge_exponent", "0.5"),
+        ("moving_frame.sponge_variant", &format!("\"{variant}\"")),
+        ("moving_frame.end_condition", "\"pinned\""),
+        ("integrator.duration", "12.0"),
+    ]);
+    let mut sim = MovingSimulation::from_scenario(&s).unwrap();
+    while !sim.finished() {
+        sim.step().unwrap();
+    }
+    let (w, v, _) = {
+        let mut o = catenary_core::simulation::Observation::with_widths(sim.output_widths());
+        sim.observe(&mut o);
+        (o.contact_point_displacement, o.contact_point_velocity, 0.0)
+    };
+    assert!(v.abs() < 1e-6, "not settled: velocity {v} m/s");
+    w
+}
+
+#[test]
+fn steady_deflection_uses_the_reduced_tension_and_the_frame_sponge_leaves_it_alone() {
+    // Moving frame at v: the steady state solves EI w'''' - (T - rhoA v^2) w'' = F delta: the
+    // static closed form with the reduced tension T - rhoA v^2 (= 11155 N for the contact wire).
+    let (ei, rho_a, t, v) = (150.0, 1.068, 15e3, 60.0);
+    let length = 41.0;
+    let exact = closed_form(100.0, length / 2.0, length, length / 2.0, ei, t - rho_a * v * v);
+    let frame = steady_deflection("frame");
+    // 0.3 m elements resolve the 0.12 m bending boundary layer only in part: 0.5 %.
+    assert!((frame - exact).abs() / exact < 5e-3, "frame sponge: {frame} m vs closed form {exact} m");
+    // The full tension would give 25 % less: the test tells the two apart.
+    let full_tension = closed_form(100.0, length / 2.0, length, length / 2.0, ei, t);
+    assert!((frame - full_tension).abs() / exact > 0.2);
+    // A sponge on the material velocity adds -beta v w' and drags the steady deflection.
+    let material = steady_deflection("material");
+    eprintln!(
+        "steady deflection: closed form {exact:.6} m, frame sponge {frame:.6} m, material sponge {material:.6} m"
+    );
+    assert!((material - exact).abs() / exact > 0.02, "material sponge {material} unexpectedly close to {exact}");
+}
+
+#[test]
+fn speeds_at_or_above_the_wave_speed_are_rejected_and_70_percent_warned() {
+    // Lowest wave speed: contact wire sqrt(15e3 / 1.068) = 118.51 m/s.
+    let err = Scenario::from_toml_with_overrides(
+        catenary_core::scenario::builtin::text("paper-linear").unwrap(),
+        &[("load.speed".into(), "118.6".into())],
+    )
+    .unwrap_err();
+    assert!(matches!(err, ScenarioError::OutOfRange { ref key, .. } if key == "load.speed"), "{err}");
+    assert!(err.to_string().contains("118.51"), "{err}");
+    let fast = moving(&[("load.speed", "90.0")]);
+    assert!(fast.warnings().iter().any(|w| w.contains("70 %")), "{:?}", fast.warnings());
+    assert!(moving(&[]).warnings().is_empty());
+}
