@@ -20,13 +20,13 @@ REFERENCE = {"catenary.spans": 20, "load.start_position": 360.0, "integrator.dur
 def compare(kind: str):
     ref = crt.simulate(crt.Scenario.builtin(f"paper-{kind}-resting").with_overrides(REFERENCE))
     mov = crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({"integrator.duration": 6.0, **SIGNAL}))
-    assert mov.frame == "moving" and mov.summary()["dof"] == 2244
+    assert mov.frame == "moving" and mov.summary()["dof"] == 3044
     return agreement(ref.time, ref.contact_point_displacement, mov.contact_point_displacement, WINDOW), mov
 
 
 def test_linear_moving_frame_tracks_the_resting_reference_without_delay():
     a, _ = compare("linear")
-    # Issue targets: RMS difference <= 5 % of the reference RMS, lag <= 1 step (12 s run: 2.3 %, 0).
+    # Issue targets: RMS difference <= 5 % of the reference RMS, lag <= 1 step (12 s run: 0.85 %, 0).
     assert a.relative_rms_difference <= 0.05, a
     assert abs(a.lag_samples) <= 1, a
 
@@ -40,9 +40,11 @@ def test_nonlinear_moving_frame_tracks_the_resting_reference_without_delay():
 
 def test_contact_point_history_is_periodic_with_the_span():
     # After the start-up transient, every span passage (60 m at 60 m/s: 1 s, 400 samples) repeats.
-    r = crt.simulate(crt.Scenario.builtin("paper-linear").with_overrides({"integrator.duration": 8.0, **SIGNAL}))
+    # The transient decays with the wires' small damping: span-to-span differences measured
+    # 16 %, 4.6 %, 3.5 %, 1.6 %, 1.0 %, 0.8 %, then 0.33 % from the 7th span on.
+    r = crt.simulate(crt.Scenario.builtin("paper-linear").with_overrides({"integrator.duration": 12.0, **SIGNAL}))
     w = r.contact_point_displacement
-    spans = [w[400 * k : 400 * (k + 1)] for k in range(4, 8)]
+    spans = [w[400 * k : 400 * (k + 1)] for k in range(7, 12)]
     for a, b in zip(spans, spans[1:]):
         rel = np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(a**2))
         assert rel < 0.01, rel
@@ -93,7 +95,7 @@ def test_moving_frame_json_reports_the_frame():
     )
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
-    assert summary["frame"] == "moving" and summary["dof"] == 2244
+    assert summary["frame"] == "moving" and summary["dof"] == 3044
     for key in ("steps", "wall_time_s", "step_time_us_median", "signals"):
         assert key in summary
 

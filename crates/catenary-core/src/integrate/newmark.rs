@@ -33,13 +33,13 @@ pub struct Newmark {
 
 impl Newmark {
     /// Plain Newmark with (gamma, beta).
-    pub fn newmark(gamma: f64, beta: f64) -> Self {
+    pub fn with_gamma_beta(gamma: f64, beta: f64) -> Self {
         Newmark { gamma, beta, alpha_m: 0.0, alpha_f: 0.0 }
     }
 
     /// gamma = 1/2, beta = 1/4: trapezoidal rule, energy conserving.
     pub fn average_acceleration() -> Self {
-        Self::newmark(0.5, 0.25)
+        Self::with_gamma_beta(0.5, 0.25)
     }
 
     /// Generalized-alpha with high-frequency spectral radius `rho_inf` in [0, 1].

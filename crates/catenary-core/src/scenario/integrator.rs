@@ -67,9 +67,9 @@ impl Integrator {
         use crate::integrate::Newmark;
         match self.scheme {
             Scheme::AverageAcceleration => Newmark::average_acceleration(),
-            Scheme::LinearAcceleration => Newmark::newmark(0.5, 1.0 / 6.0),
-            Scheme::Damped => Newmark::newmark(0.6, 0.3025),
-            Scheme::Custom => Newmark::newmark(self.gamma.unwrap_or(0.5), self.beta.unwrap_or(0.25)),
+            Scheme::LinearAcceleration => Newmark::with_gamma_beta(0.5, 1.0 / 6.0),
+            Scheme::Damped => Newmark::with_gamma_beta(0.6, 0.3025),
+            Scheme::Custom => Newmark::with_gamma_beta(self.gamma.unwrap_or(0.5), self.beta.unwrap_or(0.25)),
             Scheme::GeneralizedAlpha => {
                 Newmark::generalized_alpha(self.spectral_radius.unwrap_or(DEFAULT_SPECTRAL_RADIUS))
             }

@@ -55,11 +55,13 @@ pub struct MovingFrameSpec {
 fn default_sponge_length() -> f64 {
     24.0
 }
+// Chosen by the reflection study (docs/moving-frame.md): the best of the power-law profiles
+// scanned for L_sponge = 24 m over 2-20 Hz.
 fn default_sponge_damping() -> f64 {
-    20.0
+    60.0
 }
 fn default_sponge_exponent() -> f64 {
-    2.0
+    2.5
 }
 fn default_sponge_variant() -> SpongeVariant {
     SpongeVariant::Frame

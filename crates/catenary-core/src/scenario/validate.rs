@@ -109,7 +109,7 @@ fn frame(s: &Scenario) -> Check {
                 "m (up to the sponge length plus half the interior)",
             )?;
             let wave = c.lowest_wave_speed();
-            if !(s.load.speed < wave) {
+            if s.load.speed.is_nan() || s.load.speed >= wave {
                 return Err(ScenarioError::out_of_range("load.speed", s.load.speed, format!("< {wave:.2} m/s, the lowest wave speed sqrt(T / rhoA) of the wires: the moving-frame model needs T > rhoA v^2")));
             }
             if c.droppers.clamp_mass_carrier > 0.0

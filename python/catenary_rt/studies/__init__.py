@@ -1,0 +1,1 @@
+"""Reusable numerical studies behind the examples and the documentation."""
