@@ -1,0 +1,97 @@
+"""Moving (real-time) frame against the resting-frame reference: the seed paper's Fig. 5 and 6 study.
+
+Prints a markdown table (interior length vs RMS difference, lag, DOF, step time) for the linear
+and the slack-dropper case, checks the reference's own convergence (halving element length and
+time step), and writes docs/figures/moving_vs_resting.png.
+
+    python examples/ex03_moving_vs_resting.py            # full study (about 2 minutes)
+    python examples/ex03_moving_vs_resting.py --quick    # default interior only, no refinement
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import catenary_rt as crt
+from catenary_rt.compare import agreement
+
+FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
+WINDOW = (2.0, 12.0)
+SIGNAL = {"outputs.signals": '["contact_point_displacement"]'}
+
+
+def reference(kind: str, refined: bool = False) -> crt.Result:
+    overrides = dict(SIGNAL)
+    if refined:
+        overrides.update({"mesh.target_element_length": 0.15, "integrator.time_step": 0.00125, "outputs.sample_interval": 0.0025})
+    return crt.simulate(crt.Scenario.builtin(f"paper-{kind}-resting").with_overrides(overrides))
+
+
+def moving(kind: str, interior: float) -> crt.Result:
+    return crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({"moving_frame.interior_length": interior, **SIGNAL}))
+
+
+def main(quick: bool = False) -> dict:
+    interiors = [180.0] if quick else [60.0, 120.0, 180.0]
+    rows = []
+    figures = {}
+    results = {}
+    for kind in ("linear", "nonlinear"):
+        ref = reference(kind)
+        results[kind] = {"reference": ref}
+        fine = None
+        if not quick:
+            fine = reference(kind, refined=True)
+            conv = agreement(ref.time, fine.contact_point_displacement, ref.contact_point_displacement, WINDOW)
+            figures[f"{kind}_reference_change_on_refinement"] = conv.relative_rms_difference
+        for interior in interiors:
+            mov = moving(kind, interior)
+            a = agreement(ref.time, ref.contact_point_displacement, mov.contact_point_displacement, WINDOW)
+            s = mov.summary()
+            rows.append((kind, interior, s["dof"], a, s["step_time_us_median"], s["active_set"]))
+            figures[f"{kind}_{interior:g}m"] = a.relative_rms_difference
+            results[kind][interior] = mov
+            if fine is not None:
+                b = agreement(ref.time, fine.contact_point_displacement, mov.contact_point_displacement, WINDOW)
+                figures[f"{kind}_{interior:g}m_vs_refined_reference"] = b.relative_rms_difference
+                figures[f"{kind}_{interior:g}m_vs_refined_reference_lag"] = b.lag_samples
+    print("| case | interior (m) | DOF | RMS difference | lag (steps) | median step (us) | dropper switches / s |")
+    print("|---|---|---|---|---|---|---|")
+    for kind, interior, dof, a, step_us, act in rows:
+        print(f"| {kind} | {interior:g} | {dof} | {100 * a.relative_rms_difference:.2f} % | {a.lag_samples} | {step_us:.0f} | {act['dropper_switches'] / 12.0:.0f} |")
+    for key, value in figures.items():
+        if key.endswith("refinement") or key.endswith("refined_reference"):
+            print(f"{key}: {100 * value:.3f} %")
+        elif key.endswith("_lag"):
+            print(f"{key}: {value} steps")
+    plot(results, interiors[-1])
+    return figures
+
+
+def plot(results: dict, interior: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    for ax, kind, title in zip(axes, ("linear", "nonlinear"), ("two-sided droppers, 100 N", "slack droppers, 200 N")):
+        ref = results[kind]["reference"]
+        mov = results[kind][interior]
+        ax.plot(ref.time, 1e3 * ref.contact_point_displacement, color="0.6", lw=1.6, label="resting frame, 34 spans")
+        ax.plot(mov.time, 1e3 * mov.contact_point_displacement, color="tab:red", lw=0.9, label=f"moving frame, {interior:g} m interior")
+        ax.set_ylabel("uplift (mm)")
+        ax.set_title(f"Table I catenary at 60 m/s, {title}")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right")
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURES / "moving_vs_resting.png", dpi=120)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    main(parser.parse_args().quick)

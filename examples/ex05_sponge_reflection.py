@@ -1,0 +1,76 @@
+"""Sponge-layer reflection coefficient vs frequency in the moving frame (1-20 Hz).
+
+Writes docs/figures/sponge_reflection.png and prints a markdown table of the energy reflection
+coefficient of the default layer (L = 24 m, beta_max = 60 kg/(s m), n = 2.5) and alternatives.
+Method: catenary_rt.studies.sponge (broadband force pulse, difference against a 1.5 km domain).
+
+    python examples/ex05_sponge_reflection.py            # all layers (about 1 minute)
+    python examples/ex05_sponge_reflection.py --quick    # default layer only
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from catenary_rt.studies.sponge import Sponge, reflection_spectrum
+
+FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
+DEFAULT = Sponge(length=24.0, damping=60.0, exponent=2.5)
+ALTERNATIVES = [
+    Sponge(length=24.0, damping=20.0, exponent=2.0),
+    Sponge(length=24.0, damping=200.0, exponent=2.0),
+    Sponge(length=24.0, damping=60.0, exponent=1.0),
+    Sponge(length=24.0, damping=60.0, exponent=2.5, variant="material"),
+    Sponge(length=12.0, damping=120.0, exponent=2.5),
+    Sponge(length=48.0, damping=30.0, exponent=2.5),
+]
+TABLE_FREQUENCIES = [1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0]
+
+
+def main(quick: bool = False) -> dict:
+    sponges = [DEFAULT] if quick else [DEFAULT, *ALTERNATIVES]
+    freq, spectra = reflection_spectrum(sponges)
+    band = (freq >= 2.0) & (freq <= 20.0)
+    print("| layer | " + " | ".join(f"{f:g} Hz" for f in TABLE_FREQUENCIES) + " | max 2-20 Hz |")
+    print("|---|" + "---|" * (len(TABLE_FREQUENCIES) + 1))
+    summary = {}
+    for s in sponges:
+        r = spectra[s.label]
+        at = [r[np.argmin(np.abs(freq - f))] for f in TABLE_FREQUENCIES]
+        worst = float(r[band].max())
+        summary[s.label] = {"max_2_20_Hz": worst, "at": dict(zip(TABLE_FREQUENCIES, map(float, at)))}
+        print(f"| {s.label} | " + " | ".join(f"{100 * x:.2f} %" for x in at) + f" | {100 * worst:.2f} % at {freq[band][np.argmax(r[band])]:.2f} Hz |")
+    plot(freq, spectra, sponges)
+    return summary
+
+
+def plot(freq, spectra, sponges) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    keep = (freq >= 0.8) & (freq <= 22)
+    for i, s in enumerate(sponges):
+        ax.semilogy(freq[keep], 100 * spectra[s.label][keep], lw=2.0 if i == 0 else 0.9, label=s.label + (" (default)" if i == 0 else ""))
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.axvspan(2, 20, color="0.95", zorder=0)
+    ax.set_xlabel("frequency in the moving frame (Hz)")
+    ax.set_ylabel("reflected energy (%)")
+    ax.set_ylim(1e-3, 300)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title("Sponge layers, Table I contact wire at 60 m/s")
+    fig.tight_layout()
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURES / "sponge_reflection.png", dpi=120)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    main(parser.parse_args().quick)
