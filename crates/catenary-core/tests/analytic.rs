@@ -21,13 +21,16 @@ fn eigenfrequencies_match_closed_form_first_ten_modes() {
     let beam = Beam::new(&CONTACT_WIRE, 60.0, 200);
     let free = beam.free_dofs();
     let (lambda, _) = generalized_eigen(&dense_submatrix(&beam.stiffness, &free), &dense_submatrix(&beam.mass, &free));
+    let mut worst = 0.0_f64;
     for n in 1..=10 {
         let fe = lambda[n - 1].sqrt();
         let exact = closed_form_omega(n, 60.0);
         let rel = (fe - exact).abs() / exact;
+        worst = worst.max(rel);
         // Cubic Hermite eigenvalue error ~ (n h / L)^4: ~1e-8 here; 0.1 % is the bar.
         assert!(rel < 1e-3, "mode {n}: FE {fe} rad/s vs closed form {exact} rad/s, rel {rel:e}");
     }
+    eprintln!("eigenfrequencies, modes 1-10: largest relative error {worst:e}");
 }
 
 /// Upward point load P at x = c on a pinned–pinned beam with tension, k^2 = T / EI.

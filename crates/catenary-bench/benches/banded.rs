@@ -1,0 +1,30 @@
+//! Factor vs solve of the moving frame's effective matrix at the default size (3044 DOF): decides
+//! between refactoring every step and a low-rank (Woodbury) update for the travelling couplings,
+//! which costs one solve per coupling in the domain (~40 for the three-span default) per step.
+
+use catenary_core::linalg::{BandedLu, BandedMatrix};
+use catenary_core::moving::MovingModel;
+use catenary_core::scenario::builtin;
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn effective() -> BandedMatrix {
+    let s = builtin::load("paper-linear").expect("built-in");
+    let m = MovingModel::build(&s).expect("model");
+    let (cm, cc, ck) = s.integrator.newmark().effective_coefficients(s.integrator.time_step);
+    let mut k = m.mass.clone();
+    k.set_linear_combination(&[(cm, &m.mass), (cc, &m.damping), (ck, &m.stiffness)]);
+    k
+}
+
+fn banded(c: &mut Criterion) {
+    let a = effective();
+    let mut lu = BandedLu::factor(&a).expect("factorable");
+    let mut x = vec![1.0; a.dim()];
+    let mut group = c.benchmark_group("moving_effective_3044");
+    group.bench_function("refactor", |b| b.iter(|| lu.refactor(&a).expect("factor")));
+    group.bench_function("solve", |b| b.iter(|| lu.solve_in_place(&mut x)));
+    group.finish();
+}
+
+criterion_group!(benches, banded);
+criterion_main!(benches);
