@@ -6,7 +6,20 @@ use proptest::prelude::*;
 
 /// Random banded matrix, made diagonally dominant (the class Newmark produces: M-dominated).
 fn banded_strategy() -> impl Strategy<Value = (BandedMatrix, Vec<f64>)> {
-    (1usize..120, 0usize..8, 0usize..8).prop_flat_map(|(n, kl, ku)| {
+    band_strategy(1usize..120, 0usize..8, 0usize..8)
+}
+
+/// The catenary's band (kl = ku = 7), which takes the compile-time kernels above n = 16.
+fn catenary_band_strategy() -> impl Strategy<Value = (BandedMatrix, Vec<f64>)> {
+    band_strategy(1usize..300, 7usize..8, 7usize..8)
+}
+
+fn band_strategy(
+    n: std::ops::Range<usize>,
+    kl: std::ops::Range<usize>,
+    ku: std::ops::Range<usize>,
+) -> impl Strategy<Value = (BandedMatrix, Vec<f64>)> {
+    (n, kl, ku).prop_flat_map(|(n, kl, ku)| {
         let w = kl + ku + 1;
         (proptest::collection::vec(-1.0f64..1.0, n * w), proptest::collection::vec(-1.0f64..1.0, n)).prop_map(
             move |(vals, b)| {
@@ -28,6 +41,17 @@ proptest! {
 
     #[test]
     fn banded_lu_matches_dense_lu((a, b) in banded_strategy()) {
+        check_against_dense(a, b)?;
+    }
+
+    #[test]
+    fn catenary_band_lu_matches_dense_lu((a, b) in catenary_band_strategy()) {
+        check_against_dense(a, b)?;
+    }
+}
+
+fn check_against_dense(a: BandedMatrix, b: Vec<f64>) -> Result<(), TestCaseError> {
+    {
         let n = a.dim();
         let mut x = b.clone();
         BandedLu::factor(&a).unwrap().solve_in_place(&mut x);
@@ -47,6 +71,7 @@ proptest! {
             prop_assert!((y[i] - y_dense[i]).abs() <= 1e-12 * (1.0 + y_dense[i].abs()));
         }
     }
+    Ok(())
 }
 
 #[test]

@@ -135,22 +135,43 @@ impl BandedMatrix {
     pub fn mul_vec_scaled_add(&self, alpha: f64, x: &[f64], beta: f64, y: &mut [f64]) {
         assert_eq!(x.len(), self.n);
         assert_eq!(y.len(), self.n);
+        let update = |yi: &mut f64, s: f64| *yi = alpha * s + if beta == 0.0 { 0.0 } else { beta * *yi };
+        if self.lower == 7 && self.upper == 7 && self.n > 16 {
+            for i in 0..7 {
+                update(&mut y[i], self.row_dot(i, x));
+            }
+            for i in 7..self.n - 7 {
+                update(&mut y[i], super::fixed::row_product::<7, 15>(&self.data, x, i));
+            }
+            for i in self.n - 7..self.n {
+                update(&mut y[i], self.row_dot(i, x));
+            }
+        } else {
+            for i in 0..self.n {
+                update(&mut y[i], self.row_dot(i, x));
+            }
+        }
+    }
+
+    /// Row i of A x, any band, clipped to the matrix.
+    #[inline]
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
         let w = self.width();
         let kl = self.lower;
-        for i in 0..self.n {
-            // Columns i - kl ..= i + ku clipped to 0..n.
-            let j0 = i.saturating_sub(kl);
-            let j1 = (i + self.upper + 1).min(self.n);
-            let row = &self.data[i * w + (j0 + kl - i)..i * w + (j1 + kl - i)];
-            let s: f64 = row.iter().zip(&x[j0..j1]).map(|(a, b)| a * b).sum();
-            y[i] = alpha * s + if beta == 0.0 { 0.0 } else { beta * y[i] };
-        }
+        let j0 = i.saturating_sub(kl);
+        let j1 = (i + self.upper + 1).min(self.n);
+        let row = &self.data[i * w + (j0 + kl - i)..i * w + (j1 + kl - i)];
+        row.iter().zip(&x[j0..j1]).map(|(a, b)| a * b).sum()
     }
 
     /// The whole band storage, rows back to back (for kernels that sweep several rows).
     #[inline]
     pub(crate) fn raw_mut(&mut self) -> &mut [f64] {
         &mut self.data
+    }
+    #[inline]
+    pub(crate) fn raw(&self) -> &[f64] {
+        &self.data
     }
 
     /// Dense copy, row-major n x n (tests and small problems only).

@@ -67,18 +67,45 @@ impl BandedLu {
     }
 
     fn factor_in_place(&mut self) -> Result<(), FactorError> {
+        if self.factors.lower() == 7 && self.factors.upper() == 7 {
+            self.factor_fixed::<7, 7, 15>()
+        } else {
+            self.factor_generic(0, self.factors.dim())
+        }
+    }
+
+    /// Checks pivot k and returns its reciprocal.
+    #[inline(always)]
+    fn pivot(&mut self, k: usize) -> Result<f64, FactorError> {
+        let scale = self.factors.row_max_abs(k);
+        let pivot = self.factors.get(k, k);
+        if !pivot.is_finite() || pivot.abs() <= PIVOT_TOLERANCE * scale || pivot == 0.0 {
+            return Err(FactorError::SingularPivot { index: k, value: pivot });
+        }
+        let inv = 1.0 / pivot;
+        self.inv_pivot[k] = inv;
+        Ok(inv)
+    }
+
+    /// Interior pivots with the compile-time band kernel, the last ones generic.
+    fn factor_fixed<const KL: usize, const KU: usize, const W: usize>(&mut self) -> Result<(), FactorError> {
+        let n = self.factors.dim();
+        let interior_end = n.saturating_sub(KL.max(KU));
+        for k in 0..interior_end {
+            let inv = self.pivot(k)?;
+            super::fixed::eliminate::<KL, KU, W>(self.factors.raw_mut(), k, inv);
+        }
+        self.factor_generic(interior_end, n)
+    }
+
+    /// Gaussian elimination of pivots `from..to`, any band.
+    fn factor_generic(&mut self, from: usize, to: usize) -> Result<(), FactorError> {
         let n = self.factors.dim();
         let kl = self.factors.lower();
         let ku = self.factors.upper();
         let w = self.factors.width();
-        for k in 0..n {
-            let scale = self.factors.row_max_abs(k);
-            let pivot = self.factors.get(k, k);
-            if !pivot.is_finite() || pivot.abs() <= PIVOT_TOLERANCE * scale || pivot == 0.0 {
-                return Err(FactorError::SingularPivot { index: k, value: pivot });
-            }
-            let inv = 1.0 / pivot;
-            self.inv_pivot[k] = inv;
+        for k in from..to {
+            let inv = self.pivot(k)?;
             let i_end = (k + kl).min(n - 1);
             let j_end = (k + ku).min(n - 1);
             let data = self.factors.raw_mut();
@@ -105,27 +132,72 @@ impl BandedLu {
     pub fn solve_in_place(&self, x: &mut [f64]) {
         let n = self.factors.dim();
         assert_eq!(x.len(), n);
-        let kl = self.factors.lower();
-        let ku = self.factors.upper();
-        // Forward substitution with the unit lower triangle.
-        for i in 0..n {
-            let j0 = i.saturating_sub(kl);
+        if self.factors.lower() == 7 && self.factors.upper() == 7 && n > 16 {
+            self.solve_fixed::<7, 7, 15>(x);
+        } else {
+            self.solve_generic(x);
+        }
+    }
+
+    fn solve_fixed<const KL: usize, const KU: usize, const W: usize>(&self, x: &mut [f64]) {
+        let n = self.factors.dim();
+        let data = self.factors.raw();
+        // Columns 0..n-KL push their contributions down; the last KL rows still need the
+        // contributions of their own last columns, i.e. the entries of L inside the trailing block.
+        super::fixed::forward_columns::<KL, W>(data, x);
+        for i in n - KL + 1..n {
             let row = self.factors.row(i);
             let mut s = x[i];
-            for j in j0..i {
-                s -= row[j + kl - i] * x[j];
+            for j in n - KL..i {
+                s -= row[j + KL - i] * x[j];
             }
             x[i] = s;
         }
-        // Back substitution with U.
-        for i in (0..n).rev() {
-            let j1 = (i + ku).min(n - 1);
-            let row = self.factors.row(i);
-            let mut s = x[i];
-            for j in i + 1..=j1 {
-                s -= row[j + kl - i] * x[j];
+        super::fixed::backward_columns::<KL, KU, W>(data, &self.inv_pivot, x);
+        // Columns KU-1 down to 0: finalise and push to the rows above, which the kernel's
+        // window (k >= KU) does not reach.
+        for k in (0..KU).rev() {
+            let xk = x[k] * self.inv_pivot[k];
+            x[k] = xk;
+            for d in 1..=k {
+                x[k - d] -= data[(k - d) * W + KL + d] * xk;
             }
-            x[i] = s * self.inv_pivot[i];
         }
+    }
+
+    fn solve_generic(&self, x: &mut [f64]) {
+        let n = self.factors.dim();
+        for i in 0..n {
+            self.forward_generic(x, i);
+        }
+        for i in (0..n).rev() {
+            self.backward_generic(x, i);
+        }
+    }
+
+    /// Forward substitution of row i with the unit lower triangle.
+    #[inline]
+    fn forward_generic(&self, x: &mut [f64], i: usize) {
+        let kl = self.factors.lower();
+        let row = self.factors.row(i);
+        let mut s = x[i];
+        for j in i.saturating_sub(kl)..i {
+            s -= row[j + kl - i] * x[j];
+        }
+        x[i] = s;
+    }
+
+    /// Back substitution of row i with U.
+    #[inline]
+    fn backward_generic(&self, x: &mut [f64], i: usize) {
+        let n = self.factors.dim();
+        let kl = self.factors.lower();
+        let j1 = (i + self.factors.upper()).min(n - 1);
+        let row = self.factors.row(i);
+        let mut s = x[i];
+        for j in i + 1..=j1 {
+            s -= row[j + kl - i] * x[j];
+        }
+        x[i] = s * self.inv_pivot[i];
     }
 }

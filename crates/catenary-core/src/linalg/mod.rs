@@ -1,6 +1,7 @@
 //! Banded linear algebra: storage and matrix-vector products ([`banded`]) and an LU factorisation
 //! without pivoting ([`lu`]) for the diagonally dominant effective matrices of Newmark's method.
 pub mod banded;
+mod fixed;
 pub mod lu;
 
 pub use banded::BandedMatrix;
