@@ -5,14 +5,16 @@
 //! vectorise. Rows away from the matrix edges take these paths; the first and last KL or KU rows
 //! keep the generic code. What it buys is measured in `benches/moving_step.rs`.
 
-/// `a . b` for fixed-size segments.
+/// `a . b` for fixed-size segments, with four partial sums: a single running sum would make each
+/// row wait on N dependent additions (strict floating-point order forbids the compiler to split
+/// it); four chains quarter that latency.
 #[inline(always)]
 fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
-    let mut s = 0.0;
+    let mut s = [0.0; 4];
     for j in 0..N {
-        s += a[j] * b[j];
+        s[j % 4] += a[j] * b[j];
     }
-    s
+    (s[0] + s[1]) + (s[2] + s[3])
 }
 
 #[inline(always)]

@@ -68,10 +68,23 @@ impl BandedLu {
 
     fn factor_in_place(&mut self) -> Result<(), FactorError> {
         if self.factors.lower() == 7 && self.factors.upper() == 7 {
+            #[cfg(target_arch = "x86_64")]
+            if super::simd::avx2_fma() {
+                // SAFETY: the CPU supports the features the function is compiled for.
+                return unsafe { self.factor_catenary_avx2() };
+            }
             self.factor_fixed::<7, 7, 15>()
         } else {
             self.factor_generic(0, self.factors.dim())
         }
+    }
+
+    /// The catenary-band kernel compiled for AVX2 + FMA (4-wide vectors): taken at run time where
+    /// the CPU has them.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn factor_catenary_avx2(&mut self) -> Result<(), FactorError> {
+        self.factor_fixed::<7, 7, 15>()
     }
 
     /// Checks pivot k and returns its reciprocal.
@@ -87,12 +100,22 @@ impl BandedLu {
         Ok(inv)
     }
 
-    /// Interior pivots with the compile-time band kernel, the last ones generic.
+    /// Interior pivots with the compile-time band kernel, the last ones generic. The pivot test
+    /// uses one scale for the whole matrix, its largest diagonal entry, instead of a scan of every
+    /// row (15 comparisons per pivot): the Newmark matrices are dominated by their diagonals.
+    #[inline(always)]
     fn factor_fixed<const KL: usize, const KU: usize, const W: usize>(&mut self) -> Result<(), FactorError> {
         let n = self.factors.dim();
         let interior_end = n.saturating_sub(KL.max(KU));
+        let scale = (0..n).fold(0.0_f64, |m, k| m.max(self.factors.raw()[k * W + KL].abs()));
         for k in 0..interior_end {
-            let inv = self.pivot(k)?;
+            let data = self.factors.raw_mut();
+            let pivot = data[k * W + KL];
+            if !pivot.is_finite() || pivot.abs() <= PIVOT_TOLERANCE * scale || pivot == 0.0 {
+                return Err(FactorError::SingularPivot { index: k, value: pivot });
+            }
+            let inv = 1.0 / pivot;
+            self.inv_pivot[k] = inv;
             super::fixed::eliminate::<KL, KU, W>(self.factors.raw_mut(), k, inv);
         }
         self.factor_generic(interior_end, n)
@@ -133,12 +156,25 @@ impl BandedLu {
         let n = self.factors.dim();
         assert_eq!(x.len(), n);
         if self.factors.lower() == 7 && self.factors.upper() == 7 && n > 16 {
+            #[cfg(target_arch = "x86_64")]
+            if super::simd::avx2_fma() {
+                // SAFETY: the CPU supports the features the function is compiled for.
+                unsafe { self.solve_catenary_avx2(x) };
+                return;
+            }
             self.solve_fixed::<7, 7, 15>(x);
         } else {
             self.solve_generic(x);
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn solve_catenary_avx2(&self, x: &mut [f64]) {
+        self.solve_fixed::<7, 7, 15>(x);
+    }
+
+    #[inline(always)]
     fn solve_fixed<const KL: usize, const KU: usize, const W: usize>(&self, x: &mut [f64]) {
         let n = self.factors.dim();
         let data = self.factors.raw();

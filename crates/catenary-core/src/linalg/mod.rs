@@ -3,6 +3,7 @@
 pub mod banded;
 mod fixed;
 pub mod lu;
+mod simd;
 
 pub use banded::BandedMatrix;
 pub use lu::{BandedLu, FactorError};
