@@ -64,3 +64,19 @@ pub enum StepError {
     #[error("the run is complete at step {step} (t = {time:.6} s)")]
     Finished { step: u64, time: f64 },
 }
+
+impl StepError {
+    /// `Diverged` when the largest displacement magnitude of the new state (m) is NaN or beyond
+    /// `limit` (m); the message says which. Formats only on failure (no allocation otherwise).
+    pub fn check_divergence(largest: f64, limit: f64, step: u64, time: f64) -> Result<(), StepError> {
+        if largest.is_nan() || largest > limit {
+            let reason = if largest.is_finite() {
+                format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
+            } else {
+                "the state is not finite".to_string()
+            };
+            return Err(StepError::Diverged { step, time, reason });
+        }
+        Ok(())
+    }
+}

@@ -372,16 +372,7 @@ impl MovingSimulation {
         }
         st.step = step;
         st.time = t_new;
-        let limit = m.scenario.integrator.divergence_limit;
-        if largest.is_nan() || largest > limit {
-            let reason = if largest.is_finite() {
-                format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
-            } else {
-                "the state is not finite".to_string()
-            };
-            return Err(StepError::Diverged { step, time: t_new, reason });
-        }
-        Ok(())
+        StepError::check_divergence(largest, m.scenario.integrator.divergence_limit, step, t_new)
     }
 }
 
