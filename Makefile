@@ -21,8 +21,11 @@ test-rust:
 test-python:
 	$(PYTHON) -m pytest -q
 
-bench:
+# Criterion micro-benchmarks, then the step-time study (production vs scipy, ~500 to ~1e5 DOF)
+# that regenerates docs/benchmarks/step-time-study.md and step_time_vs_dof.png.
+bench: install
 	$(CARGO) bench --locked -p catenary-bench
+	$(PYTHON) -m catenary_rt.bench.report
 
 lint:
 	$(CARGO) fmt --all --check

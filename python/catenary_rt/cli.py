@@ -131,6 +131,32 @@ def simulate(
         _fail("interrupted" + (f"; results so far saved in {output}" if output else ""), EXIT_INTERRUPTED)
 
 
+@app.command()
+def bench(
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
+    quick: Annotated[bool, typer.Option("--quick", help="Reduced set (under a minute).")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Step-time distribution of the moving-frame model: production vs scipy baseline, ~500 to ~1e5 DOF."""
+    from .bench.runner import run
+    from .progress import TerminalProgress
+
+    try:
+        with TerminalProgress("benchmark cases", enabled=not quiet) as progress:
+            result = run(quick=quick, progress=progress)
+    except CatenaryError as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    if as_json:
+        sys.stdout.write(json.dumps(result) + "\n")
+        return
+    typer.echo(f"{'case':<16} {'solver':<11} {'DOF':>7} {'steps':>6} {'median us':>10} {'p99 us':>9} {'p99.9 us':>9} {'max us':>9}")
+    for c in result["cases"]:
+        typer.echo(
+            f"{c['name']:<16} {c['solver']:<11} {c['dof']:>7} {c['steps']:>6} {c['median_us']:>10.1f} "
+            f"{c['p99_us']:>9.1f} {c['p999_us']:>9.1f} {c['max_us']:>9.1f}"
+        )
+
+
 def main() -> None:
     app()
 

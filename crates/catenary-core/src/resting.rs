@@ -18,7 +18,7 @@ use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix};
 use crate::mesh::{Mesh, Wire};
 use crate::scenario::{DropperKind, Frame, Scenario};
-use crate::simulation::{ActiveSetStatistics, ModelDescription, Observation, OutputWidths, Simulation};
+use crate::simulation::{ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation};
 use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
 
 /// Everything fixed during a run.
@@ -381,6 +381,23 @@ impl Simulation for RestingSimulation {
     }
     fn active_set(&self) -> ActiveSetStatistics {
         self.active_set
+    }
+    fn linear_system(&self) -> LinearSystem {
+        let m = &self.model;
+        LinearSystem {
+            mass: m.structure.mass.clone(),
+            damping: m.structure.damping.clone(),
+            stiffness: m.structure.stiffness.clone(),
+            constrained: m.structure.constrained.clone(),
+            scheme: m.scheme,
+            time_step: m.time_step,
+        }
+    }
+    fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
+        let m = &self.model;
+        let taut = m.droppers.iter().zip(&self.state.dropper_slack).filter(|(_, &s)| !s);
+        let couplings = taut.map(|(d, _)| (d.elongation, d.stiffness)).collect();
+        (couplings, m.load_vector(t, self.state.load_element, 1.0).0)
     }
     fn describe(&self) -> ModelDescription {
         let m = &self.model;

@@ -27,6 +27,7 @@ pub struct RunStatistics {
     /// Median, 99th percentile and maximum of the time per step (µs).
     pub step_time_us_median: f64,
     pub step_time_us_p99: f64,
+    pub step_time_us_p999: f64,
     pub step_time_us_max: f64,
     pub active_set: ActiveSetStatistics,
 }
@@ -89,6 +90,11 @@ impl Run {
         Ok(done)
     }
 
+    /// Per-step compute times (µs) recorded so far (every `timing_stride`-th step).
+    pub fn step_times_us(&self) -> &[f32] {
+        &self.step_times_us
+    }
+
     /// Runs to the end of the scenario.
     pub fn run_to_end(&mut self) -> Result<(), StepError> {
         self.advance(u64::MAX).map(|_| ())
@@ -113,6 +119,7 @@ impl Run {
             wall_time_s: self.wall.as_secs_f64(),
             step_time_us_median: pick(0.5),
             step_time_us_p99: pick(0.99),
+            step_time_us_p999: pick(0.999),
             step_time_us_max: pick(1.0),
             active_set: sim.active_set(),
         }

@@ -92,6 +92,19 @@ pub struct ModelDescription {
     pub static_contact_displacement: Vec<f64>,
 }
 
+/// The linear system behind a step, for baselines and analysis (allocates).
+#[derive(Clone, Debug)]
+pub struct LinearSystem {
+    pub mass: crate::linalg::BandedMatrix,
+    pub damping: crate::linalg::BandedMatrix,
+    /// Stiffness without supports and droppers (N/m).
+    pub stiffness: crate::linalg::BandedMatrix,
+    pub constrained: Vec<usize>,
+    pub scheme: crate::integrate::Newmark,
+    /// Time step (s).
+    pub time_step: f64,
+}
+
 /// A catenary simulation advanced step by step.
 pub trait Simulation: Send {
     fn frame(&self) -> Frame;
@@ -116,6 +129,14 @@ pub trait Simulation: Send {
     fn observe(&self, out: &mut Observation);
     fn active_set(&self) -> ActiveSetStatistics;
     fn describe(&self) -> ModelDescription;
+    /// Matrices and integrator of the dynamic system (allocates).
+    fn linear_system(&self) -> LinearSystem;
+    /// Point couplings `stiffness g g^T` (springs and taut droppers) at time t, and the contact
+    /// force's load vector per newton (allocates; for baselines).
+    fn couplings_at(
+        &self,
+        t: f64,
+    ) -> (Vec<(crate::element::point::SparseVector, f64)>, crate::element::point::SparseVector);
 }
 
 /// Builds the simulation the scenario's frame asks for.

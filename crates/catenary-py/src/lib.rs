@@ -141,6 +141,7 @@ impl PyRun {
         d.set_item("wall_time_s", s.wall_time_s)?;
         d.set_item("step_time_us_median", s.step_time_us_median)?;
         d.set_item("step_time_us_p99", s.step_time_us_p99)?;
+        d.set_item("step_time_us_p999", s.step_time_us_p999)?;
         d.set_item("step_time_us_max", s.step_time_us_max)?;
         d.set_item("active_set_extra_iterations", s.active_set.extra_iterations)?;
         d.set_item("active_set_unsettled_steps", s.active_set.unsettled_steps)?;
@@ -148,6 +149,12 @@ impl PyRun {
         d.set_item("dropper_switches", s.active_set.switches)?;
         d.set_item("dropper_switch_reversals", s.active_set.reversals)?;
         Ok(d)
+    }
+
+    /// Per-step compute times (us) of the timed steps so far.
+    fn step_times_us<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let t: Vec<f64> = self.run.step_times_us().iter().map(|&x| x as f64).collect();
+        t.into_pyarray(py)
     }
 
     /// Recorded samples: {"time": (n,), signal: (n,) or (n, width)}.
@@ -295,6 +302,49 @@ impl PyStepper {
 
     fn model_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         describe(py, self.sim.as_ref())
+    }
+
+    /// The dynamic system for baselines: banded matrices as (rows n x width, lower, upper),
+    /// constrained DOFs, Newmark / generalized-alpha parameters and the time step.
+    fn linear_system<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let l = self.sim.linear_system();
+        let d = PyDict::new(py);
+        for (name, m) in [("mass", &l.mass), ("damping", &l.damping), ("stiffness", &l.stiffness)] {
+            let rows: Vec<f64> = (0..m.dim()).flat_map(|i| m.row(i).to_vec()).collect();
+            let a = array(py, &rows).reshape([m.dim(), m.width()])?;
+            d.set_item(name, (a, m.lower(), m.upper()))?;
+        }
+        d.set_item("constrained", l.constrained)?;
+        d.set_item("gamma", l.scheme.gamma)?;
+        d.set_item("beta", l.scheme.beta)?;
+        d.set_item("alpha_m", l.scheme.alpha_m)?;
+        d.set_item("alpha_f", l.scheme.alpha_f)?;
+        d.set_item("time_step", l.time_step)?;
+        Ok(d)
+    }
+
+    /// Couplings at time t: (dofs (m x 8, -1 padded), coefficients (m x 8), stiffness (m) N/m),
+    /// and the contact force's load vector per newton as (dofs, coefficients).
+    fn couplings_at<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyDict>> {
+        let (couplings, load) = self.sim.couplings_at(t);
+        let m = couplings.len();
+        let mut dofs = vec![-1i64; m * 8];
+        let mut coefs = vec![0.0; m * 8];
+        let mut stiffness = vec![0.0; m];
+        for (r, (g, k)) in couplings.iter().enumerate() {
+            for j in 0..g.len {
+                dofs[r * 8 + j] = g.dofs[j] as i64;
+                coefs[r * 8 + j] = g.coef[j];
+            }
+            stiffness[r] = *k;
+        }
+        let d = PyDict::new(py);
+        d.set_item("dofs", dofs.into_pyarray(py).reshape([m, 8])?)?;
+        d.set_item("coefs", coefs.into_pyarray(py).reshape([m, 8])?)?;
+        d.set_item("stiffness", array(py, &stiffness))?;
+        d.set_item("load_dofs", load.dofs().iter().map(|&x| x as i64).collect::<Vec<_>>())?;
+        d.set_item("load_coefs", load.coefs().to_vec())?;
+        Ok(d)
     }
 }
 

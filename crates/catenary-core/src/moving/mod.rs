@@ -24,7 +24,7 @@ use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario, WireSpec};
-use crate::simulation::{ActiveSetStatistics, ModelDescription, Observation, OutputWidths, Simulation};
+use crate::simulation::{ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation};
 use periodic::PeriodicStatics;
 use sponge::SpongeDamping;
 use travelling::{PatternEntry, SupportKind, Travelling};
@@ -442,6 +442,28 @@ impl Simulation for MovingSimulation {
     }
     fn active_set(&self) -> ActiveSetStatistics {
         self.active_set
+    }
+    fn linear_system(&self) -> LinearSystem {
+        let m = &self.model;
+        LinearSystem {
+            mass: m.mass.clone(),
+            damping: m.damping.clone(),
+            stiffness: m.stiffness.clone(),
+            constrained: m.constrained.clone(),
+            scheme: m.scheme,
+            time_step: m.time_step,
+        }
+    }
+    fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
+        let mut supports = self.supports.clone();
+        supports.update(&self.model.mesh, t);
+        let mut out: Vec<(SparseVector, f64)> = supports.springs.iter().map(|s| (s.g, s.stiffness)).collect();
+        for d in &supports.droppers {
+            if !supports.ring_slack[d.slot] {
+                out.push((d.law.elongation, d.law.stiffness));
+            }
+        }
+        (out, self.model.contact_point)
     }
     fn describe(&self) -> ModelDescription {
         let m = &self.model;

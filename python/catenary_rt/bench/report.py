@@ -1,0 +1,91 @@
+"""Writes docs/benchmarks/step-time-study.md and step_time_vs_dof.png from a benchmark run.
+
+    python -m catenary_rt.bench.report                 # runs the full study (about 3 minutes)
+    python -m catenary_rt.bench.report --from run.json # from `catenary-rt bench --json` output
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+DOCS = Path(__file__).resolve().parents[3] / "docs" / "benchmarks"
+BUDGETS_US = {"400 Hz": 2500.0, "1 kHz": 1000.0, "10 kHz": 100.0}
+
+
+def plot(result: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for solver, style in (("production", "o-"), ("scipy", "s--")):
+        rows = sorted((c for c in result["cases"] if c["solver"] == solver), key=lambda c: c["dof"])
+        dof = [c["dof"] for c in rows]
+        ax.loglog(dof, [c["median_us"] for c in rows], style, label=f"{solver}: median")
+        if solver == "production":
+            ax.loglog(dof, [c["p999_us"] for c in rows], ":", color="tab:blue", label="production: p99.9")
+    for label, budget in BUDGETS_US.items():
+        ax.axhline(budget, color="0.5", lw=0.8)
+        ax.text(ax.get_xlim()[0] * 1.05, budget * 1.08, f"budget {label}", fontsize=8, color="0.3")
+    ax.set_xlabel("state dimension (DOF)")
+    ax.set_ylabel("time per step (us)")
+    ax.set_title("Moving-frame Newmark step (generalized-alpha, dt = 2.5 ms)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+
+
+def table(result: dict) -> str:
+    prod = {c["name"]: c for c in result["cases"] if c["solver"] == "production"}
+    scipy = {c["name"]: c for c in result["cases"] if c["solver"] == "scipy"}
+    lines = [
+        "| case | DOF | production median / p99 / p99.9 / max (us) | ns per DOF | scipy median (us) | speed-up |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, p in sorted(prod.items(), key=lambda kv: kv[1]["dof"]):
+        s = scipy.get(name)
+        lines.append(
+            f"| {name} | {p['dof']} | {p['median_us']:.1f} / {p['p99_us']:.1f} / {p['p999_us']:.1f} / {p['max_us']:.1f} "
+            f"({p['steps']} steps) | {1e3 * p['median_us'] / p['dof']:.1f} | "
+            + (f"{s['median_us']:.0f} ({s['steps']} steps) | {s['median_us'] / p['median_us']:.0f}x |" if s else "| |")
+        )
+    per_dof = [1e3 * p["median_us"] / p["dof"] for p in prod.values() if 1e3 <= p["dof"] <= 1.2e5]
+    lines.append("")
+    lines.append(f"Time per step per DOF between 1e3 and 1e5 DOF varies by {max(per_dof) / min(per_dof):.2f}x (target <= 1.5x).")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--from", dest="source", type=Path, help="JSON from `catenary-rt bench --json`")
+    args = parser.parse_args()
+    if args.source:
+        result = json.loads(args.source.read_text())
+    else:
+        from .runner import run
+
+        result = run()
+    plot(result, DOCS / "step_time_vs_dof.png")
+    text = (
+        "# Step time vs state dimension\n\n"
+        "Regenerate: `python -m catenary_rt.bench.report` (or `catenary-rt bench --json > run.json` and "
+        "`python -m catenary_rt.bench.report --from run.json`). Medians on one core of this 2-core shared "
+        "machine, production and scipy baseline measured in the same run; the scipy baseline "
+        "(`catenary_rt/bench/scipy_baseline.py`: scipy.sparse matrices, `splu` every step, same model and "
+        "step, equal to the production results to 1e-16 m) is timed over fewer steps.\n\n"
+        + table(result)
+        + "\n\n![step time vs DOF](step_time_vs_dof.png)\n"
+    )
+    (DOCS / "step-time-study.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,98 @@
+"""The step-time study: production (Rust) and scipy baseline over state dimensions ~500 to ~1e5.
+
+Cases vary the moving-frame domain (interior length) at the paper's 0.3 m elements, plus a
+coarse-mesh case for ~500 DOF and a 0.25 m mesh on the longest interior allowed (100 spans) for ~1e5; the paper case (Table I, one-span interior, 1444 DOF) is named
+``paper-linear``. Production times are per-step compute times from the Rust loop (no Python in it),
+over at least 1e4 steps after warm-up; the scipy baseline, one to two orders slower, is timed over
+fewer steps (``scipy_steps``), in the same run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _core
+from ..scenario import Scenario
+from .scipy_baseline import ScipyBaseline
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    interior_length: float  #: m
+    element_length: float  #: m
+
+
+#: (case, production steps, scipy steps)
+FULL = [
+    (Case("coarse-500", 60.0, 0.9), 10_000, 400),
+    (Case("paper-linear", 60.0, 0.3), 10_000, 400),
+    (Case("default-3044", 180.0, 0.3), 10_000, 200),
+    (Case("interior-702m", 702.0, 0.3), 10_000, 100),
+    (Case("interior-2202m", 2202.0, 0.3), 10_000, 40),
+    (Case("interior-6000m-h0.25", 6000.0, 0.25), 10_000, 10),
+]
+QUICK = [
+    (Case("coarse-500", 60.0, 0.9), 2_000, 50),
+    (Case("paper-linear", 60.0, 0.3), 2_000, 50),
+    (Case("interior-702m", 702.0, 0.3), 1_000, 10),
+]
+WARM_UP = 200
+
+
+def scenario(case: Case, steps: int) -> Scenario:
+    dt = 0.0025
+    return Scenario.builtin("paper-linear").with_overrides(
+        {
+            "moving_frame.interior_length": case.interior_length,
+            "mesh.target_element_length": case.element_length,
+            "integrator.duration": (steps + WARM_UP) * dt,
+            "outputs.signals": '["contact_point_displacement"]',
+            "outputs.sample_interval": 100 * dt,
+        }
+    )
+
+
+def _row(case: Case, solver: str, dof: int, steps: int, times_us) -> dict:
+    t = np.sort(np.asarray(times_us))
+    q = lambda p: float(t[min(len(t) - 1, int(round(p * (len(t) - 1))))])
+    return {
+        "name": case.name,
+        "solver": solver,
+        "dof": dof,
+        "dt_s": 0.0025,
+        "steps": steps,
+        "median_us": q(0.5),
+        "p99_us": q(0.99),
+        "p999_us": q(0.999),
+        "max_us": float(t[-1]),
+    }
+
+
+def production(case: Case, steps: int) -> dict:
+    """Rust step times after WARM_UP steps, from the run's own per-step timer."""
+    s = scenario(case, steps)
+    run = _core.Run(s.text, list(s.overrides))
+    run.advance(WARM_UP + steps)
+    stats = run.statistics()
+    # The run keeps every step's time: drop the warm-up steps.
+    times = run.step_times_us()[WARM_UP:]
+    return _row(case, "production", stats["dof"], steps, times)
+
+
+def scipy(case: Case, steps: int) -> dict:
+    baseline = ScipyBaseline(scenario(case, steps))
+    return _row(case, "scipy", baseline.n, steps, baseline.time_steps(steps, warm_up=5))
+
+
+def run(quick: bool = False, progress=None) -> dict:
+    plan = QUICK if quick else FULL
+    cases = []
+    for k, (case, steps, scipy_steps) in enumerate(plan):
+        cases.append(production(case, steps))
+        cases.append(scipy(case, scipy_steps))
+        if progress is not None:
+            progress(k + 1, len(plan))
+    return {"cases": cases}

@@ -1,0 +1,35 @@
+"""The benchmark harness: output shape and the scipy baseline's equivalence (timings are not tested)."""
+
+import json
+import subprocess
+
+import numpy as np
+
+import catenary_rt as crt
+from catenary_rt.bench.scipy_baseline import ScipyBaseline
+
+
+def test_scipy_baseline_is_the_same_model_and_step():
+    # A baseline that computed something else would make the speed-up meaningless.
+    s = crt.Scenario.builtin("paper-linear").with_overrides({"moving_frame.interior_length": 60.0})
+    base = ScipyBaseline(s)
+    sim = crt.Simulation(s)
+    for _ in range(60):
+        base.step()
+        sim.step()
+        # Same arithmetic up to summation order: agreement to 1e-12 of the 40 mm response.
+        assert abs(base.contact_point_displacement() - sim.contact_point().displacement) < 1e-12
+
+
+def test_bench_json_lists_every_case_for_both_solvers():
+    out = subprocess.run(["catenary-rt", "bench", "--quick", "--json"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    cases = result["cases"]
+    assert {c["solver"] for c in cases} == {"production", "scipy"}
+    paper = [c for c in cases if c["name"] == "paper-linear"]
+    assert {c["dof"] for c in paper} == {1444}
+    for c in cases:
+        assert set(c) == {"name", "solver", "dof", "dt_s", "steps", "median_us", "p99_us", "p999_us", "max_us"}
+        assert 0 < c["median_us"] <= c["p99_us"] <= c["p999_us"] <= c["max_us"]
+    assert np.all([c["steps"] >= 1000 for c in cases if c["solver"] == "production"])
