@@ -264,15 +264,17 @@ impl MovingSimulation {
         self.state.step >= self.model.step_count
     }
 
-    /// Factors the effective matrix for the supports now in the domain and the trial slack set.
-    fn factor(&mut self, step: u64, time: f64) -> Result<(), StepError> {
+    /// Factors the effective matrix for the supports now in the domain and the trial slack set,
+    /// solving `A a' = rhs` (in `work.rhs`) in the same sweep.
+    fn factor_and_solve(&mut self, step: u64, time: f64) -> Result<(), StepError> {
         let m = &self.model;
         let (_, _, ck) = m.scheme.effective_coefficients(m.time_step);
         let supports = &self.supports;
-        let trial = &self.work.trial_slack;
-        self.work
-            .lu
-            .refactor_modified(&m.effective_base, |k| {
+        let w = &mut self.work;
+        let trial = &w.trial_slack;
+        w.lu.refactor_modified_and_solve(
+            &m.effective_base,
+            |k| {
                 for s in &supports.springs {
                     k.add_outer(s.g.dofs(), s.g.coefs(), s.g.dofs(), s.g.coefs(), ck * s.stiffness);
                 }
@@ -282,8 +284,10 @@ impl MovingSimulation {
                         k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.law.stiffness);
                     }
                 }
-            })
-            .map_err(|source| StepError::Factor { step, time, source })?;
+            },
+            &mut w.rhs,
+        )
+        .map_err(|source| StepError::Factor { step, time, source })?;
         self.active_set.factorizations += 1;
         Ok(())
     }
@@ -318,14 +322,16 @@ impl MovingSimulation {
         let mut settled = false;
         for iteration in 0..max_iterations {
             // The supports moved, and each further iteration has a changed set: factor every time.
-            self.factor(step, t_new)?;
-            let (m, w) = (&self.model, &mut self.work);
-            w.rhs.copy_from_slice(&w.rhs_base);
-            for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
-                d.law.add_load(&w.u_pred, s, weight, &mut w.rhs);
+            {
+                let w = &mut self.work;
+                w.rhs.copy_from_slice(&w.rhs_base);
+                for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
+                    d.law.add_load(&w.u_pred, s, weight, &mut w.rhs);
+                }
+                self.model.zero_constrained(&mut w.rhs);
             }
-            m.zero_constrained(&mut w.rhs);
-            w.lu.solve_in_place(&mut w.rhs);
+            self.factor_and_solve(step, t_new)?;
+            let w = &mut self.work;
             w.solved_slack.clear();
             w.solved_slack.extend_from_slice(&w.trial_slack);
             let mut changed = false;
