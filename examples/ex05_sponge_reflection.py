@@ -1,7 +1,8 @@
 """Sponge-layer reflection coefficient vs frequency in the moving frame (1-20 Hz).
 
 Writes docs/figures/sponge_reflection.png and prints a markdown table of the energy reflection
-coefficient of the default layer (L = 24 m, beta_max = 60 kg/(s m), n = 2.5) and alternatives.
+coefficient of the default pair of layers (L = 24 m; trailing beta_max = 40 kg/(s m), n = 1.5;
+leading beta_max = 90 kg/(s m), n = 3.5) and alternatives.
 Method: catenary_rt.studies.sponge (broadband force pulse, difference against a 1.5 km domain).
 
     python examples/ex05_sponge_reflection.py            # all layers (about 1 minute)
@@ -18,8 +19,9 @@ import numpy as np
 from catenary_rt.studies.sponge import Sponge, reflection_spectrum
 
 FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
-DEFAULT = Sponge(length=24.0, damping=60.0, exponent=2.5)
+DEFAULT = Sponge(length=24.0, damping=40.0, exponent=1.5, leading_damping=90.0, leading_exponent=3.5)
 ALTERNATIVES = [
+    Sponge(length=24.0, damping=60.0, exponent=2.5),
     Sponge(length=24.0, damping=20.0, exponent=2.0),
     Sponge(length=24.0, damping=200.0, exponent=2.0),
     Sponge(length=24.0, damping=60.0, exponent=1.0),

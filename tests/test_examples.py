@@ -20,9 +20,9 @@ def load(name: str):
 
 def test_ex03_moving_vs_resting():
     figures = load("ex03_moving_vs_resting").main(quick=True)
-    # docs/moving-frame.md: 0.85 % (linear) and 0.93 % (slack) with the three-span interior.
-    assert figures["linear_180m"] == pytest.approx(0.0085, abs=0.0005)
-    assert figures["nonlinear_180m"] == pytest.approx(0.0093, abs=0.0005)
+    # docs/moving-frame.md: 0.82 % (linear) and 0.97 % (slack) with the three-span interior.
+    assert figures["linear_180m"] == pytest.approx(0.0082, abs=0.0005)
+    assert figures["nonlinear_180m"] == pytest.approx(0.0097, abs=0.0005)
 
 
 def test_ex04_dropper_slackening():
@@ -38,7 +38,7 @@ def test_ex04_dropper_slackening():
 
 def test_ex05_sponge_reflection():
     summary = load("ex05_sponge_reflection").main(quick=True)
-    default = summary["L=24 m, beta_max=60, n=2.5, frame"]
-    # docs/moving-frame.md: at most 1.32 % over 2-20 Hz (3.17 Hz), 0.94 % at 2 Hz, 0.57 % at 10 Hz.
-    assert default["max_2_20_Hz"] == pytest.approx(0.0132, abs=0.0005)
-    assert default["at"][10.0] == pytest.approx(0.0057, abs=0.0005)
+    default = summary["L=24 m, beta_max=40, n=1.5 + leading beta_max=90, n=3.5, frame"]
+    # docs/moving-frame.md: at most 0.79 % over 2-20 Hz (the bar: 1 %).
+    assert default["max_2_20_Hz"] == pytest.approx(0.0079, abs=0.0005)
+    assert default["max_2_20_Hz"] < 0.01

@@ -57,7 +57,7 @@ def test_nonlinear_runs_60_s_at_paper_step_and_damping_without_chattering():
     assert r.complete and np.all(np.isfinite(r.contact_point_displacement))
     passages = 6 * 60  # droppers passing the pantograph: 6 per span, 60 spans
     a = s["active_set"]
-    # Measured: 34 switches/s and 0.66 reversals per dropper passage (resting frame: 52/s, 1.2).
+    # Measured: 34 switches/s and 0.97 reversals per dropper passage (resting frame: 52/s, 1.2).
     assert a["dropper_switch_reversals"] / passages < 2.0, a
     assert a["dropper_switches"] / 60.0 < 100.0, a
     assert a["unsettled_steps"] == 0, a

@@ -15,7 +15,8 @@ fn moving(overrides: &[(&str, &str)]) -> Scenario {
 fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
     let s = moving(&[
         ("load.speed", "0.0"),
-        ("moving_frame.sponge_damping", "0.0"),
+        ("moving_frame.trailing_sponge_damping", "0.0"),
+        ("moving_frame.leading_sponge_damping", "0.0"),
         ("moving_frame.interior_length", "30.0"),
     ]);
     let m = MovingModel::build(&s).unwrap();
@@ -75,8 +76,10 @@ fn steady_deflection(variant: &str) -> f64 {
         ("load.gravity", "false"),
         ("moving_frame.interior_length", "1.0"),
         ("moving_frame.sponge_length", "20.0"),
-        ("moving_frame.sponge_damping", "40.0"),
-        ("moving_frame.sponge_exponent", "0.5"),
+        ("moving_frame.trailing_sponge_damping", "40.0"),
+        ("moving_frame.trailing_sponge_exponent", "0.5"),
+        ("moving_frame.leading_sponge_damping", "40.0"),
+        ("moving_frame.leading_sponge_exponent", "0.5"),
         ("moving_frame.sponge_variant", &format!("\"{variant}\"")),
         ("moving_frame.end_condition", "\"pinned\""),
         ("integrator.duration", "12.0"),

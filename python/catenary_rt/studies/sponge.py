@@ -31,14 +31,27 @@ ECHO_MARGIN = 2.5
 
 @dataclass(frozen=True)
 class Sponge:
+    """A pair of sponge layers; the leading one equals the trailing one unless given."""
+
     length: float = 24.0  #: L_sponge (m)
-    damping: float = 20.0  #: beta_max (kg/(s m))
-    exponent: float = 2.0  #: n
+    damping: float = 20.0  #: trailing beta_max (kg/(s m))
+    exponent: float = 2.0  #: trailing n
     variant: str = "frame"
+    leading_damping: float | None = None  #: leading beta_max (kg/(s m))
+    leading_exponent: float | None = None  #: leading n
+
+    @property
+    def leading(self) -> tuple[float, float]:
+        return (
+            self.damping if self.leading_damping is None else self.leading_damping,
+            self.exponent if self.leading_exponent is None else self.leading_exponent,
+        )
 
     @property
     def label(self) -> str:
-        return f"L={self.length:g} m, beta_max={self.damping:g}, n={self.exponent:g}, {self.variant}"
+        lead = self.leading
+        both = "" if lead == (self.damping, self.exponent) else f" + leading beta_max={lead[0]:g}, n={lead[1]:g}"
+        return f"L={self.length:g} m, beta_max={self.damping:g}, n={self.exponent:g}{both}, {self.variant}"
 
 
 def _scenario(interior: float, sponge: Sponge, duration: float) -> Scenario:
@@ -51,8 +64,10 @@ def _scenario(interior: float, sponge: Sponge, duration: float) -> Scenario:
             "integrator.duration": duration,
             "moving_frame.interior_length": interior,
             "moving_frame.sponge_length": sponge.length,
-            "moving_frame.sponge_damping": sponge.damping,
-            "moving_frame.sponge_exponent": sponge.exponent,
+            "moving_frame.trailing_sponge_damping": sponge.damping,
+            "moving_frame.trailing_sponge_exponent": sponge.exponent,
+            "moving_frame.leading_sponge_damping": sponge.leading[0],
+            "moving_frame.leading_sponge_exponent": sponge.leading[1],
             "moving_frame.sponge_variant": f'"{sponge.variant}"',
         }
     )

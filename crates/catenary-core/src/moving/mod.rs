@@ -76,8 +76,10 @@ impl MovingModel {
             for e in 0..mesh.element_count() {
                 let profile = SpongeDamping {
                     wire: w.damping,
-                    max: spec.sponge_damping,
-                    exponent: spec.sponge_exponent,
+                    trailing_max: spec.trailing_sponge_damping,
+                    trailing_exponent: spec.trailing_sponge_exponent,
+                    leading_max: spec.leading_sponge_damping,
+                    leading_exponent: spec.leading_sponge_exponent,
                     length: spec.sponge_length,
                     inner_left: pantograph - 0.5 * spec.interior_length,
                     inner_right: pantograph + 0.5 * spec.interior_length,

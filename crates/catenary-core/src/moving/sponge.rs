@@ -1,5 +1,6 @@
 //! Sponge-layer damping profile (model.md section 3):
-//! `beta(zeta) = beta0 + beta_max (d / L_sponge)^n` at depth d into a sponge, `beta0` in the interior.
+//! `beta(zeta) = beta0 + beta_max (d / L_sponge)^n` at depth d into a sponge, `beta0` in the interior;
+//! beta_max and n are set per side (trailing, leading).
 
 use crate::element::beam::DampingProfile;
 use crate::scenario::SpongeVariant;
@@ -9,10 +10,12 @@ use crate::scenario::SpongeVariant;
 pub struct SpongeDamping {
     /// Physical wire damping beta0, on the material velocity (kg/(s m)).
     pub wire: f64,
-    /// beta_max (kg/(s m)).
-    pub max: f64,
-    /// Exponent n.
-    pub exponent: f64,
+    /// beta_max (kg/(s m)) and exponent n of the trailing (zeta < inner_left) sponge.
+    pub trailing_max: f64,
+    pub trailing_exponent: f64,
+    /// beta_max (kg/(s m)) and exponent n of the leading (zeta > inner_right) sponge.
+    pub leading_max: f64,
+    pub leading_exponent: f64,
     /// L_sponge (m).
     pub length: f64,
     /// Inner edges of the left and right sponge (zeta, m).
@@ -29,8 +32,14 @@ impl SpongeDamping {
         if self.length <= 0.0 {
             return 0.0;
         }
-        let depth = (self.inner_left - zeta).max(zeta - self.inner_right).max(0.0);
-        self.max * (depth / self.length).min(1.0).powf(self.exponent)
+        let (depth, max, exponent) = if zeta < self.inner_left {
+            (self.inner_left - zeta, self.trailing_max, self.trailing_exponent)
+        } else if zeta > self.inner_right {
+            (zeta - self.inner_right, self.leading_max, self.leading_exponent)
+        } else {
+            return 0.0;
+        };
+        max * (depth / self.length).min(1.0).powf(exponent)
     }
 }
 

@@ -35,12 +35,19 @@ pub struct MovingFrameSpec {
     /// Length of each sponge layer L_sponge (m).
     #[serde(default = "default_sponge_length")]
     pub sponge_length: f64,
-    /// Largest extra damping beta_max, reached at the outer ends (kg/(s m)).
-    #[serde(default = "default_sponge_damping")]
-    pub sponge_damping: f64,
-    /// Exponent n of the profile `beta_max (d / L_sponge)^n`.
-    #[serde(default = "default_sponge_exponent")]
-    pub sponge_exponent: f64,
+    /// Trailing sponge (behind the pantograph, zeta < zeta_p): largest extra damping beta_max,
+    /// reached at the outer end (kg/(s m)).
+    #[serde(default = "default_trailing_sponge_damping")]
+    pub trailing_sponge_damping: f64,
+    /// Trailing sponge: exponent n of the profile `beta_max (d / L_sponge)^n`.
+    #[serde(default = "default_trailing_sponge_exponent")]
+    pub trailing_sponge_exponent: f64,
+    /// Leading sponge (ahead of the pantograph): beta_max (kg/(s m)).
+    #[serde(default = "default_leading_sponge_damping")]
+    pub leading_sponge_damping: f64,
+    /// Leading sponge: exponent n.
+    #[serde(default = "default_leading_sponge_exponent")]
+    pub leading_sponge_exponent: f64,
     /// What the sponge damping acts on.
     #[serde(default = "default_sponge_variant")]
     pub sponge_variant: SpongeVariant,
@@ -55,13 +62,20 @@ pub struct MovingFrameSpec {
 fn default_sponge_length() -> f64 {
     24.0
 }
-// Chosen by the reflection study (docs/moving-frame.md): the best of the power-law profiles
-// scanned for L_sponge = 24 m over 2-20 Hz.
-fn default_sponge_damping() -> f64 {
-    60.0
+// Chosen by the reflection study (docs/moving-frame.md): a gentle and a steep layer together
+// reflect <= 0.79 % over 2-20 Hz with L_sponge = 24 m, where no equal pair does better than 1.14 %
+// (each layer receives both the fast and the slow wave, so which side is which does not matter).
+fn default_trailing_sponge_damping() -> f64 {
+    40.0
 }
-fn default_sponge_exponent() -> f64 {
-    2.5
+fn default_trailing_sponge_exponent() -> f64 {
+    1.5
+}
+fn default_leading_sponge_damping() -> f64 {
+    90.0
+}
+fn default_leading_sponge_exponent() -> f64 {
+    3.5
 }
 fn default_sponge_variant() -> SpongeVariant {
     SpongeVariant::Frame

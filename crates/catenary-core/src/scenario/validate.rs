@@ -99,8 +99,10 @@ fn frame(s: &Scenario) -> Check {
                 "m",
             )?;
             within("moving_frame.sponge_length", m.sponge_length, 0.0, 100.0 * c.span_length, "m")?;
-            within("moving_frame.sponge_damping", m.sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
-            within("moving_frame.sponge_exponent", m.sponge_exponent, 0.0, 10.0, "")?;
+            within("moving_frame.trailing_sponge_damping", m.trailing_sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
+            within("moving_frame.trailing_sponge_exponent", m.trailing_sponge_exponent, 0.0, 10.0, "")?;
+            within("moving_frame.leading_sponge_damping", m.leading_sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
+            within("moving_frame.leading_sponge_exponent", m.leading_sponge_exponent, 0.0, 10.0, "")?;
             within(
                 "moving_frame.fade_length",
                 m.fade_length,
