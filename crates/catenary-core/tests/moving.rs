@@ -132,3 +132,32 @@ fn speeds_at_or_above_the_wave_speed_are_rejected_and_70_percent_warned() {
     assert!(fast.warnings().iter().any(|w| w.contains("70 %")), "{:?}", fast.warnings());
     assert!(moving(&[]).warnings().is_empty());
 }
+
+#[test]
+fn compact_beam_products_equal_the_band_products() {
+    use catenary_core::linalg::WireBand;
+    let m = MovingModel::build(&moving(&[])).unwrap();
+    let n = m.dof_count();
+    // A deterministic, non-trivial vector.
+    let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0).collect();
+    for (name, a) in [("M", &m.mass), ("C", &m.damping), ("K", &m.stiffness)] {
+        let compact = WireBand::from_banded(a).unwrap_or_else(|| panic!("{name} has cross-wire entries"));
+        let (mut y_band, mut y_compact) = (vec![0.0; n], vec![0.0; n]);
+        a.mul_vec(&x, &mut y_band);
+        compact.mul_vec(&x, &mut y_compact);
+        let scale = y_band.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+        for i in 0..n {
+            // Same products summed in another order: equal to a few ulps of the largest entry.
+            assert!(
+                (y_band[i] - y_compact[i]).abs() <= 1e-13 * scale,
+                "{name} row {i}: {} vs {}",
+                y_band[i],
+                y_compact[i]
+            );
+        }
+    }
+    // A dropper couples the two wires: the compact form must refuse such a matrix.
+    let mut coupled = m.stiffness.clone();
+    coupled.add(40, 42, 1.0);
+    assert!(WireBand::from_banded(&coupled).is_none());
+}

@@ -139,10 +139,21 @@ impl AlphaHistory {
     /// After the solve: M a' and f_int' = (known - (1-am) M a') / (1-af), from the weighted
     /// equation of motion, without forming K' u'.
     pub fn advance(&mut self, scheme: &Newmark, mass: &BandedMatrix, known: &[f64], acceleration: &[f64]) {
+        self.advance_with(scheme, |a, ma| mass.mul_vec(a, ma), known, acceleration);
+    }
+
+    /// [`AlphaHistory::advance`] with the product `M a` supplied (a compact mass matrix).
+    pub fn advance_with(
+        &mut self,
+        scheme: &Newmark,
+        mass_product: impl FnOnce(&[f64], &mut [f64]),
+        known: &[f64],
+        acceleration: &[f64],
+    ) {
         if !scheme.uses_history() {
             return;
         }
-        mass.mul_vec(acceleration, &mut self.mass_acceleration);
+        mass_product(acceleration, &mut self.mass_acceleration);
         let (cm, f) = (1.0 - scheme.alpha_m, 1.0 - scheme.alpha_f);
         for i in 0..known.len() {
             self.internal_force[i] = (known[i] - cm * self.mass_acceleration[i]) / f;

@@ -4,6 +4,8 @@ pub mod banded;
 mod fixed;
 pub mod lu;
 mod simd;
+pub mod wire_band;
 
 pub use banded::BandedMatrix;
 pub use lu::{BandedLu, FactorError};
+pub use wire_band::WireBand;

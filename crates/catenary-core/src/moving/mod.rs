@@ -21,7 +21,7 @@ use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::newmark::residual_scaled;
 use crate::integrate::{AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix};
+use crate::linalg::{BandedLu, BandedMatrix, WireBand};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario, WireSpec};
 use crate::simulation::{ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation};
@@ -51,6 +51,8 @@ pub struct MovingModel {
     pub step_count: u64,
     /// M + gamma dt C + beta dt^2 K without supports.
     effective_base: BandedMatrix,
+    /// M, C, K without their structural zeros, for the step's products (None: use the bands).
+    compact: Option<[WireBand; 3]>,
     /// Displacement vector at the pantograph (contact wire).
     contact_point: SparseVector,
 }
@@ -119,6 +121,11 @@ impl MovingModel {
         let mut effective_base = mass.clone();
         effective_base.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
+        let compact =
+            match (WireBand::from_banded(&mass), WireBand::from_banded(&damping), WireBand::from_banded(&stiffness)) {
+                (Some(m), Some(c), Some(k)) => Some([m, c, k]),
+                _ => None,
+            };
         Ok(MovingModel {
             scenario: scenario.clone(),
             spec,
@@ -133,6 +140,7 @@ impl MovingModel {
             time_step: dt,
             step_count: scenario.step_count(),
             effective_base,
+            compact,
             contact_point,
         })
     }
@@ -311,7 +319,13 @@ impl MovingSimulation {
             m.contact_point.scatter_add(weight * st.contact_force + s.alpha_f * w.last_force, &mut w.known);
             w.history.subtract_old(s, &mut w.known);
             w.rhs_base.copy_from_slice(&w.known);
-            residual_scaled(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+            match &m.compact {
+                Some([_, c, k]) => {
+                    c.sub_product(weight, &w.v_pred, &mut w.rhs_base);
+                    k.sub_product(weight, &w.u_pred, &mut w.rhs_base);
+                }
+                None => residual_scaled(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base),
+            }
             for sp in &self.supports.springs {
                 sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
             }
@@ -366,7 +380,12 @@ impl MovingSimulation {
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
         let largest =
             m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
-        w.history.advance(&m.scheme, &m.mass, &w.known, &st.acceleration);
+        match &m.compact {
+            Some([mass, _, _]) => {
+                w.history.advance_with(&m.scheme, |a, ma| mass.mul_vec(a, ma), &w.known, &st.acceleration)
+            }
+            None => w.history.advance(&m.scheme, &m.mass, &w.known, &st.acceleration),
+        }
         w.last_force = st.contact_force;
         for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
             if self.supports.ring_slack[d.slot] != s {
