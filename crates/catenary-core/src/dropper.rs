@@ -57,3 +57,27 @@ impl Dropper {
         self.elongation.scatter_add(-scale * t, rhs);
     }
 }
+
+/// The active-set update of one step: for each one-sided dropper, its state at the new
+/// displacement `u* + du_da a'` (Newmark's corrector), flipped where the trial state disagrees.
+/// Returns whether any state changed (the step must then be solved again).
+#[inline]
+pub fn update_slack<'a>(
+    droppers: impl Iterator<Item = &'a Dropper>,
+    slack: &mut [bool],
+    u_pred: &[f64],
+    acceleration: &[f64],
+    du_da: f64,
+) -> bool {
+    let mut changed = false;
+    for (d, s) in droppers.zip(slack.iter_mut()) {
+        if d.one_sided {
+            let now = d.is_slack_at(d.elongation.dot(u_pred) + du_da * d.elongation.dot(acceleration));
+            if now != *s {
+                *s = now;
+                changed = true;
+            }
+        }
+    }
+    changed
+}

@@ -10,7 +10,7 @@
 //! the slack set differs from the one it was factored for.
 
 use crate::assemble::Structure;
-use crate::dropper::Dropper;
+use crate::dropper::{update_slack, Dropper};
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::newmark::residual_scaled;
@@ -63,7 +63,6 @@ struct Workspace {
     v_pred: Vec<f64>,
     rhs_base: Vec<f64>,
     rhs: Vec<f64>,
-    effective: BandedMatrix,
     lu: BandedLu,
     factored_slack: Vec<bool>,
     trial_slack: Vec<bool>,
@@ -148,8 +147,13 @@ impl RestingModel {
     }
 
     /// Effective matrix for a slack set, into `out`.
-    fn effective_matrix(&self, slack: &[bool], out: &mut BandedMatrix) {
-        out.copy_from(&self.effective_all_taut);
+    /// Factors the effective matrix for a slack set: all droppers taut, minus the slack ones,
+    /// with a single copy of the band.
+    fn factor_effective(&self, slack: &[bool], lu: &mut BandedLu) -> Result<(), crate::linalg::FactorError> {
+        lu.refactor_modified(&self.effective_all_taut, |k| self.subtract_slack_droppers(slack, k))
+    }
+
+    fn subtract_slack_droppers(&self, slack: &[bool], out: &mut BandedMatrix) {
         let (_, _, ck) = self.scheme.effective_coefficients(self.time_step);
         for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| s) {
             let g = &d.elongation;
@@ -184,10 +188,10 @@ impl RestingSimulation {
     pub fn new(model: RestingModel) -> Result<Self, ModelError> {
         let n = model.dof_count();
         let slack = model.statics.dropper_slack.clone();
-        let mut effective = model.effective_all_taut.clone();
-        model.effective_matrix(&slack, &mut effective);
-        let lu =
-            BandedLu::factor(&effective).map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
+        let mut lu = BandedLu::with_shape_of(&model.effective_all_taut);
+        model
+            .factor_effective(&slack, &mut lu)
+            .map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
         let hint = model.mesh().locate(model.load_position(0.0)).element;
         let force = model.scenario.load.force;
         let (load, hint) = model.load_vector(0.0, hint, force);
@@ -219,7 +223,6 @@ impl RestingSimulation {
             v_pred: vec![0.0; n],
             rhs_base: vec![0.0; n],
             rhs: vec![0.0; n],
-            effective,
             lu,
             factored_slack: slack,
             trial_slack: vec![false; n_d],
@@ -268,8 +271,11 @@ impl RestingSimulation {
         let mut settled = false;
         for iteration in 0..max_iterations {
             if w.trial_slack != w.factored_slack {
-                m.effective_matrix(&w.trial_slack, &mut w.effective);
-                w.lu.refactor(&w.effective).map_err(|source| StepError::Factor { step, time: t_new, source })?;
+                m.factor_effective(&w.trial_slack, &mut w.lu).map_err(|source| StepError::Factor {
+                    step,
+                    time: t_new,
+                    source,
+                })?;
                 w.factored_slack.copy_from_slice(&w.trial_slack);
                 self.active_set.factorizations += 1;
             }
@@ -280,17 +286,7 @@ impl RestingSimulation {
             m.structure.zero_constrained(&mut w.rhs);
             w.lu.solve_in_place(&mut w.rhs);
             // Consistency: e' = g . (u* + beta dt^2 a').
-            let mut changed = false;
-            for (d, s) in m.droppers.iter().zip(w.trial_slack.iter_mut()) {
-                if d.one_sided {
-                    let e = d.elongation.dot(&w.u_pred) + du_da * d.elongation.dot(&w.rhs);
-                    let now = d.is_slack_at(e);
-                    if now != *s {
-                        *s = now;
-                        changed = true;
-                    }
-                }
-            }
+            let changed = update_slack(m.droppers.iter(), &mut w.trial_slack, &w.u_pred, &w.rhs, du_da);
             if iteration > 0 {
                 self.active_set.extra_iterations += 1;
             }
@@ -308,14 +304,10 @@ impl RestingSimulation {
         let largest = s.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
         w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration);
         w.last_load = load;
-        for (i, (old, new)) in st.dropper_slack.iter_mut().zip(&w.trial_slack).enumerate() {
-            if old != new {
-                self.active_set.switches += 1;
-                if w.last_switch[i] + 1 == step {
-                    self.active_set.reversals += 1;
-                }
-                w.last_switch[i] = step;
-                *old = *new;
+        for ((old, &new), last) in st.dropper_slack.iter_mut().zip(&w.trial_slack).zip(w.last_switch.iter_mut()) {
+            if *old != new {
+                self.active_set.record_switch(last, step);
+                *old = new;
             }
         }
         st.step = step;

@@ -20,6 +20,19 @@ pub struct ActiveSetStatistics {
     pub reversals: u64,
 }
 
+impl ActiveSetStatistics {
+    /// Counts a dropper state change at `step`, and a reversal when the same dropper last changed
+    /// on the step before; `last_switch` is that dropper's record.
+    #[inline]
+    pub fn record_switch(&mut self, last_switch: &mut u64, step: u64) {
+        self.switches += 1;
+        if *last_switch + 1 == step {
+            self.reversals += 1;
+        }
+        *last_switch = step;
+    }
+}
+
 /// Widths of the vector-valued outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OutputWidths {

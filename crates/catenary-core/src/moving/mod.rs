@@ -15,6 +15,7 @@ pub mod periodic;
 pub mod sponge;
 pub mod travelling;
 
+use crate::dropper::update_slack;
 use crate::element::beam::beam_element;
 use crate::element::beam::BeamSection;
 use crate::element::point::SparseVector;
@@ -350,17 +351,8 @@ impl MovingSimulation {
             let w = &mut self.work;
             w.solved_slack.clear();
             w.solved_slack.extend_from_slice(&w.trial_slack);
-            let mut changed = false;
-            for (d, s) in self.supports.droppers.iter().zip(w.trial_slack.iter_mut()) {
-                if d.law.one_sided {
-                    let e = d.law.elongation.dot(&w.u_pred) + du_da * d.law.elongation.dot(&w.rhs);
-                    let now = d.law.is_slack_at(e);
-                    if now != *s {
-                        *s = now;
-                        changed = true;
-                    }
-                }
-            }
+            let laws = self.supports.droppers.iter().map(|d| &d.law);
+            let changed = update_slack(laws, &mut w.trial_slack, &w.u_pred, &w.rhs, du_da);
             if iteration > 0 {
                 self.active_set.extra_iterations += 1;
             }
@@ -389,12 +381,8 @@ impl MovingSimulation {
         w.last_force = st.contact_force;
         for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
             if self.supports.ring_slack[d.slot] != s {
-                self.active_set.switches += 1;
-                if self.supports.ring_last_switch[d.slot] + 1 == step {
-                    self.active_set.reversals += 1;
-                }
+                self.active_set.record_switch(&mut self.supports.ring_last_switch[d.slot], step);
                 self.supports.ring_slack[d.slot] = s;
-                self.supports.ring_last_switch[d.slot] = step;
             }
         }
         st.step = step;
