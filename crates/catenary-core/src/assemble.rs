@@ -11,7 +11,7 @@
 //! The ends of the section are anchored: both wires pinned (w = 0) at the first and last mast,
 //! imposed as identity rows ([`BandedMatrix::constrain`]).
 
-use crate::element::beam::{beam_element, uniform_load, BeamSection, UniformDamping};
+use crate::element::beam::{beam_element, uniform_load, UniformDamping};
 use crate::element::point::SparseVector;
 use crate::linalg::BandedMatrix;
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
@@ -48,10 +48,6 @@ pub struct Structure {
     pub droppers: Vec<DropperCoupling>,
 }
 
-fn section(w: &WireSpec) -> BeamSection {
-    BeamSection { mass_per_length: w.mass_per_length, bending_stiffness: w.bending_stiffness, tension: w.tension }
-}
-
 /// Adds a point mass m (kg) or spring k (N/m) on `wire` at x: `coef N^T N`.
 fn add_point(matrix: &mut BandedMatrix, mesh: &Mesh, x: f64, wire: Wire, coef: f64) {
     let g = mesh.displacement_at(mesh.locate(x), wire);
@@ -62,7 +58,7 @@ fn add_point(matrix: &mut BandedMatrix, mesh: &Mesh, x: f64, wire: Wire, coef: f
 fn add_wire(s: &mut Structure, spec: &WireSpec, wire: Wire, gravity: f64) {
     for e in 0..s.mesh.element_count() {
         let h = s.mesh.element_length(e);
-        let el = beam_element(&section(spec), h, 0.0, &UniformDamping(spec.damping));
+        let el = beam_element(&spec.beam_section(), h, 0.0, &UniformDamping(spec.damping));
         let dofs = s.mesh.element_dofs(e, wire);
         for i in 0..4 {
             for j in 0..4 {

@@ -16,6 +16,7 @@ pub mod integrate;
 pub mod linalg;
 pub mod mesh;
 pub mod moving;
+pub mod pantograph;
 pub mod record;
 pub mod resting;
 pub mod run;

@@ -39,6 +39,7 @@ impl Recorder {
                 let width = match signal {
                     Signal::SupportUplift => widths.supports,
                     Signal::DropperForce | Signal::DropperSlack | Signal::DropperPosition => widths.droppers,
+                    Signal::ContactForce | Signal::PantographHeadDisplacement => widths.pantographs,
                     _ => 1,
                 };
                 Channel { signal, width, values: Vec::with_capacity(capacity * width) }
@@ -73,6 +74,8 @@ impl Recorder {
                 Signal::DropperForce => ch.values.extend_from_slice(&o.dropper_force),
                 Signal::DropperSlack => ch.values.extend_from_slice(&o.dropper_slack),
                 Signal::DropperPosition => ch.values.extend_from_slice(&o.dropper_position),
+                Signal::ContactForce => ch.values.extend_from_slice(&o.contact_force),
+                Signal::PantographHeadDisplacement => ch.values.extend_from_slice(&o.pantograph_head_displacement),
             }
         }
     }

@@ -17,8 +17,12 @@ use crate::integrate::newmark::residual_scaled;
 use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix};
 use crate::mesh::{Mesh, Wire};
+use crate::pantograph::contact::Contacts;
+use crate::pantograph::PantographModel;
 use crate::scenario::{DropperKind, Frame, Scenario};
-use crate::simulation::{ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation};
+use crate::simulation::{
+    observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+};
 use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
 
 /// Everything fixed during a run.
@@ -35,6 +39,8 @@ pub struct RestingModel {
     pub step_count: u64,
     /// Effective matrix with every dropper taut.
     effective_all_taut: BandedMatrix,
+    /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
+    pub pantograph: Option<PantographModel>,
 }
 
 /// The evolving state.
@@ -52,7 +58,7 @@ pub struct RestingState {
     pub dropper_slack: Vec<bool>,
     /// Element holding the load point (search hint).
     pub load_element: usize,
-    /// Upward force at the load point (N).
+    /// Prescribed upward force at the load point (N); 0 with a pantograph.
     pub contact_force: f64,
 }
 
@@ -81,6 +87,8 @@ pub struct RestingSimulation {
     pub model: RestingModel,
     pub state: RestingState,
     pub active_set: ActiveSetStatistics,
+    /// Pantographs in contact with the wire (with their state), when the scenario has them.
+    pub contacts: Option<Contacts>,
     work: Workspace,
 }
 
@@ -122,7 +130,14 @@ impl RestingModel {
             let g = &d.elongation;
             effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
         }
+        let pantograph = scenario
+            .pantograph
+            .as_ref()
+            .map(|p| PantographModel::build(p, &scheme, dt, scenario.load.speed))
+            .transpose()
+            .map_err(|source| ModelError::Factor { matrix: "pantograph effective matrix", source })?;
         Ok(RestingModel {
+            pantograph,
             scenario: scenario.clone(),
             step_count: scenario.step_count(),
             structure,
@@ -144,6 +159,34 @@ impl RestingModel {
     /// Load position at time t (m).
     pub fn load_position(&self, t: f64) -> f64 {
         self.scenario.load.start_position + self.scenario.load.speed * t
+    }
+
+    /// Position of pantograph `j` (0: the leading one) at time t (m).
+    pub fn pantograph_position(&self, j: usize, t: f64) -> f64 {
+        let spacing = self.scenario.pantograph.as_ref().map_or(0.0, |p| p.spacing);
+        self.load_position(t) - j as f64 * spacing
+    }
+
+    /// Contact point at x (m) from element `hint`: load vector, static contact-wire height (m) and
+    /// the element found.
+    fn contact_point(&self, x: f64, hint: usize) -> (SparseVector, f64, usize) {
+        let loc = self.mesh().locate_from(hint, x);
+        let g = self.mesh().displacement_at(loc, Wire::Contact);
+        (g, g.dot(&self.statics.displacement), loc.element)
+    }
+
+    /// Pantographs at rest on the static wire, coupled to this model (None without a pantograph).
+    fn contacts_at_rest(&self) -> Option<Contacts> {
+        let pantograph = self.pantograph.as_ref()?;
+        let count = self.scenario.pantograph.as_ref().map_or(0, |p| p.count);
+        let located: Vec<_> = (0..count).map(|j| self.contact_point(self.pantograph_position(j, 0.0), 0)).collect();
+        let heights: Vec<f64> = located.iter().map(|l| l.1).collect();
+        let mut contacts = Contacts::new(pantograph.clone(), &heights, self.dof_count());
+        for (j, (g, _, e)) in located.into_iter().enumerate() {
+            contacts.points[j] = g;
+            contacts.element_hint[j] = e;
+        }
+        Some(contacts)
     }
 
     /// Effective matrix for a slack set, into `out`.
@@ -193,17 +236,31 @@ impl RestingSimulation {
             .factor_effective(&slack, &mut lu)
             .map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
         let hint = model.mesh().locate(model.load_position(0.0)).element;
-        let force = model.scenario.load.force;
+        let force = model.scenario.load.force.unwrap_or(0.0);
         let (load, hint) = model.load_vector(0.0, hint, force);
-        // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load and slack release loads.
+        let contacts = model.contacts_at_rest();
+        // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load (or the contact forces, which are
+        // internal forces of the coupled system: f_int,0 = -sum g F_u) and slack release loads.
         let mut a0 = vec![0.0; n];
         load.scatter_add(1.0, &mut a0);
+        let mut contact_load = vec![0.0; n];
+        if let Some(c) = &contacts {
+            for g in &c.points {
+                g.scatter_add(c.model.uplift, &mut contact_load);
+            }
+        }
+        model.structure.zero_constrained(&mut contact_load);
         let zero = vec![0.0; n];
         for (d, &s) in model.droppers.iter().zip(&slack) {
             d.add_load(&zero, s, 1.0, &mut a0);
         }
         model.structure.zero_constrained(&mut a0);
-        let history = AlphaHistory::at_rest(&a0);
+        let mut history = AlphaHistory::at_rest(&a0);
+        for i in 0..n {
+            history.mass_acceleration[i] += contact_load[i];
+            history.internal_force[i] = -contact_load[i];
+            a0[i] += contact_load[i];
+        }
         BandedLu::factor(&model.structure.mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
             .solve_in_place(&mut a0);
@@ -231,7 +288,13 @@ impl RestingSimulation {
             last_load: load,
             last_switch: vec![0; n_d],
         };
-        Ok(Self { model, state, active_set: ActiveSetStatistics { factorizations: 1, ..Default::default() }, work })
+        Ok(Self {
+            model,
+            state,
+            active_set: ActiveSetStatistics { factorizations: 1, ..Default::default() },
+            contacts,
+            work,
+        })
     }
 
     /// Builds the model and the simulation from a scenario.
@@ -266,6 +329,15 @@ impl RestingSimulation {
         w.rhs_base.copy_from_slice(&w.known);
         residual_scaled(&m.structure.damping, &m.structure.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
         w.trial_slack.copy_from_slice(&st.dropper_slack);
+        if let Some(c) = &mut self.contacts {
+            c.predict(s, dt);
+            for j in 0..c.count() {
+                let (g, height, e) = m.contact_point(m.pantograph_position(j, t_new), c.element_hint[j]);
+                c.points[j] = g;
+                c.static_height[j] = height;
+                c.element_hint[j] = e;
+            }
+        }
         let du_da = s.displacement_coefficient(dt);
         let max_iterations = m.scenario.integrator.max_active_set_iterations;
         let mut settled = false;
@@ -285,6 +357,14 @@ impl RestingSimulation {
             }
             m.structure.zero_constrained(&mut w.rhs);
             w.lu.solve_in_place(&mut w.rhs);
+            if let Some(c) = &mut self.contacts {
+                // The contact points moved, or the matrix changed: new influences, then the forces.
+                c.update_influence(|r| {
+                    m.structure.zero_constrained(r);
+                    w.lu.solve_in_place(r);
+                });
+                c.solve(s, dt, &w.u_pred, &mut w.rhs);
+            }
             // Consistency: e' = g . (u* + beta dt^2 a').
             let changed = update_slack(m.droppers.iter(), &mut w.trial_slack, &w.u_pred, &w.rhs, du_da);
             if iteration > 0 {
@@ -301,7 +381,13 @@ impl RestingSimulation {
             w.trial_slack.copy_from_slice(&w.factored_slack);
         }
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
-        let largest = s.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        let mut largest = s.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        if let Some(c) = &mut self.contacts {
+            let chain = c.correct(s, dt);
+            if chain.is_nan() || chain > largest {
+                largest = chain;
+            }
+        }
         w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration);
         w.last_load = load;
         for ((old, &new), last) in st.dropper_slack.iter_mut().zip(&w.trial_slack).zip(w.last_switch.iter_mut()) {
@@ -339,10 +425,17 @@ impl Simulation for RestingSimulation {
         self.state.contact_force = force;
     }
     fn contact_force(&self) -> f64 {
-        self.state.contact_force
+        match &self.contacts {
+            Some(c) => c.pantographs[0].contact_force,
+            None => self.state.contact_force,
+        }
     }
     fn output_widths(&self) -> OutputWidths {
-        OutputWidths { supports: self.model.structure.mast_nodes.len(), droppers: self.model.droppers.len() }
+        OutputWidths {
+            supports: self.model.structure.mast_nodes.len(),
+            droppers: self.model.droppers.len(),
+            pantographs: self.contacts.as_ref().map_or(1, |c| c.count()),
+        }
     }
     fn observe(&self, out: &mut Observation) {
         let m = &self.model;
@@ -370,6 +463,7 @@ impl Simulation for RestingSimulation {
             out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
             out.dropper_position[i] = m.structure.droppers[i].position;
         }
+        observe_pantographs(self.contacts.as_ref(), st.contact_force, out);
     }
     fn active_set(&self) -> ActiveSetStatistics {
         self.active_set

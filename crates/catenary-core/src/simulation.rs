@@ -40,6 +40,8 @@ pub struct OutputWidths {
     pub supports: usize,
     /// Values of the dropper signals per sample.
     pub droppers: usize,
+    /// Values of the pantograph signals per sample (1 for a prescribed force).
+    pub pantographs: usize,
 }
 
 /// One sample of every output, written by [`Simulation::observe`].
@@ -63,6 +65,28 @@ pub struct Observation {
     pub dropper_force: Vec<f64>,
     pub dropper_slack: Vec<f64>,
     pub dropper_position: Vec<f64>,
+    /// Contact force on the wire, upwards, per pantograph (the prescribed force without one) (N),
+    /// (widths.pantographs).
+    pub contact_force: Vec<f64>,
+    /// Pantograph head displacement from its static configuration, upwards (m; NaN without a
+    /// pantograph), (widths.pantographs).
+    pub pantograph_head_displacement: Vec<f64>,
+}
+
+/// Writes the pantograph signals of `out`: from the contacts, or the prescribed `force`.
+pub fn observe_pantographs(contacts: Option<&crate::pantograph::contact::Contacts>, force: f64, out: &mut Observation) {
+    match contacts {
+        Some(c) => {
+            for (j, p) in c.pantographs.iter().enumerate() {
+                out.contact_force[j] = p.contact_force;
+                out.pantograph_head_displacement[j] = p.displacement[0];
+            }
+        }
+        None => {
+            out.contact_force.fill(force);
+            out.pantograph_head_displacement.fill(f64::NAN);
+        }
+    }
 }
 
 impl Observation {
@@ -78,6 +102,8 @@ impl Observation {
             dropper_force: vec![0.0; w.droppers],
             dropper_slack: vec![0.0; w.droppers],
             dropper_position: vec![0.0; w.droppers],
+            contact_force: vec![0.0; w.pantographs],
+            pantograph_head_displacement: vec![0.0; w.pantographs],
         }
     }
 }
@@ -134,8 +160,10 @@ pub trait Simulation: Send {
     }
     /// Advances one step. Allocates nothing.
     fn step(&mut self) -> Result<(), StepError>;
-    /// Upward force on the contact wire at the contact point for the coming steps (N).
+    /// Prescribed upward force on the contact wire at the contact point for the coming steps (N);
+    /// no effect on a scenario with a pantograph, whose contact force follows from the contact.
     fn set_contact_force(&mut self, force: f64);
+    /// The force on the wire at the (leading) contact point (N).
     fn contact_force(&self) -> f64;
     fn output_widths(&self) -> OutputWidths;
     /// Writes the current outputs. Allocates nothing.

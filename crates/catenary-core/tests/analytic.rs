@@ -95,7 +95,7 @@ fn element_matrices_match_textbook_closed_forms() {
     // geometric T / (30 h) [36, 3h, -36, 3h; 3h, 4h^2, -3h, -h^2; ...] (Przemieniecki).
     let (h, rho_a, ei, t) = (0.3, 1.068, 150.0, 15e3);
     let el = beam_element(
-        &BeamSection { mass_per_length: rho_a, bending_stiffness: ei, tension: t },
+        &BeamSection { mass_per_length: rho_a, bending_stiffness: ei, tension: t, stiffness_damping: 0.0 },
         h,
         0.0,
         &UniformDamping(0.0),

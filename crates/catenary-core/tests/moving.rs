@@ -1,7 +1,7 @@
 //! The moving-frame model against the resting frame and closed forms.
 
 mod common;
-use catenary_core::element::beam::{beam_element, BeamSection, UniformDamping};
+use catenary_core::element::beam::{beam_element, UniformDamping};
 use catenary_core::moving::{MovingModel, MovingSimulation};
 use catenary_core::simulation::Simulation;
 use catenary_core::{Scenario, ScenarioError};
@@ -29,11 +29,7 @@ fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
         (catenary_core::mesh::Wire::Carrier, s.catenary.carrier_wire),
         (catenary_core::mesh::Wire::Contact, s.catenary.contact_wire),
     ] {
-        let section = BeamSection {
-            mass_per_length: spec.mass_per_length,
-            bending_stiffness: spec.bending_stiffness,
-            tension: spec.tension,
-        };
+        let section = spec.beam_section();
         for e in 0..m.mesh.element_count() {
             let el = beam_element(&section, m.mesh.element_length(e), 0.0, &UniformDamping(spec.damping));
             let d = m.mesh.element_dofs(e, wire);

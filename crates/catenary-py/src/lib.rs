@@ -284,6 +284,8 @@ impl PyStepper {
         d.set_item("dropper_force", array(py, &o.dropper_force))?;
         d.set_item("dropper_slack", array(py, &o.dropper_slack))?;
         d.set_item("dropper_position", array(py, &o.dropper_position))?;
+        d.set_item("contact_force", array(py, &o.contact_force))?;
+        d.set_item("pantograph_head_displacement", array(py, &o.pantograph_head_displacement))?;
         Ok(d)
     }
 

@@ -10,6 +10,13 @@
 //! C_ij = int beta N_i N_j  -  2 v rhoA int N_i N_j'
 //! K_ij = int EI N_i'' N_j''  +  (T - rhoA v^2) int N_i' N_j'  -  v int beta_conv N_i N_j'
 //! ```
+//! Stiffness-proportional (Rayleigh) damping `beta_R d/dt (EI w'''' - T w'')` on the material rate
+//! `d/dt = d/dt|_zeta - v d/dzeta` adds, after integrating by parts,
+//! ```text
+//! C_ij += beta_R (EI int N_i'' N_j'' + T int N_i' N_j')
+//! K_ij -= v beta_R (EI int N_i'' N_j''' + T int N_i' N_j'')
+//! ```
+//! (the physical tension T, not T - rhoA v^2: the damping acts on the wire's own restoring force).
 //! At v = 0 these are the resting-frame matrices. `beta_conv` is the damping that acts on the
 //! material velocity (`w_t - v w'`); a sponge that damps only the frame derivative leaves it out.
 //! All integrals use 6-point Gauss quadrature, exact for the polynomial terms.
@@ -25,6 +32,8 @@ pub struct BeamSection {
     pub bending_stiffness: f64,
     /// Axial tension T (N).
     pub tension: f64,
+    /// Stiffness-proportional damping coefficient beta_R (s).
+    pub stiffness_damping: f64,
 }
 
 /// 4 x 4 element matrix, row-major in the DOF order `[w1, phi1, w2, phi2]`.
@@ -64,6 +73,7 @@ pub fn beam_element(section: &BeamSection, h: f64, speed: f64, damping: &dyn Dam
     let a = 0.5 * h;
     let rho_a = section.mass_per_length;
     let effective_tension = section.tension - rho_a * speed * speed;
+    let (ei, t, beta_r) = (section.bending_stiffness, section.tension, section.stiffness_damping);
     let mut mass = [[0.0; 4]; 4];
     let mut damp = [[0.0; 4]; 4];
     let mut stiff = [[0.0; 4]; 4];
@@ -77,11 +87,16 @@ pub fn beam_element(section: &BeamSection, h: f64, speed: f64, damping: &dyn Dam
             for j in 0..4 {
                 let nn = s.n[i] * s.n[j];
                 let n_dn = s.n[i] * s.dn[j];
+                let bending = s.d2n[i] * s.d2n[j];
+                let stretching = s.dn[i] * s.dn[j];
+                let rayleigh_convective = ei * s.d2n[i] * s.d3n[j] + t * s.dn[i] * s.d2n[j];
                 mass[i][j] += jw * rho_a * nn;
-                damp[i][j] += jw * (beta_frame * nn - 2.0 * speed * rho_a * n_dn);
+                damp[i][j] +=
+                    jw * (beta_frame * nn - 2.0 * speed * rho_a * n_dn + beta_r * (ei * bending + t * stretching));
                 stiff[i][j] += jw
-                    * (section.bending_stiffness * s.d2n[i] * s.d2n[j] + effective_tension * s.dn[i] * s.dn[j]
-                        - speed * beta_material * n_dn);
+                    * (ei * bending + effective_tension * stretching
+                        - speed * beta_material * n_dn
+                        - speed * beta_r * rayleigh_convective);
             }
         }
     }

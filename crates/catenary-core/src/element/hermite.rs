@@ -19,6 +19,8 @@ pub struct ShapeValues {
     pub dn: [f64; 4],
     /// d2N/dx2 (1/m^2, 1/m), (4).
     pub d2n: [f64; 4],
+    /// d3N/dx3 (1/m^3, 1/m^2), constant on the element, (4).
+    pub d3n: [f64; 4],
 }
 
 /// Shape functions of an element of length `h` (m) at local coordinate `xi` in [-1, 1].
@@ -34,9 +36,11 @@ pub fn shape(xi: f64, h: f64) -> ShapeValues {
         0.25 * a * (3.0 * xi * xi + 2.0 * xi - 1.0),
     ];
     let d2xi = [1.5 * xi, 0.25 * a * (6.0 * xi - 2.0), -1.5 * xi, 0.25 * a * (6.0 * xi + 2.0)];
+    let d3xi = [1.5, 1.5 * a, -1.5, 1.5 * a];
     let dn = dxi.map(|d| d / a);
     let d2n = d2xi.map(|d| d / (a * a));
-    ShapeValues { n, dn, d2n }
+    let d3n = d3xi.map(|d| d / (a * a * a));
+    ShapeValues { n, dn, d2n, d3n }
 }
 
 /// Gauss–Legendre points and weights on [-1, 1]. Six points integrate polynomials up to degree 11

@@ -17,15 +17,18 @@ pub mod travelling;
 
 use crate::dropper::update_slack;
 use crate::element::beam::beam_element;
-use crate::element::beam::BeamSection;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::newmark::residual_scaled;
 use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix, WireBand};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
-use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario, WireSpec};
-use crate::simulation::{ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation};
+use crate::pantograph::contact::Contacts;
+use crate::pantograph::PantographModel;
+use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario};
+use crate::simulation::{
+    observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+};
 use periodic::PeriodicStatics;
 use sponge::SpongeDamping;
 use travelling::{PatternEntry, SupportKind, Travelling};
@@ -56,10 +59,8 @@ pub struct MovingModel {
     compact: Option<[WireBand; 3]>,
     /// Displacement vector at the pantograph (contact wire).
     contact_point: SparseVector,
-}
-
-fn section(w: &WireSpec) -> BeamSection {
-    BeamSection { mass_per_length: w.mass_per_length, bending_stiffness: w.bending_stiffness, tension: w.tension }
+    /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
+    pub pantograph_model: Option<PantographModel>,
 }
 
 impl MovingModel {
@@ -89,7 +90,7 @@ impl MovingModel {
                     variant: spec.sponge_variant,
                     element_start: mesh.nodes[e],
                 };
-                let el = beam_element(&section(w), mesh.element_length(e), speed, &profile);
+                let el = beam_element(&w.beam_section(), mesh.element_length(e), speed, &profile);
                 let dofs = mesh.element_dofs(e, wire);
                 for i in 0..4 {
                     for j in 0..4 {
@@ -127,7 +128,14 @@ impl MovingModel {
                 (Some(m), Some(c), Some(k)) => Some([m, c, k]),
                 _ => None,
             };
+        let pantograph_model = scenario
+            .pantograph
+            .as_ref()
+            .map(|p| PantographModel::build(p, &scheme, dt, speed))
+            .transpose()
+            .map_err(|source| ModelError::Factor { matrix: "pantograph effective matrix", source })?;
         Ok(MovingModel {
+            pantograph_model,
             scenario: scenario.clone(),
             spec,
             mesh,
@@ -185,7 +193,7 @@ pub struct MovingState {
     pub displacement: Vec<f64>,
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
-    /// Upward force at the contact point (N).
+    /// Prescribed upward force at the contact point (N); 0 with a pantograph.
     pub contact_force: f64,
 }
 
@@ -214,6 +222,8 @@ pub struct MovingSimulation {
     pub state: MovingState,
     pub supports: Travelling,
     pub active_set: ActiveSetStatistics,
+    /// The pantograph in contact with the wire (with its state), when the scenario has one.
+    pub contacts: Option<Contacts>,
     work: Workspace,
 }
 
@@ -236,11 +246,24 @@ impl MovingSimulation {
         supports.update(&model.mesh, 0.0);
         // M a0 = F0: at rest in the static state, only the contact force (and the release loads of
         // statically slack droppers, which carry no static force) act.
-        let force = model.scenario.load.force;
+        // With a pantograph the contact force is internal to the coupled system: f_int,0 = -g F_u.
+        let force = model.scenario.load.force.unwrap_or(0.0);
+        let contacts = model.pantograph_model.as_ref().map(|p| {
+            let height = model.statics.displacement(Wire::Contact, model.pantograph);
+            let mut c = Contacts::new(p.clone(), &[height], n);
+            c.points[0] = model.contact_point;
+            c
+        });
+        let uplift = contacts.as_ref().map_or(0.0, |c| c.model.uplift);
         let mut a0 = vec![0.0; n];
-        model.contact_point.scatter_add(force, &mut a0);
+        model.contact_point.scatter_add(force + uplift, &mut a0);
         model.zero_constrained(&mut a0);
-        let history = AlphaHistory::at_rest(&a0);
+        let mut history = AlphaHistory::at_rest(&a0);
+        if uplift != 0.0 {
+            for (f, &ma) in history.internal_force.iter_mut().zip(&a0) {
+                *f = -ma;
+            }
+        }
         BandedLu::factor(&model.mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
             .solve_in_place(&mut a0);
@@ -264,7 +287,7 @@ impl MovingSimulation {
             acceleration: a0,
             contact_force: force,
         };
-        Ok(MovingSimulation { model, state, supports, active_set: ActiveSetStatistics::default(), work })
+        Ok(MovingSimulation { model, state, supports, active_set: ActiveSetStatistics::default(), contacts, work })
     }
 
     pub fn from_scenario(scenario: &Scenario) -> Result<Self, ModelError> {
@@ -332,6 +355,10 @@ impl MovingSimulation {
             }
             w.trial_slack.clear();
             w.trial_slack.extend(self.supports.droppers.iter().map(|d| self.supports.ring_slack[d.slot]));
+            if let Some(c) = &mut self.contacts {
+                c.predict(s, dt);
+                c.static_height[0] = m.statics.displacement(Wire::Contact, m.load_position(t_new));
+            }
         }
         let du_da = self.model.scheme.displacement_coefficient(dt);
         let weight = self.model.scheme.new_force_weight();
@@ -349,6 +376,14 @@ impl MovingSimulation {
             }
             self.factor_and_solve(step, t_new)?;
             let w = &mut self.work;
+            if let Some(c) = &mut self.contacts {
+                let m = &self.model;
+                c.update_influence(|r| {
+                    m.zero_constrained(r);
+                    w.lu.solve_in_place(r);
+                });
+                c.solve(&m.scheme, dt, &w.u_pred, &mut w.rhs);
+            }
             w.solved_slack.clear();
             w.solved_slack.extend_from_slice(&w.trial_slack);
             let laws = self.supports.droppers.iter().map(|d| &d.law);
@@ -370,8 +405,14 @@ impl MovingSimulation {
         }
         let (m, w, st) = (&self.model, &mut self.work, &mut self.state);
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
-        let largest =
+        let mut largest =
             m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
+        if let Some(c) = &mut self.contacts {
+            let chain = c.correct(&m.scheme, dt);
+            if chain.is_nan() || chain > largest {
+                largest = chain;
+            }
+        }
         match &m.compact {
             Some([mass, _, _]) => {
                 w.history.advance_with(&m.scheme, |a, ma| mass.mul_vec(a, ma), &w.known, &st.acceleration)
@@ -414,10 +455,13 @@ impl Simulation for MovingSimulation {
         self.state.contact_force = force;
     }
     fn contact_force(&self) -> f64 {
-        self.state.contact_force
+        match &self.contacts {
+            Some(c) => c.pantographs[0].contact_force,
+            None => self.state.contact_force,
+        }
     }
     fn output_widths(&self) -> OutputWidths {
-        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity() }
+        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs: 1 }
     }
     fn observe(&self, out: &mut Observation) {
         let m = &self.model;
@@ -454,6 +498,7 @@ impl Simulation for MovingSimulation {
                 }
             }
         }
+        observe_pantographs(self.contacts.as_ref(), st.contact_force, out);
     }
     fn active_set(&self) -> ActiveSetStatistics {
         self.active_set

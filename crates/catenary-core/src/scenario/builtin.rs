@@ -9,6 +9,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("paper-nonlinear", include_str!("../../scenarios/paper-nonlinear.toml")),
     ("paper-linear-resting", include_str!("../../scenarios/paper-linear-resting.toml")),
     ("paper-nonlinear-resting", include_str!("../../scenarios/paper-nonlinear-resting.toml")),
+    ("en50318-2002", include_str!("../../scenarios/en50318-2002.toml")),
 ];
 
 /// Names of the built-in scenarios.

@@ -12,11 +12,26 @@ pub struct WireSpec {
     pub bending_stiffness: f64,
     /// Axial tension T (N).
     pub tension: f64,
-    /// Velocity-proportional damping beta (kg/(s m) = N s/m^2).
+    /// Velocity-proportional damping beta (kg/(s m) = N s/m^2); with rhoA the mass-proportional
+    /// Rayleigh coefficient alpha = beta / rhoA (1/s).
     pub damping: f64,
+    /// Stiffness-proportional (Rayleigh) damping coefficient beta_R (s): a damping force
+    /// beta_R d/dt (EI w'''' - T w'') on the material rate. Default 0.
+    #[serde(default)]
+    pub stiffness_damping: f64,
 }
 
 impl WireSpec {
+    /// The beam properties of the wire's elements.
+    pub fn beam_section(&self) -> crate::element::beam::BeamSection {
+        crate::element::beam::BeamSection {
+            mass_per_length: self.mass_per_length,
+            bending_stiffness: self.bending_stiffness,
+            tension: self.tension,
+            stiffness_damping: self.stiffness_damping,
+        }
+    }
+
     /// Transverse wave speed of the string part, sqrt(T / rhoA) (m/s).
     pub fn wave_speed(&self) -> f64 {
         (self.tension / self.mass_per_length).sqrt()

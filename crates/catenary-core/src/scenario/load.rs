@@ -1,13 +1,16 @@
-//! `[load]`: the moving point force of the seed paper's emulator, and gravity.
+//! `[load]`: how the contact point moves, the point force of the seed paper's emulator (when no
+//! pantograph is given), and gravity.
 
 use serde::{Deserialize, Serialize};
 
-/// A constant force pushing the contact wire upwards at a point travelling at constant speed.
+/// The contact point travelling at constant speed, with a constant force pushing the contact wire
+/// upwards there unless a `[pantograph]` is in contact instead.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Load {
-    /// Upward force on the contact wire (N).
-    pub force: f64,
+    /// Upward force on the contact wire (N); required without `[pantograph]`, not allowed with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<f64>,
     /// Travel speed in +x (m/s).
     pub speed: f64,
     /// Position at t = 0 (m from the first mast).

@@ -1,7 +1,7 @@
 //! The scenario schema (TOML), defined once here and used by Rust, Python and the CLI.
 //!
 //! Sections: [`catenary`] (wires, masts, droppers), [`mesh`](MeshSpec), [`load`] (moving force),
-//! [`integrator`] (Newmark), [`outputs`] (signals). Parsing rejects unknown keys, missing keys and
+//! [`pantograph`] (lumped-mass chain in contact), [`integrator`] (Newmark), [`outputs`] (signals). Parsing rejects unknown keys, missing keys and
 //! wrong types with the dotted key path; [`validate`] then checks every physical range.
 pub mod builtin;
 pub mod catenary;
@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod load;
 pub mod moving_frame;
 pub mod outputs;
+pub mod pantograph;
 mod parse;
 pub mod validate;
 
@@ -19,6 +20,7 @@ pub use integrator::{Integrator, Scheme};
 pub use load::Load;
 pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
+pub use pantograph::{AerodynamicUplift, PantographSpec, Stage};
 
 /// Coordinates the catenary is simulated in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -55,6 +57,9 @@ pub struct Scenario {
     pub catenary: Catenary,
     pub mesh: MeshSpec,
     pub load: Load,
+    /// Pantograph model in contact with the wire; without it, `load.force` is a prescribed force.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pantograph: Option<PantographSpec>,
     pub integrator: Integrator,
     /// Moving-frame domain (frame = "moving" only).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -25,10 +25,15 @@ pub enum Signal {
     /// Dropper position along the line (m), (n_droppers): fixed in the resting frame, the droppers
     /// currently in the domain (ordered by position, NaN-padded) in the moving frame.
     DropperPosition,
+    /// Contact force on the wire, upwards, per pantograph (N), (n_pantographs); the prescribed
+    /// force without a pantograph.
+    ContactForce,
+    /// Pantograph head displacement from its static configuration, upwards (m), (n_pantographs).
+    PantographHeadDisplacement,
 }
 
 impl Signal {
-    pub const ALL: [Signal; 9] = [
+    pub const ALL: [Signal; 11] = [
         Signal::PantographPosition,
         Signal::ContactPointDisplacement,
         Signal::ContactPointHeight,
@@ -38,6 +43,8 @@ impl Signal {
         Signal::DropperForce,
         Signal::DropperSlack,
         Signal::DropperPosition,
+        Signal::ContactForce,
+        Signal::PantographHeadDisplacement,
     ];
 
     /// The snake_case name used in files and APIs.
@@ -52,6 +59,8 @@ impl Signal {
             Signal::DropperForce => "dropper_force",
             Signal::DropperSlack => "dropper_slack",
             Signal::DropperPosition => "dropper_position",
+            Signal::ContactForce => "contact_force",
+            Signal::PantographHeadDisplacement => "pantograph_head_displacement",
         }
     }
 
@@ -61,10 +70,11 @@ impl Signal {
             | Signal::ContactPointDisplacement
             | Signal::ContactPointHeight
             | Signal::SupportUplift
-            | Signal::DropperPosition => "m",
+            | Signal::DropperPosition
+            | Signal::PantographHeadDisplacement => "m",
             Signal::ContactPointVelocity => "m/s",
             Signal::ContactPointAcceleration => "m/s^2",
-            Signal::DropperForce => "N",
+            Signal::DropperForce | Signal::ContactForce => "N",
             Signal::DropperSlack => "1",
         }
     }
@@ -84,6 +94,8 @@ impl Signal {
             Signal::DropperForce => "dropper force, tension positive (samples x droppers)",
             Signal::DropperSlack => "1 where the dropper is slack, 0 where taut (samples x droppers)",
             Signal::DropperPosition => "dropper position along the line; in the moving frame the droppers in the domain, NaN-padded (samples x droppers)",
+            Signal::ContactForce => "contact force on the wire, upwards, per pantograph (leading first); the prescribed force without a pantograph (samples x pantographs)",
+            Signal::PantographHeadDisplacement => "pantograph head displacement from its static configuration, upwards; NaN without a pantograph (samples x pantographs)",
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Physical range and consistency checks of a parsed scenario. Each failure names the dotted key,
 //! the value and the allowed range.
 
+use super::pantograph::{MAX_PANTOGRAPHS, MAX_STAGES};
 use super::{Frame, Scenario, Scheme, WireSpec};
 use crate::ScenarioError;
 
@@ -34,7 +35,8 @@ fn wire(prefix: &str, w: &WireSpec) -> Check {
     positive(&format!("{prefix}.mass_per_length"), w.mass_per_length, "kg/m")?;
     non_negative(&format!("{prefix}.bending_stiffness"), w.bending_stiffness, "N m^2")?;
     positive(&format!("{prefix}.tension"), w.tension, "N")?;
-    non_negative(&format!("{prefix}.damping"), w.damping, "kg/(s m)")
+    non_negative(&format!("{prefix}.damping"), w.damping, "kg/(s m)")?;
+    within(&format!("{prefix}.stiffness_damping"), w.stiffness_damping, 0.0, 0.1, "s")
 }
 
 /// Checks every range and cross-setting constraint.
@@ -49,10 +51,12 @@ pub fn validate(s: &Scenario) -> Check {
     frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
-        positive("catenary.steady_arm.stiffness", arm.stiffness, "N/m")?;
+        // Zero is allowed: a hinged steady arm registers the wire laterally and adds its mass only.
+        non_negative("catenary.steady_arm.stiffness", arm.stiffness, "N/m")?;
     }
     mesh(s)?;
     load(s)?;
+    pantograph(s)?;
     integrator(s)?;
     outputs(s)
 }
@@ -241,7 +245,22 @@ fn mesh(s: &Scenario) -> Check {
 
 fn load(s: &Scenario) -> Check {
     let l = &s.load;
-    within("load.force", l.force, -1.0e5, 1.0e5, "N")?;
+    match (l.force, &s.pantograph) {
+        (Some(force), None) => within("load.force", force, -1.0e5, 1.0e5, "N")?,
+        (None, None) => {
+            return Err(ScenarioError::inconsistent(
+                "load.force",
+                "required without a [pantograph] table (the prescribed upward force on the contact wire, N)",
+            ))
+        }
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::inconsistent(
+                "load.force",
+                "not used with a [pantograph] table: the contact force then follows from the contact; remove one",
+            ))
+        }
+        (None, Some(_)) => {}
+    }
     within("load.speed", l.speed, 0.0, 200.0, "m/s")?;
     if s.frame == Frame::Moving {
         return within("load.start_position", l.start_position, -1.0e9, 1.0e9, "m");
@@ -256,6 +275,58 @@ fn load(s: &Scenario) -> Check {
             s.integrator.duration,
             format!("<= {longest:.6} s: the load must stay on the {length} m section (it would reach {end} m)"),
         ));
+    }
+    Ok(())
+}
+
+fn pantograph(s: &Scenario) -> Check {
+    let Some(p) = &s.pantograph else { return Ok(()) };
+    if p.stages.is_empty() || p.stages.len() > MAX_STAGES {
+        return Err(ScenarioError::out_of_range(
+            "pantograph.stages",
+            format!("{} stages", p.stages.len()),
+            format!("1 ..= {MAX_STAGES} stages (head first)"),
+        ));
+    }
+    for (i, stage) in p.stages.iter().enumerate() {
+        positive(&format!("pantograph.stages[{i}].mass"), stage.mass, "kg")?;
+        non_negative(&format!("pantograph.stages[{i}].stiffness"), stage.stiffness, "N/m")?;
+        non_negative(&format!("pantograph.stages[{i}].damping"), stage.damping, "N s/m")?;
+    }
+    within("pantograph.static_uplift_force", p.static_uplift_force, 0.0, 1.0e4, "N")?;
+    let a = &p.aerodynamic_uplift;
+    for (key, value) in [("quadratic", a.quadratic), ("linear", a.linear), ("constant", a.constant)] {
+        within(&format!("pantograph.aerodynamic_uplift.{key}"), value, -1.0e4, 1.0e4, "")?;
+    }
+    let total = p.total_uplift(s.load.speed);
+    if !(total.is_finite() && total >= 0.0) {
+        return Err(ScenarioError::inconsistent(
+            "pantograph.aerodynamic_uplift",
+            format!("static plus aerodynamic uplift at {} m/s is {total} N; it must be >= 0 N", s.load.speed),
+        ));
+    }
+    within("pantograph.contact_stiffness", p.contact_stiffness, 1.0, 1.0e9, "N/m")?;
+    let max_count = if s.frame == Frame::Moving { 1 } else { MAX_PANTOGRAPHS };
+    if p.count == 0 || p.count > max_count {
+        let why =
+            if s.frame == Frame::Moving { " (the moving frame holds one pantograph at its fixed point)" } else { "" };
+        return Err(ScenarioError::out_of_range("pantograph.count", p.count, format!("1 ..= {max_count}{why}")));
+    }
+    if p.count > 1 {
+        positive("pantograph.spacing", p.spacing, "m")?;
+        let last = s.load.start_position - (p.count - 1) as f64 * p.spacing;
+        if last < 0.0 {
+            return Err(ScenarioError::out_of_range(
+                "pantograph.spacing",
+                p.spacing,
+                format!(
+                    "<= {} m: the trailing pantograph would start at {last} m, off the section",
+                    s.load.start_position / (p.count - 1) as f64
+                ),
+            ));
+        }
+    } else {
+        non_negative("pantograph.spacing", p.spacing, "m")?;
     }
     Ok(())
 }

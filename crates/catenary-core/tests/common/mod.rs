@@ -10,7 +10,8 @@ use catenary_core::linalg::BandedMatrix;
 use nalgebra::{DMatrix, DVector};
 
 /// Contact wire of the seed paper's Table I.
-pub const CONTACT_WIRE: BeamSection = BeamSection { mass_per_length: 1.068, bending_stiffness: 150.0, tension: 15e3 };
+pub const CONTACT_WIRE: BeamSection =
+    BeamSection { mass_per_length: 1.068, bending_stiffness: 150.0, tension: 15e3, stiffness_damping: 0.0 };
 
 /// Single-wire beam of `elements` equal elements on [0, length]: DOFs [w_k, phi_k] per node,
 /// unconstrained (2 (elements + 1) DOFs).

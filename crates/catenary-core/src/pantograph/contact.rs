@@ -1,0 +1,208 @@
+//! Unilateral penalty contact between pantograph heads and the contact wire, solved inside the
+//! catenary's step by a Schur complement on the few contact forces (a bordered system), so the
+//! catenary keeps its banded O(n) solve.
+//!
+//! Contact j pushes the wire up at its contact point (load vector `g_j`, static wire height `s_j`)
+//! and the head down with `F_j = k_c max(0, d_j)`, the penetration being
+//! `d_j = y_head,j + offset_j - (s_j + g_j . u)`. With Newmark, `u' = u* + beta dt^2 a'`, and the
+//! catenary's and chains' accelerations are
+//! ```text
+//! a_c = x0 + (1-af) sum_k F_k r_k        r_k = A_c^-1 g_k   (influence of contact k)
+//! a_j = p0_j - (1-af) F_j h_j            h_j = A_p^-1 e_head
+//! ```
+//! where x0 and p0 are the accelerations without contact. Substituting into d_j gives
+//! `d_j' = b_j - sum_k H_jk F_k`, with `b_j = d_j* + beta dt^2 (p0_j,head - g_j . x0)` and
+//! `H_jk = c_k (g_j . r_k + [j = k] h_j,head)`, `c_k = (1-af) beta dt^2`. The forces solve the
+//! small linear complementarity problem `F >= 0, F/k_c + H F - b` zero where F > 0 and >= 0 where
+//! F = 0; its matrix is symmetric positive definite (a compliance matrix), and the active-set
+//! iteration below finds the solution in one pass when contacts do not interact (one pantograph)
+//! and in a few when they do.
+
+use super::{PantographModel, PantographState};
+use crate::element::point::SparseVector;
+use crate::integrate::Newmark;
+use crate::scenario::pantograph::MAX_PANTOGRAPHS;
+
+const N: usize = MAX_PANTOGRAPHS;
+
+/// The pantographs of a train and their coupling to the catenary, with all step memory.
+#[derive(Clone, Debug)]
+pub struct Contacts {
+    pub model: PantographModel,
+    pub pantographs: Vec<PantographState>,
+    /// Contact point of each pantograph at the new time: load vector on the catenary DOFs.
+    pub points: Vec<SparseVector>,
+    /// Static contact-wire height at each contact point at the new time (m).
+    pub static_height: Vec<f64>,
+    /// r_j = A_c^-1 g_j for the current effective matrix, (n_pantographs x n_dofs).
+    pub influence: Vec<Vec<f64>>,
+    /// Contact forces of the step being solved (N).
+    pub force: [f64; N],
+    /// Steps on which the contact-force set needed more than one pass.
+    pub extra_passes: u64,
+    /// Element holding each contact point (search hint for a travelling contact point).
+    pub element_hint: Vec<usize>,
+}
+
+impl Contacts {
+    /// `count` pantographs at rest pressing on static wire heights `wire_heights` (m), coupled to a
+    /// catenary with `dofs` unknowns.
+    pub fn new(model: PantographModel, wire_heights: &[f64], dofs: usize) -> Self {
+        let count = wire_heights.len();
+        assert!(count <= N, "validated: at most {N} pantographs");
+        let pantographs = wire_heights.iter().map(|&h| model.at_rest(h)).collect();
+        let mut force = [0.0; N];
+        force[..count].fill(model.uplift);
+        Contacts {
+            model,
+            pantographs,
+            points: vec![SparseVector::EMPTY; count],
+            static_height: wire_heights.to_vec(),
+            influence: vec![vec![0.0; dofs]; count],
+            force,
+            extra_passes: 0,
+            element_hint: vec![0; count],
+        }
+    }
+
+    pub fn count(&self) -> usize {
+        self.pantographs.len()
+    }
+
+    /// Predicts every chain for the coming step.
+    pub fn predict(&mut self, scheme: &Newmark, dt: f64) {
+        for p in &mut self.pantographs {
+            p.predict(&self.model, scheme, dt);
+        }
+    }
+
+    /// Recomputes the influences r_j = A_c^-1 g_j after the catenary's matrix changed; `solve`
+    /// applies A_c^-1 in place (and zeroes constrained rows first).
+    pub fn update_influence(&mut self, mut solve: impl FnMut(&mut [f64])) {
+        for (r, g) in self.influence.iter_mut().zip(&self.points) {
+            r.fill(0.0);
+            g.scatter_add(1.0, r);
+            solve(r);
+        }
+    }
+
+    /// Solves for the contact forces given the catenary's predicted displacement `u_pred` and its
+    /// acceleration without contact `acceleration` (x0, in place: on return it holds a_c).
+    pub fn solve(&mut self, scheme: &Newmark, dt: f64, u_pred: &[f64], acceleration: &mut [f64]) {
+        let n = self.count();
+        let du_da = scheme.displacement_coefficient(dt);
+        let ck = scheme.new_force_weight() * du_da;
+        let kc = self.model.contact_stiffness;
+        let mut b = [0.0; N];
+        let mut h = [[0.0; N]; N];
+        for j in 0..n {
+            let (y_head, a_head) = self.pantographs[j].predicted_head();
+            let g = &self.points[j];
+            let penetration = y_head + self.pantographs[j].contact_offset - (self.static_height[j] + g.dot(u_pred));
+            b[j] = penetration + du_da * (a_head - g.dot(acceleration));
+            for k in 0..n {
+                h[j][k] = ck * g.dot(&self.influence[k]);
+            }
+            h[j][j] += ck * self.model.head_compliance() + 1.0 / kc;
+        }
+        if solve_complementarity(n, &h, &b, &mut self.force) > 1 {
+            self.extra_passes += 1;
+        }
+        let w = scheme.new_force_weight();
+        for k in 0..n {
+            let f = self.force[k];
+            if f != 0.0 {
+                for (a, r) in acceleration.iter_mut().zip(&self.influence[k]) {
+                    *a += w * f * r;
+                }
+            }
+        }
+    }
+
+    /// Correctors of every chain with the step's forces; returns max |y| (m).
+    pub fn correct(&mut self, scheme: &Newmark, dt: f64) -> f64 {
+        let mut largest = 0.0_f64;
+        for (p, &f) in self.pantographs.iter_mut().zip(&self.force) {
+            let m = p.correct(&self.model, scheme, dt, f);
+            if m.is_nan() || m > largest {
+                largest = m;
+            }
+        }
+        largest
+    }
+}
+
+/// Solves `F >= 0`, `w = H F - b >= 0`, `F_j w_j = 0` for a symmetric positive definite `H`
+/// (n <= 8) by the active-set (principal pivoting) iteration, starting from the contacts with
+/// `b > 0`. Returns the passes taken. Allocates nothing.
+pub fn solve_complementarity(n: usize, h: &[[f64; N]; N], b: &[f64; N], force: &mut [f64; N]) -> usize {
+    let mut active = [false; N];
+    for j in 0..n {
+        active[j] = b[j] > 0.0;
+    }
+    // Each pass moves at least one index; a PD matrix guarantees termination, the cap guards
+    // round-off cycling.
+    let max_passes = 2 * n + 2;
+    let mut passes = 0;
+    loop {
+        passes += 1;
+        solve_active(n, h, b, &active, force);
+        let mut changed = false;
+        for j in 0..n {
+            if active[j] && force[j] < 0.0 {
+                active[j] = false;
+                changed = true;
+            } else if !active[j] {
+                let gap: f64 = (0..n).map(|k| h[j][k] * force[k]).sum::<f64>() - b[j];
+                if gap < 0.0 {
+                    active[j] = true;
+                    changed = true;
+                }
+            }
+        }
+        if !changed || passes >= max_passes {
+            break;
+        }
+    }
+    for f in force.iter_mut().take(n) {
+        *f = f.max(0.0);
+    }
+    passes
+}
+
+/// F_S = H_SS^-1 b_S on the active set, 0 elsewhere (Gaussian elimination; H is PD).
+fn solve_active(n: usize, h: &[[f64; N]; N], b: &[f64; N], active: &[bool; N], force: &mut [f64; N]) {
+    let mut index = [0usize; N];
+    let mut m = 0;
+    for j in 0..n {
+        force[j] = 0.0;
+        if active[j] {
+            index[m] = j;
+            m += 1;
+        }
+    }
+    let mut a = [[0.0; N]; N];
+    let mut x = [0.0; N];
+    for r in 0..m {
+        for c in 0..m {
+            a[r][c] = h[index[r]][index[c]];
+        }
+        x[r] = b[index[r]];
+    }
+    for p in 0..m {
+        for r in p + 1..m {
+            let l = a[r][p] / a[p][p];
+            for c in p..m {
+                a[r][c] -= l * a[p][c];
+            }
+            x[r] -= l * x[p];
+        }
+    }
+    for p in (0..m).rev() {
+        let s: f64 = (p + 1..m).map(|c| a[p][c] * x[c]).sum();
+        x[p] = (x[p] - s) / a[p][p];
+    }
+    for r in 0..m {
+        force[index[r]] = x[r];
+    }
+}

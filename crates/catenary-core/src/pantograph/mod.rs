@@ -1,0 +1,186 @@
+//! Lumped-mass pantograph: a chain of stages from the head down to the roof (EN 50318's two-mass
+//! model is the two-stage case), integrated with the catenary's Newmark / generalized-alpha scheme.
+//!
+//! Coordinates `y` are the stages' upward displacements from the static configuration, in which
+//! every spring of the chain carries the constant uplift `F_u` (static + aerodynamic at the
+//! scenario's speed) and the head pushes the wire with `F_u`. Because `F_u` is constant, where it is
+//! applied along the chain does not matter: relative to the static configuration,
+//! ```text
+//! M_p y'' + C_p y' + K_p y = e_head (F_u - F_c)
+//! ```
+//! with `M_p` diagonal and `C_p`, `K_p` the chain's tridiagonal matrices, and `F_c` the contact force
+//! ([`contact`]). The contact force is treated as an internal force of the coupled system (it
+//! enters generalized-alpha's f_int), so the coupled step is the same scheme as one big system.
+
+pub mod contact;
+
+use crate::integrate::{AlphaHistory, Newmark};
+use crate::linalg::{BandedLu, BandedMatrix, FactorError};
+use crate::scenario::PantographSpec;
+
+/// Everything fixed about one pantograph design (shared by the pantographs of a train).
+#[derive(Clone, Debug)]
+pub struct PantographModel {
+    /// Diagonal mass (kg), tridiagonal damping (N s/m) and stiffness (N/m) of the chain, head first.
+    pub mass: BandedMatrix,
+    pub damping: BandedMatrix,
+    pub stiffness: BandedMatrix,
+    /// Constant upward force the chain pushes the head with, F_u (N).
+    pub uplift: f64,
+    /// Penalty stiffness of the contact, k_c (N/m).
+    pub contact_stiffness: f64,
+    effective: BandedLu,
+    /// A_p^-1 e_head: the chain's acceleration per newton of contact force (1/kg), (n_stages).
+    head_response: Vec<f64>,
+}
+
+/// The evolving state of one pantograph.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PantographState {
+    /// Stage displacements from the static configuration, velocities, accelerations (m, m/s,
+    /// m/s^2), head first, (n_stages).
+    pub displacement: Vec<f64>,
+    pub velocity: Vec<f64>,
+    pub acceleration: Vec<f64>,
+    /// Contact force on the head, pushing the wire up (N), from the last step.
+    pub contact_force: f64,
+    /// Head position, in the wire-height coordinate, at which the contact spring is unloaded, minus
+    /// the head displacement: penetration = y_head + contact_offset - wire height (m).
+    pub contact_offset: f64,
+    u_pred: Vec<f64>,
+    v_pred: Vec<f64>,
+    known: Vec<f64>,
+    /// A_p^-1 (known - (1-af)(C v* + K y*)): the chain's acceleration without contact (m/s^2).
+    free_acceleration: Vec<f64>,
+    history: AlphaHistory,
+}
+
+impl PantographModel {
+    /// The chain of `spec` integrated with `scheme` at step `dt` (s), at travel speed `speed` (m/s).
+    pub fn build(spec: &PantographSpec, scheme: &Newmark, dt: f64, speed: f64) -> Result<Self, FactorError> {
+        let n = spec.stages.len();
+        let mut mass = BandedMatrix::zeros(n, 1, 1);
+        let mut damping = mass.clone();
+        let mut stiffness = mass.clone();
+        for (i, stage) in spec.stages.iter().enumerate() {
+            mass.add(i, i, stage.mass);
+            // Stage i's spring and damper connect it to stage i + 1, the last one to the roof.
+            for (matrix, coef) in [(&mut damping, stage.damping), (&mut stiffness, stage.stiffness)] {
+                matrix.add(i, i, coef);
+                if i + 1 < n {
+                    matrix.add(i + 1, i + 1, coef);
+                    matrix.add(i, i + 1, -coef);
+                    matrix.add(i + 1, i, -coef);
+                }
+            }
+        }
+        let (cm, cc, ck) = scheme.effective_coefficients(dt);
+        let mut a = mass.clone();
+        a.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
+        let effective = BandedLu::factor(&a)?;
+        let mut head_response = vec![0.0; n];
+        head_response[0] = 1.0;
+        effective.solve_in_place(&mut head_response);
+        Ok(PantographModel {
+            mass,
+            damping,
+            stiffness,
+            uplift: spec.total_uplift(speed),
+            contact_stiffness: spec.contact_stiffness,
+            effective,
+            head_response,
+        })
+    }
+
+    pub fn stage_count(&self) -> usize {
+        self.mass.dim()
+    }
+
+    /// Head acceleration per newton of contact force in the step's solve, (A_p^-1)_head,head (1/kg).
+    pub fn head_compliance(&self) -> f64 {
+        self.head_response[0]
+    }
+
+    /// A pantograph at rest in its static configuration, pressing with `F_u` on a wire whose static
+    /// height at the head is `wire_height` (m).
+    pub fn at_rest(&self, wire_height: f64) -> PantographState {
+        let n = self.stage_count();
+        // f_int,0 = K y0 + e_head F_c0 = e_head F_u and M a0 = 0 (equilibrium).
+        let mut internal = vec![0.0; n];
+        internal[0] = self.uplift;
+        PantographState {
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+            contact_force: self.uplift,
+            contact_offset: wire_height + self.uplift / self.contact_stiffness,
+            u_pred: vec![0.0; n],
+            v_pred: vec![0.0; n],
+            known: vec![0.0; n],
+            free_acceleration: vec![0.0; n],
+            history: AlphaHistory { mass_acceleration: vec![0.0; n], internal_force: internal },
+        }
+    }
+}
+
+impl PantographState {
+    /// Predictor and the chain's free acceleration (without the coming contact force).
+    pub fn predict(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64) {
+        scheme.predict(dt, &self.displacement, &self.velocity, &self.acceleration, &mut self.u_pred, &mut self.v_pred);
+        // The uplift is constant: (1-af) F_u + af F_u = F_u.
+        self.known.fill(0.0);
+        self.known[0] = model.uplift;
+        self.history.subtract_old(scheme, &mut self.known);
+        self.free_acceleration.copy_from_slice(&self.known);
+        let w = scheme.new_force_weight();
+        model.damping.mul_vec_scaled_add(-w, &self.v_pred, 1.0, &mut self.free_acceleration);
+        model.stiffness.mul_vec_scaled_add(-w, &self.u_pred, 1.0, &mut self.free_acceleration);
+        model.effective.solve_in_place(&mut self.free_acceleration);
+    }
+
+    /// Predicted head displacement y*_head and free head acceleration (m, m/s^2).
+    pub fn predicted_head(&self) -> (f64, f64) {
+        (self.u_pred[0], self.free_acceleration[0])
+    }
+
+    /// Corrector with the step's contact force `force` (N); returns max |y| (m) for divergence checks.
+    pub fn correct(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64, force: f64) -> f64 {
+        let w = scheme.new_force_weight();
+        for i in 0..self.acceleration.len() {
+            self.acceleration[i] = self.free_acceleration[i] - w * force * model.head_response[i];
+        }
+        let largest = scheme.correct(
+            dt,
+            &self.u_pred,
+            &self.v_pred,
+            &self.acceleration,
+            &mut self.displacement,
+            &mut self.velocity,
+        );
+        self.history.advance(scheme, &model.mass, &self.known, &self.acceleration);
+        self.contact_force = force;
+        largest
+    }
+
+    /// Kinetic energy of the chain, 1/2 v^T M v (J).
+    pub fn kinetic_energy(&self, model: &PantographModel) -> f64 {
+        (0..self.velocity.len()).map(|i| 0.5 * model.mass.get(i, i) * self.velocity[i] * self.velocity[i]).sum()
+    }
+
+    /// Strain energy of the chain's springs relative to the static configuration, 1/2 y^T K y (J)
+    /// (allocates; for tests and analysis).
+    pub fn strain_energy(&self, model: &PantographModel) -> f64 {
+        let n = self.displacement.len();
+        let mut ky = vec![0.0; n];
+        model.stiffness.mul_vec(&self.displacement, &mut ky);
+        0.5 * ky.iter().zip(&self.displacement).map(|(a, b)| a * b).sum::<f64>()
+    }
+
+    /// Power dissipated in the chain's dampers, v^T C v (W) (allocates; for tests and analysis).
+    pub fn damping_power(&self, model: &PantographModel) -> f64 {
+        let n = self.velocity.len();
+        let mut cv = vec![0.0; n];
+        model.damping.mul_vec(&self.velocity, &mut cv);
+        cv.iter().zip(&self.velocity).map(|(a, b)| a * b).sum()
+    }
+}

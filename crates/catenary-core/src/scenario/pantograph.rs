@@ -1,0 +1,80 @@
+//! `[pantograph]`: a lumped-mass pantograph in penalty contact with the contact wire.
+
+use serde::{Deserialize, Serialize};
+
+/// One stage of the lumped-mass chain: a mass and the spring and damper that connect it to the
+/// stage below it (the last stage: to the roof).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Stiffness of the spring to the stage below or the roof (N/m).
+    pub stiffness: f64,
+    /// Viscous damping of the damper to the stage below or the roof (N s/m).
+    pub damping: f64,
+}
+
+/// Aerodynamic uplift `quadratic v^2 + linear v + constant` (N, with v in m/s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AerodynamicUplift {
+    /// N s^2/m^2.
+    #[serde(default)]
+    pub quadratic: f64,
+    /// N s/m.
+    #[serde(default)]
+    pub linear: f64,
+    /// N.
+    #[serde(default)]
+    pub constant: f64,
+}
+
+impl AerodynamicUplift {
+    /// The uplift at speed v (m/s) (N).
+    pub fn at(&self, speed: f64) -> f64 {
+        self.quadratic * speed * speed + self.linear * speed + self.constant
+    }
+}
+
+fn default_contact_stiffness() -> f64 {
+    50_000.0
+}
+fn default_count() -> usize {
+    1
+}
+
+/// The pantograph(s) of the train.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PantographSpec {
+    /// Stages from the head (in contact with the wire) down to the frame on the roof, (n_stages).
+    pub stages: Vec<Stage>,
+    /// Static uplift force of the raising mechanism (N).
+    pub static_uplift_force: f64,
+    /// Aerodynamic uplift, added to the static uplift at the scenario's speed. Default: none.
+    #[serde(default)]
+    pub aerodynamic_uplift: AerodynamicUplift,
+    /// Penalty stiffness of the head–wire contact (N/m).
+    #[serde(default = "default_contact_stiffness")]
+    pub contact_stiffness: f64,
+    /// Pantographs on the train (resting frame; 1 in the moving frame).
+    #[serde(default = "default_count")]
+    pub count: usize,
+    /// Distance between neighbouring pantographs (m); the trailing ones follow the leading one,
+    /// which starts at `load.start_position`.
+    #[serde(default)]
+    pub spacing: f64,
+}
+
+/// Most pantographs on a train (the contact solve is dense in their number).
+pub const MAX_PANTOGRAPHS: usize = 8;
+/// Most stages of one pantograph.
+pub const MAX_STAGES: usize = 16;
+
+impl PantographSpec {
+    /// Mean upward force the chain pushes the head with at speed v: static plus aerodynamic (N).
+    pub fn total_uplift(&self, speed: f64) -> f64 {
+        self.static_uplift_force + self.aerodynamic_uplift.at(speed)
+    }
+}
