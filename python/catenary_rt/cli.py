@@ -1,4 +1,4 @@
-"""Command line: ``catenary-rt scenarios | show | simulate``.
+"""Command line: ``catenary-rt scenarios | show | simulate | validate en50318 | bench``.
 
 Exit codes: 0 success, 1 numerical blow-up (partial results saved), 2 bad input, 130 interrupted
 (partial results saved). ``--json`` prints one JSON object on stdout and nothing else there.
@@ -155,6 +155,51 @@ def bench(
             f"{c['name']:<16} {c['solver']:<11} {c['dof']:>7} {c['steps']:>6} {c['median_us']:>10.1f} "
             f"{c['p99_us']:>9.1f} {c['p999_us']:>9.1f} {c['max_us']:>9.1f}"
         )
+
+
+validate_app = typer.Typer(no_args_is_help=True, help="Validate against published references.")
+app.add_typer(validate_app, name="validate")
+
+
+@validate_app.command("en50318")
+def validate_en50318(
+    speed: Annotated[
+        Optional[list[int]], typer.Option("--speed", help="Speed in km/h: 250 or 300 (repeatable; default both).")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    set_: SetOption = None,
+) -> None:
+    """Run the EN 50318:2002 reference model and compare each statistic with its acceptance range."""
+    from .progress import TerminalProgress
+    from .validation import en50318
+
+    speeds = speed or list(en50318.SPEEDS_KMH)
+    for v in speeds:
+        if v not in en50318.SPEEDS_KMH:
+            _fail(f"--speed = {v} km/h: the reference model defines 250 and 300 km/h only", EXIT_BAD_INPUT)
+    base = _scenario(en50318.PRESET, set_)
+    report: dict[str, dict] = {}
+    try:
+        for v in speeds:
+            with TerminalProgress(f"EN 50318 at {v} km/h", enabled=not quiet) as progress:
+                _, stats = en50318.run(v, base, progress=progress)
+            report[str(v)] = {row.statistic: row.as_dict() for row in en50318.rows(stats, v)}
+    except (ModelError, ScenarioError) as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    except CatenaryError as err:
+        _fail(str(err), EXIT_DIVERGED)
+    if as_json:
+        sys.stdout.write(json.dumps(report) + "\n")
+        return
+    typer.echo(f"EN 50318:2002 reference model (preset {en50318.PRESET}; inputs not verified, see its provenance)")
+    typer.echo(f"evaluated spans: {en50318.EVALUATION_WINDOW_M[0]:.0f}-{en50318.EVALUATION_WINDOW_M[1]:.0f} m, contact force low-pass 20 Hz")
+    for v, table in report.items():
+        typer.echo(f"\n{v} km/h")
+        for name, row in table.items():
+            lo, hi = row["range"]
+            verdict = "pass" if row["pass"] else "FAIL"
+            typer.echo(f"  {en50318.LABELS[name]:<40} {row['value']:>9.2f}   [{lo:g}, {hi:g}]   {verdict}")
 
 
 def main() -> None:

@@ -39,6 +39,12 @@ class Result:
             return signals[name]
         raise AttributeError(name)
 
+    def scenario_data(self) -> dict[str, Any]:
+        """The normalised scenario as a dict (every default filled in)."""
+        import tomllib
+
+        return tomllib.loads(self.scenario_toml)
+
     @property
     def complete(self) -> bool:
         return self.status == "complete"

@@ -1,0 +1,115 @@
+"""Contact-force statistics as EN 50318 / EN 50317 define them.
+
+The contact force is low-pass filtered at 20 Hz with a 4th-order Butterworth filter applied forward
+and backward (``scipy.signal.sosfiltfilt``): the 0-20 Hz band the standards evaluate passes with
+unit gain, and the zero-phase filter leaves the positions of maxima and minima where they are (a
+causal filter would shift them by its group delay, about 10 ms or 0.8 m at 300 km/h). The whole
+record is filtered and then cut to the evaluation window, so the window sees no filter start-up.
+
+Statistics over the evaluation window (line positions ``window`` of the leading pantograph):
+mean ``Fm``, standard deviation ``sigma`` (population), statistical maximum and minimum
+``Fm +- 3 sigma``, actual maximum and minimum of the filtered force, the largest contact-wire
+uplift at the supports inside the window (resting frame: every mast in the window; moving frame:
+the mast nearest the pantograph), and the loss of contact: the share of samples in the window with
+zero raw (unfiltered) contact force, in percent of time (= of distance at constant speed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import signal
+
+from .result import Result
+
+#: Cut-off of the contact-force low-pass filter (Hz), EN 50317 / EN 50318.
+CUTOFF_HZ = 20.0
+#: Order of the Butterworth filter (applied twice: 8th-order magnitude, zero phase).
+FILTER_ORDER = 4
+
+
+@dataclass(frozen=True)
+class ContactStatistics:
+    """Contact-force statistics of one pantograph over an evaluation window (N, mm, %)."""
+
+    mean_contact_force_N: float
+    standard_deviation_N: float
+    statistical_maximum_N: float
+    statistical_minimum_N: float
+    actual_maximum_N: float
+    actual_minimum_N: float
+    maximum_support_uplift_mm: float
+    loss_of_contact_percent: float
+    #: Evaluation window (line positions, m) and the samples in it.
+    window_m: tuple[float, float]
+    samples: int
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def lowpass(force: np.ndarray, time_step: float, cutoff_hz: float = CUTOFF_HZ) -> np.ndarray:
+    """Zero-phase Butterworth low-pass of a uniformly sampled signal (same units)."""
+    sampling = 1.0 / time_step
+    if cutoff_hz >= 0.5 * sampling:
+        raise ValueError(f"cutoff {cutoff_hz} Hz must be below the Nyquist frequency {0.5 * sampling} Hz")
+    sos = signal.butter(FILTER_ORDER, cutoff_hz, fs=sampling, output="sos")
+    return signal.sosfiltfilt(sos, force)
+
+
+def default_window(result: Result) -> tuple[float, float]:
+    """Whole spans travelled after a first span of run-in (m): the window used when none is given."""
+    x = np.asarray(result.pantograph_position, dtype=float)
+    span = float(result.scenario_data()["catenary"]["span_length"])
+    first = (np.ceil(x[0] / span - 1e-9) + 1.0) * span  # the first whole span is the run-in
+    last = np.floor(x[-1] / span) * span
+    if last <= first:
+        raise ValueError(
+            f"the pantograph travels {x[0]:.1f}..{x[-1]:.1f} m: not a whole span after a span of run-in; "
+            "give the evaluation window explicitly"
+        )
+    return float(first), float(last)
+
+
+def contact_statistics(
+    result: Result, window: tuple[float, float] | None = None, pantograph: int = 0
+) -> ContactStatistics:
+    """Statistics of pantograph ``pantograph``'s contact force over line positions ``window`` (m)."""
+    if "contact_force" not in result.signals:
+        raise ValueError("the result has no contact_force signal (record it in outputs.signals)")
+    lo, hi = window if window is not None else default_window(result)
+    time = np.asarray(result.time, dtype=float)
+    force = np.asarray(result.contact_force, dtype=float)
+    force = force[:, pantograph] if force.ndim > 1 else force
+    spacing = float(result.scenario_data().get("pantograph", {}).get("spacing", 0.0))
+    position = np.asarray(result.pantograph_position, dtype=float) - pantograph * spacing
+    inside = (position >= lo) & (position <= hi)
+    if inside.sum() < 10:
+        raise ValueError(f"evaluation window {lo}..{hi} m holds {inside.sum()} samples; the run does not cover it")
+    filtered = lowpass(force, float(np.median(np.diff(time))))[inside]
+    mean, sigma = float(filtered.mean()), float(filtered.std())
+    return ContactStatistics(
+        mean_contact_force_N=mean,
+        standard_deviation_N=sigma,
+        statistical_maximum_N=mean + 3.0 * sigma,
+        statistical_minimum_N=mean - 3.0 * sigma,
+        actual_maximum_N=float(filtered.max()),
+        actual_minimum_N=float(filtered.min()),
+        maximum_support_uplift_mm=1e3 * _support_uplift(result, inside, lo, hi),
+        loss_of_contact_percent=100.0 * float(np.mean(force[inside] <= 0.0)),
+        window_m=(float(lo), float(hi)),
+        samples=int(inside.sum()),
+    )
+
+
+def _support_uplift(result: Result, inside: np.ndarray, lo: float, hi: float) -> float:
+    """Largest contact-wire uplift at the supports in the window (m); NaN when not recorded."""
+    if "support_uplift" not in result.signals:
+        return float("nan")
+    uplift = np.asarray(result.support_uplift, dtype=float)
+    if result.frame == "moving":
+        return float(np.nanmax(uplift.reshape(len(uplift), -1)[inside]))
+    masts = np.asarray(result.model["mast_positions"], dtype=float)
+    chosen = (masts >= lo - 1e-9) & (masts <= hi + 1e-9)
+    return float(np.nanmax(uplift.reshape(len(uplift), -1)[:, chosen]))

@@ -1,0 +1,1 @@
+"""Validation against published references (EN 50318)."""
