@@ -63,3 +63,23 @@ fn resting_frame_step_loop_does_not_allocate() {
     // Slack droppers switching (refactorisations included) and recording.
     assert_no_allocation(&short_paper("paper-nonlinear-resting", &[("load.force", "300.0")]));
 }
+
+#[test]
+fn pantograph_contact_step_loop_does_not_allocate() {
+    // Two pantographs in unilateral contact (300 N: droppers slacken) in the resting
+    // frame, and the moving-frame pantograph: the contact solve and the chains allocate nothing.
+    let resting = common::scenarios::paper(
+        "en50318-2002",
+        &[
+            ("catenary.spans", "4"),
+            ("load.start_position", "120.0"),
+            ("integrator.duration", "1.2"),
+            ("pantograph.count", "2"),
+            ("pantograph.spacing", "40.0"),
+            ("pantograph.static_uplift_force", "300.0"),
+            ("load.speed", "83.3"),
+        ],
+    );
+    assert_no_allocation(&resting);
+    assert_no_allocation(&common::scenarios::paper("en50318-2002-moving", &[("integrator.duration", "1.5")]));
+}

@@ -162,6 +162,23 @@ impl PantographState {
         largest
     }
 
+    /// One step against a rigid wire at height `wire_height` (m) at the new time: the contact force
+    /// is `k_c max(0, penetration)` at the end of the step (the Schur complement of [`contact`] with
+    /// an immovable wire). Returns max |y| (m). For pantograph studies and virtual test rigs.
+    pub fn step_on_rigid_wire(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64, wire_height: f64) -> f64 {
+        self.predict(model, scheme, dt);
+        let du_da = scheme.displacement_coefficient(dt);
+        let (y_head, a_head) = self.predicted_head();
+        let b = y_head + self.contact_offset - wire_height + du_da * a_head;
+        let compliance = 1.0 / model.contact_stiffness + scheme.new_force_weight() * du_da * model.head_compliance();
+        self.correct(model, scheme, dt, (b / compliance).max(0.0))
+    }
+
+    /// Penetration of the head into a wire at `wire_height` (m): positive in contact (m).
+    pub fn penetration(&self, wire_height: f64) -> f64 {
+        self.displacement[0] + self.contact_offset - wire_height
+    }
+
     /// Kinetic energy of the chain, 1/2 v^T M v (J).
     pub fn kinetic_energy(&self, model: &PantographModel) -> f64 {
         (0..self.velocity.len()).map(|i| 0.5 * model.mass.get(i, i) * self.velocity[i] * self.velocity[i]).sum()

@@ -10,6 +10,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("paper-linear-resting", include_str!("../../scenarios/paper-linear-resting.toml")),
     ("paper-nonlinear-resting", include_str!("../../scenarios/paper-nonlinear-resting.toml")),
     ("en50318-2002", include_str!("../../scenarios/en50318-2002.toml")),
+    ("en50318-2002-moving", include_str!("../../scenarios/en50318-2002-moving.toml")),
 ];
 
 /// Names of the built-in scenarios.
