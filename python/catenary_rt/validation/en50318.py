@@ -14,6 +14,8 @@ from ..result import Result
 from ..scenario import Scenario
 from ..simulate import ProgressCallback, simulate
 
+__all__ = ["RANGES", "Row", "rows", "run", "scenario", "simulate"]
+
 PRESET = "en50318-2002"
 #: The standard's two speeds (km/h).
 SPEEDS_KMH = (250, 300)
