@@ -89,8 +89,30 @@ def _print_summary(summary: dict, output: Path | None) -> None:
     for name, s in summary["signals"].items():
         if s["min"] is not None:
             typer.echo(f"{name:<28} min {s['min']: .6g}  max {s['max']: .6g}  mean {s['mean']: .6g}  {s['unit']}")
+    contact = summary.get("contact_statistics")
+    if contact is not None:
+        if "unavailable" in contact:
+            typer.echo(f"contact force   no statistics: {contact['unavailable']}")
+        else:
+            lo, hi = contact["window_m"]
+            typer.echo(
+                f"contact force   {lo:.0f}-{hi:.0f} m, 20 Hz low-pass: mean {contact['mean_contact_force_N']:.1f} N, "
+                f"sigma {contact['standard_deviation_N']:.1f} N, max {contact['actual_maximum_N']:.1f} N, "
+                f"min {contact['actual_minimum_N']:.1f} N, uplift {contact['maximum_support_uplift_mm']:.1f} mm, "
+                f"loss {contact['loss_of_contact_percent']:.2f} %"
+            )
     if output is not None:
         typer.echo(f"results         {output}")
+
+
+def _contact_summary(result: Result) -> dict:
+    """Contact-force statistics over the default window, or why there are none."""
+    from .contact import contact_statistics
+
+    try:
+        return contact_statistics(result).as_dict()
+    except ValueError as err:
+        return {"unavailable": str(err)}
 
 
 @app.command()
@@ -121,6 +143,8 @@ def simulate(
         result.plot(plot)
     summary = result.summary()
     summary["output"] = str(output) if output is not None else None
+    if "pantograph" in chosen.data and result.time.size > 1:
+        summary["contact_statistics"] = _contact_summary(result)
     if as_json:
         sys.stdout.write(json.dumps(summary) + "\n")
     else:

@@ -185,15 +185,10 @@ def build(quick: bool = False, out: Path = DOCS) -> dict:
                 "maximum_support_uplift_mm": s.maximum_support_uplift_mm,
             }
         data["convergence"][str(speed)] = levels
-    # 4. Moving frame vs resting frame, same pantograph, catenary without point masses.
-    no_masses = {
-        "catenary.droppers.clamp_mass_carrier": 0.0,
-        "catenary.droppers.clamp_mass_contact": 0.0,
-        "catenary.steady_arm.mass": 0.0,
-    }
+    # 4. Moving frame vs resting frame, same pantograph, same catenary.
     for speed in en50318.SPEEDS_KMH:
         extra = {"mesh.target_element_length": 0.5, "integrator.time_step": 0.001} if quick else {}
-        resting = en50318.simulate(en50318.scenario(speed, **no_masses, **extra))
+        resting = en50318.simulate(en50318.scenario(speed, **extra))
         moving_base = Scenario.builtin("en50318-2002-moving")
         moving = en50318.simulate(en50318.scenario(speed, moving_base, **extra))
         rs = contact_statistics(resting, en50318.EVALUATION_WINDOW_M)
@@ -298,9 +293,8 @@ def markdown(data: dict) -> str:
                   f"(target: < 1 %: {'met' if dm < 0.01 and ds < 0.01 else 'NOT met'}).", ""]
     lines += ["## Moving frame against resting frame", "",
               "The same pantograph on the same catenary: the moving-frame preset `en50318-2002-moving` (three",
-              "spans of interior, sponge pair) against the resting-frame ten-span section. The moving frame does",
-              "not carry travelling point masses yet, so both runs here leave out the clamp and steady-arm masses",
-              "(the sensitivity table shows what the steady-arm mass alone does in the resting frame).", "",
+              "spans of interior, sponge pair; clamp and steady-arm masses travel through the domain as moving",
+              "masses) against the resting-frame ten-span section, over the same line positions (240-360 m).", "",
               "| speed | frame | DOF | Fm (N) | sigma (N) | max (N) | min (N) | Fm diff (N, target < 2) | sigma diff (target < 10 %) | max diff (target < 10 %) |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     for v in speeds:

@@ -169,9 +169,18 @@ impl MovingModel {
         let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
         if let Some(arm) = cat.steady_arm {
             p.push(PatternEntry { offset: 0.0, kind: SupportKind::SteadyArm { stiffness: arm.stiffness } });
+            if arm.mass > 0.0 {
+                p.push(PatternEntry { offset: 0.0, kind: SupportKind::Mass { mass: arm.mass, wire: Wire::Contact } });
+            }
         }
-        for (index, &offset) in cat.droppers.positions.iter().enumerate() {
+        let d = &cat.droppers;
+        for (index, &offset) in d.positions.iter().enumerate() {
             p.push(PatternEntry { offset, kind: SupportKind::Dropper { index } });
+            for (wire, mass) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
+                if mass > 0.0 {
+                    p.push(PatternEntry { offset, kind: SupportKind::Mass { mass, wire } });
+                }
+            }
         }
         p
     }
@@ -264,7 +273,12 @@ impl MovingSimulation {
                 *f = -ma;
             }
         }
-        BandedLu::factor(&model.mass)
+        // With the travelling point masses at their initial positions.
+        let mut mass = model.mass.clone();
+        for pm in &supports.masses {
+            mass.add_outer(pm.g.dofs(), pm.g.coefs(), pm.g.dofs(), pm.g.coefs(), pm.mass);
+        }
+        BandedLu::factor(&mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
             .solve_in_place(&mut a0);
         let work = Workspace {
@@ -302,7 +316,8 @@ impl MovingSimulation {
     /// solving `A a' = rhs` (in `work.rhs`) in the same sweep.
     fn factor_and_solve(&mut self, step: u64, time: f64) -> Result<(), StepError> {
         let m = &self.model;
-        let (_, _, ck) = m.scheme.effective_coefficients(m.time_step);
+        let (cm, cc, ck) = m.scheme.effective_coefficients(m.time_step);
+        let speed = m.scenario.load.speed;
         let supports = &self.supports;
         let w = &mut self.work;
         let trial = &w.trial_slack;
@@ -311,6 +326,13 @@ impl MovingSimulation {
             |k| {
                 for s in &supports.springs {
                     k.add_outer(s.g.dofs(), s.g.coefs(), s.g.dofs(), s.g.coefs(), ck * s.stiffness);
+                }
+                for pm in &supports.masses {
+                    let (mass, damping, stiffness) = pm.inertia_terms(speed);
+                    let g = &pm.g;
+                    k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), cm * mass);
+                    k.add_outer(g.dofs(), g.coefs(), pm.slope.dofs(), pm.slope.coefs(), cc * damping);
+                    k.add_outer(g.dofs(), g.coefs(), pm.curvature.dofs(), pm.curvature.coefs(), ck * stiffness);
                 }
                 for (d, &slack) in supports.droppers.iter().zip(trial) {
                     if !slack {
@@ -352,6 +374,12 @@ impl MovingSimulation {
             }
             for sp in &self.supports.springs {
                 sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
+            }
+            let speed = m.scenario.load.speed;
+            for pm in &self.supports.masses {
+                let (_, damping, stiffness) = pm.inertia_terms(speed);
+                let f = damping * pm.slope.dot(&w.v_pred) + stiffness * pm.curvature.dot(&w.u_pred);
+                pm.g.scatter_add(-weight * f, &mut w.rhs_base);
             }
             w.trial_slack.clear();
             w.trial_slack.extend(self.supports.droppers.iter().map(|d| self.supports.ring_slack[d.slot]));
@@ -413,11 +441,32 @@ impl MovingSimulation {
                 largest = chain;
             }
         }
-        match &m.compact {
-            Some([mass, _, _]) => {
-                w.history.advance_with(&m.scheme, |a, ma| mass.mul_vec(a, ma), &w.known, &st.acceleration)
+        // M(t') a' with the travelling point masses at their new positions.
+        let masses = &self.supports.masses;
+        let add_point_masses = |a: &[f64], ma: &mut [f64]| {
+            for pm in masses {
+                pm.g.scatter_add(pm.mass * pm.g.dot(a), ma);
             }
-            None => w.history.advance(&m.scheme, &m.mass, &w.known, &st.acceleration),
+        };
+        match &m.compact {
+            Some([mass, _, _]) => w.history.advance_with(
+                &m.scheme,
+                |a, ma| {
+                    mass.mul_vec(a, ma);
+                    add_point_masses(a, ma);
+                },
+                &w.known,
+                &st.acceleration,
+            ),
+            None => w.history.advance_with(
+                &m.scheme,
+                |a, ma| {
+                    m.mass.mul_vec(a, ma);
+                    add_point_masses(a, ma);
+                },
+                &w.known,
+                &st.acceleration,
+            ),
         }
         w.last_force = st.contact_force;
         for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {

@@ -5,6 +5,14 @@
 //! through the shape functions at its current position and scaled by a smooth fade factor near the
 //! domain ends, so that supports enter and leave without a jump in stiffness. Dropper states
 //! (slack or taut) follow the dropper, kept in a ring indexed by the dropper's global number.
+//!
+//! Point masses (dropper clamps, steady arms) travel too. A mass m fixed to the wire at a material
+//! point feels the material acceleration `D^2 w/Dt^2 = w_tt - 2 v w_t' + v^2 w''` (the static sag is
+//! fixed in the material, so only the dynamic part accelerates), which adds at its position
+//! ```text
+//! M += m g g^T      C += -2 v m g g'^T      K += v^2 m g g''^T
+//! ```
+//! with g, g', g'' the displacement, slope and curvature vectors there (a moving-mass term).
 
 use crate::dropper::Dropper;
 use crate::element::point::SparseVector;
@@ -19,6 +27,8 @@ pub enum SupportKind {
     SteadyArm { stiffness: f64 },
     /// Dropper `index` of the span.
     Dropper { index: usize },
+    /// Point mass (kg) on `wire` (a dropper clamp or a steady arm).
+    Mass { mass: f64, wire: Wire },
 }
 
 /// A support of the periodic pattern: position within the span (m) and kind.
@@ -35,6 +45,25 @@ pub struct SpringCoupling {
     pub g: SparseVector,
     /// Faded stiffness (N/m).
     pub stiffness: f64,
+}
+
+/// A point mass currently in the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassCoupling {
+    /// Displacement, slope and curvature vectors at the mass.
+    pub g: SparseVector,
+    pub slope: SparseVector,
+    pub curvature: SparseVector,
+    /// Faded mass (kg).
+    pub mass: f64,
+}
+
+impl MassCoupling {
+    /// Coefficients (of g g^T, g g'^T, g g''^T) of the mass's inertia m D^2/Dt^2 at speed v.
+    #[inline]
+    pub fn inertia_terms(&self, speed: f64) -> (f64, f64, f64) {
+        (self.mass, -2.0 * speed * self.mass, speed * speed * self.mass)
+    }
 }
 
 /// A dropper currently in the domain.
@@ -82,6 +111,7 @@ pub struct Travelling {
     /// Supports in the domain now (capacity fixed at build).
     pub springs: Vec<SpringCoupling>,
     pub droppers: Vec<ActiveDropper>,
+    pub masses: Vec<MassCoupling>,
     /// Ring of dropper states: global id occupying each slot (-1: none) and its slack flag.
     ring_id: Vec<i64>,
     pub ring_slack: Vec<bool>,
@@ -105,7 +135,8 @@ impl Travelling {
     ) -> Self {
         let droppers_per_span = linear_force.len();
         let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
-        let springs_per_span = pattern.len() - droppers_per_span;
+        let masses_per_span = pattern.iter().filter(|p| matches!(p.kind, SupportKind::Mass { .. })).count();
+        let springs_per_span = pattern.len() - droppers_per_span - masses_per_span;
         let max_droppers = spans_in_domain * droppers_per_span;
         let ring = max_droppers + droppers_per_span + 1;
         Travelling {
@@ -120,6 +151,7 @@ impl Travelling {
             dropper_stiffness,
             one_sided,
             springs: Vec::with_capacity(spans_in_domain * springs_per_span),
+            masses: Vec::with_capacity(spans_in_domain * masses_per_span),
             droppers: Vec::with_capacity(max_droppers),
             ring_id: vec![-1; ring],
             ring_slack: vec![false; ring],
@@ -137,6 +169,7 @@ impl Travelling {
     pub fn update(&mut self, mesh: &Mesh, t: f64) {
         self.springs.clear();
         self.droppers.clear();
+        self.masses.clear();
         let (start, end) = (mesh.start(), mesh.end());
         let shift = self.speed * t;
         let l = self.span_length;
@@ -159,6 +192,12 @@ impl Travelling {
                     SupportKind::SteadyArm { stiffness } => self
                         .springs
                         .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Contact), stiffness: f * stiffness }),
+                    SupportKind::Mass { mass, wire } => self.masses.push(MassCoupling {
+                        g: mesh.displacement_at(loc, wire),
+                        slope: mesh.slope_at(loc, wire),
+                        curvature: mesh.curvature_at(loc, wire),
+                        mass: f * mass,
+                    }),
                     SupportKind::Dropper { index } => {
                         let id = j * self.droppers_per_span as i64 + index as i64;
                         let slot = id.rem_euclid(self.ring_id.len() as i64) as usize;

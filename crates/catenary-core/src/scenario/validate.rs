@@ -118,12 +118,6 @@ fn frame(s: &Scenario) -> Check {
             if s.load.speed.is_nan() || s.load.speed >= wave {
                 return Err(ScenarioError::out_of_range("load.speed", s.load.speed, format!("< {wave:.2} m/s, the lowest wave speed sqrt(T / rhoA) of the wires: the moving-frame model needs T > rhoA v^2")));
             }
-            if c.droppers.clamp_mass_carrier > 0.0
-                || c.droppers.clamp_mass_contact > 0.0
-                || c.steady_arm.is_some_and(|a| a.mass > 0.0)
-            {
-                return Err(ScenarioError::inconsistent("catenary", "point masses (dropper clamps, steady-arm mass) travel through the moving frame and are not supported there yet; use frame = \"resting\""));
-            }
             Ok(())
         }
     }
