@@ -33,3 +33,9 @@ def test_bench_json_lists_every_case_for_both_solvers():
         assert set(c) == {"name", "solver", "dof", "dt_s", "steps", "median_us", "p99_us", "p999_us", "max_us"}
         assert 0 < c["median_us"] <= c["p99_us"] <= c["p999_us"] <= c["max_us"]
     assert np.all([c["steps"] >= 1000 for c in cases if c["solver"] == "production"])
+    # The EN 50318 300 km/h resting-frame run: its wall time against the simulated time (a figure,
+    # not a bound: timings are never asserted).
+    e = result["en50318"]
+    assert e["name"] == "en50318-2002-300" and e["frame"] == "resting"
+    assert e["simulated_s"] == np.float64(e["steps"] * e["dt_s"])
+    assert e["wall_s"] > 0 and e["wall_per_simulated"] == e["wall_s"] / e["simulated_s"]

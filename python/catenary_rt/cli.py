@@ -179,6 +179,12 @@ def bench(
             f"{c['name']:<16} {c['solver']:<11} {c['dof']:>7} {c['steps']:>6} {c['median_us']:>10.1f} "
             f"{c['p99_us']:>9.1f} {c['p999_us']:>9.1f} {c['max_us']:>9.1f}"
         )
+    e = result.get("en50318")
+    if e:
+        typer.echo(
+            f"{e['name']}: {e['dof']} DOF, {e['wall_s']:.2f} s wall for {e['simulated_s']:.2f} s simulated "
+            f"(wall / simulated {e['wall_per_simulated']:.2f})"
+        )
 
 
 validate_app = typer.Typer(no_args_is_help=True, help="Validate against published references.")

@@ -15,7 +15,7 @@ use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::newmark::residual_scaled;
 use crate::integrate::{AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix};
+use crate::linalg::{BandedLu, BandedMatrix, WireBand};
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::contact::Contacts;
 use crate::pantograph::PantographModel;
@@ -41,6 +41,8 @@ pub struct RestingModel {
     effective_all_taut: BandedMatrix,
     /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
     pub pantograph: Option<PantographModel>,
+    /// M, C, K without their structural zeros, for the step's products (None: use the bands).
+    compact: Option<[WireBand; 3]>,
 }
 
 /// The evolving state.
@@ -136,7 +138,16 @@ impl RestingModel {
             .map(|p| PantographModel::build(p, &scheme, dt, scenario.load.speed))
             .transpose()
             .map_err(|source| ModelError::Factor { matrix: "pantograph effective matrix", source })?;
+        let compact = match (
+            WireBand::from_banded(&structure.mass),
+            WireBand::from_banded(&structure.damping),
+            WireBand::from_banded(&structure.stiffness),
+        ) {
+            (Some(m), Some(c), Some(k)) => Some([m, c, k]),
+            _ => None,
+        };
         Ok(RestingModel {
+            compact,
             pantograph,
             scenario: scenario.clone(),
             step_count: scenario.step_count(),
@@ -327,7 +338,20 @@ impl RestingSimulation {
         w.last_load.scatter_add(s.alpha_f, &mut w.known);
         w.history.subtract_old(s, &mut w.known);
         w.rhs_base.copy_from_slice(&w.known);
-        residual_scaled(&m.structure.damping, &m.structure.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+        match &m.compact {
+            Some([_, c, k]) => {
+                c.sub_product(weight, &w.v_pred, &mut w.rhs_base);
+                k.sub_product(weight, &w.u_pred, &mut w.rhs_base);
+            }
+            None => residual_scaled(
+                &m.structure.damping,
+                &m.structure.stiffness,
+                &w.u_pred,
+                &w.v_pred,
+                weight,
+                &mut w.rhs_base,
+            ),
+        }
         w.trial_slack.copy_from_slice(&st.dropper_slack);
         if let Some(c) = &mut self.contacts {
             c.predict(s, dt);
@@ -359,10 +383,7 @@ impl RestingSimulation {
             w.lu.solve_in_place(&mut w.rhs);
             if let Some(c) = &mut self.contacts {
                 // The contact points moved, or the matrix changed: new influences, then the forces.
-                c.update_influence(|r| {
-                    m.structure.zero_constrained(r);
-                    w.lu.solve_in_place(r);
-                });
+                c.update_influence(&w.lu, &m.structure.constrained);
                 c.solve(s, dt, &w.u_pred, &mut w.rhs);
             }
             // Consistency: e' = g . (u* + beta dt^2 a').
@@ -388,7 +409,10 @@ impl RestingSimulation {
                 largest = chain;
             }
         }
-        w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration);
+        match &m.compact {
+            Some([mass, _, _]) => w.history.advance_with(s, |a, ma| mass.mul_vec(a, ma), &w.known, &st.acceleration),
+            None => w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration),
+        }
         w.last_load = load;
         for ((old, &new), last) in st.dropper_slack.iter_mut().zip(&w.trial_slack).zip(w.last_switch.iter_mut()) {
             if *old != new {

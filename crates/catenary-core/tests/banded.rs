@@ -65,6 +65,37 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 100, rng_seed: proptest::test_runner::RngSeed::Fixed(77), ..ProptestConfig::default() })]
+
+    /// The windowed sparse solve against the full solve, on diagonally dominant bands (whose
+    /// inverse decays) with a random point right-hand side, solved twice into the same vector (the
+    /// second time reusing the first window): equal to round-off, and zero outside the window.
+    #[test]
+    fn local_sparse_solve_matches_full_solve(
+        (a, _) in band_strategy(20usize..400, 0usize..8, 0usize..8),
+        at in 0.0f64..1.0, coefs in proptest::collection::vec(-1.0f64..1.0, 4),
+    ) {
+        let n = a.dim();
+        let lu = BandedLu::factor(&a).unwrap();
+        let mut x = vec![0.0; n];
+        let mut window = (0, 0);
+        for shift in [0usize, 3] {
+            let first = ((at * n as f64) as usize + shift).min(n - 4);
+            let dofs = [first, first + 1, first + 2, first + 3];
+            let mut reference = vec![0.0; n];
+            for (&d, &c) in dofs.iter().zip(&coefs) { reference[d] += c; }
+            lu.solve_in_place(&mut reference);
+            window = lu.solve_sparse_local(&dofs, &coefs, &mut x, window);
+            let peak = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                prop_assert!((x[i] - reference[i]).abs() <= 64.0 * f64::EPSILON * peak, "x[{}] = {} vs {}", i, x[i], reference[i]);
+                if i < window.0 || i >= window.1 { prop_assert_eq!(x[i], 0.0); }
+            }
+        }
+    }
+}
+
 fn check_against_dense(a: BandedMatrix, b: Vec<f64>) -> Result<(), TestCaseError> {
     {
         let n = a.dim();

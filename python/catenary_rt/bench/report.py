@@ -59,6 +59,14 @@ def table(result: dict) -> str:
     per_dof = [1e3 * p["median_us"] / p["dof"] for p in prod.values() if 1e3 <= p["dof"] <= 1.2e5]
     lines.append("")
     lines.append(f"Time per step per DOF between 1e3 and 1e5 DOF varies by {max(per_dof) / min(per_dof):.2f}x (target <= 1.5x).")
+    e = result.get("en50318")
+    if e:
+        lines += [
+            "",
+            f"EN 50318:2002 reference model at 300 km/h, resting frame ({e['dof']} DOF, {e['steps']} steps of "
+            f"{1e3 * e['dt_s']:g} ms, every step recorded): {e['wall_s']:.2f} s wall for {e['simulated_s']:.2f} s "
+            f"simulated, wall / simulated = {e['wall_per_simulated']:.2f} (target < 1), median step {e['median_us']:.0f} us.",
+        ]
     return "\n".join(lines)
 
 

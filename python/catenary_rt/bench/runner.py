@@ -87,6 +87,32 @@ def scipy(case: Case, steps: int) -> dict:
     return _row(case, "scipy", baseline.n, steps, baseline.time_steps(steps, warm_up=5))
 
 
+def en50318_wall_time(speed_kmh: int = 300) -> dict:
+    """Wall time of the whole EN 50318:2002 resting-frame run (Rust loop, recording every step)."""
+    import time
+
+    from ..validation.en50318 import scenario as reference
+
+    s = reference(speed_kmh)
+    run = _core.Run(s.text, list(s.overrides))
+    started = time.perf_counter()
+    run.advance(run.remaining)
+    wall = time.perf_counter() - started
+    stats = run.statistics()
+    simulated = stats["steps"] * s.time_step
+    return {
+        "name": f"en50318-2002-{speed_kmh}",
+        "frame": "resting",
+        "dof": stats["dof"],
+        "dt_s": s.time_step,
+        "steps": stats["steps"],
+        "simulated_s": simulated,
+        "wall_s": wall,
+        "wall_per_simulated": wall / simulated,
+        "median_us": stats["step_time_us_median"],
+    }
+
+
 def run(quick: bool = False, progress=None) -> dict:
     plan = QUICK if quick else FULL
     cases = []
@@ -95,4 +121,4 @@ def run(quick: bool = False, progress=None) -> dict:
         cases.append(scipy(case, scipy_steps))
         if progress is not None:
             progress(k + 1, len(plan))
-    return {"cases": cases}
+    return {"cases": cases, "en50318": en50318_wall_time()}

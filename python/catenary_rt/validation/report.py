@@ -226,7 +226,7 @@ def markdown(data: dict) -> str:
         "",
         "## Results against the acceptance ranges",
         "",
-        "| statistic | " + " | ".join(f"{v} km/h | range | " for v in speeds) + "",
+        "| statistic | " + " | ".join(f"{v} km/h | range | verdict" for v in speeds) + " |",
         "|---|" + "---|---|---|" * len(speeds),
     ]
     for name in STATISTICS:

@@ -19,6 +19,10 @@ pub enum FactorError {
 /// Relative pivot threshold: smaller pivots mean the matrix is (numerically) singular.
 const PIVOT_TOLERANCE: f64 = 1e-13;
 
+/// Entries of a local solve below this fraction of the peak are dropped ([`BandedLu::solve_sparse_local`]):
+/// a tenth of the double-precision unit round-off.
+pub const LOCAL_TOLERANCE: f64 = 1e-17;
+
 /// A banded LU factorisation. Holds the factors in the band storage of the factored matrix
 /// (unit lower triangle implicit) and the reciprocal pivots.
 #[derive(Clone, Debug)]
@@ -271,6 +275,92 @@ impl BandedLu {
                 x[k - d] -= data[(k - d) * W + KL + d] * xk;
             }
         }
+    }
+
+    /// Solves `A x = b` for a sparse `b` (entries `coefs` at rows `dofs`, any order) whose solution
+    /// is local, touching only the rows where x is not negligible. `x` must be zero outside
+    /// `previous` (the window this function returned last time for the same `x`, or `(0, 0)` for a
+    /// zero vector); on return x is zero outside the returned window `[lo, hi)`.
+    ///
+    /// Newmark's effective matrix `M + gamma dt C + beta dt^2 K` has a Green's function that decays
+    /// over about `c dt sqrt(beta)` (c the wave speed): 3.5 cm for the EN 50318 contact wire at
+    /// dt = 0.5 ms. So the forward sweep stops once a whole band of L^-1 b has fallen below
+    /// `LOCAL_TOLERANCE` of its peak, and the backward sweep once a band of x has; the values
+    /// dropped are below one round-off unit of the solution. What it buys: a point-force influence
+    /// in O(window) instead of two O(n) sweeps (the contact solve of `pantograph/contact.rs`).
+    pub fn solve_sparse_local(
+        &self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize) {
+        let n = self.factors.dim();
+        let (kl, ku) = (self.factors.lower(), self.factors.upper());
+        x[previous.0..previous.1].fill(0.0);
+        let (Some(&first), Some(&last)) = (dofs.iter().min(), dofs.iter().max()) else { return (0, 0) };
+        for (&d, &c) in dofs.iter().zip(coefs) {
+            x[d] += c;
+        }
+        // Forward: y = L^-1 b is zero above `first`.
+        let mut peak = x[first..=last].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if peak == 0.0 {
+            return (0, 0);
+        }
+        let mut end = n;
+        let mut quiet = 0;
+        for i in first + 1..n {
+            self.forward_window(x, i, first);
+            let v = x[i].abs();
+            peak = peak.max(v);
+            quiet = if v <= LOCAL_TOLERANCE * peak { quiet + 1 } else { 0 };
+            if i > last && quiet > kl {
+                x[i - kl..=i].fill(0.0);
+                end = i - kl;
+                break;
+            }
+        }
+        // Backward: x = U^-1 y, from the end of the window up to where x has died out above `first`.
+        let mut peak = 0.0_f64;
+        let mut start = 0;
+        let mut quiet = 0;
+        for i in (0..end).rev() {
+            self.backward_window(x, i, end);
+            let v = x[i].abs();
+            peak = peak.max(v);
+            quiet = if v <= LOCAL_TOLERANCE * peak { quiet + 1 } else { 0 };
+            if i < first && quiet > ku {
+                x[i..=i + ku].fill(0.0);
+                start = i + ku + 1;
+                break;
+            }
+        }
+        (start, end)
+    }
+
+    /// Forward substitution of row i, reading only columns >= `from` (zero above).
+    #[inline]
+    fn forward_window(&self, x: &mut [f64], i: usize, from: usize) {
+        let kl = self.factors.lower();
+        let row = self.factors.row(i);
+        let mut s = x[i];
+        for j in i.saturating_sub(kl).max(from)..i {
+            s -= row[j + kl - i] * x[j];
+        }
+        x[i] = s;
+    }
+
+    /// Back substitution of row i, reading only columns < `to` (zero beyond).
+    #[inline]
+    fn backward_window(&self, x: &mut [f64], i: usize, to: usize) {
+        let kl = self.factors.lower();
+        let j1 = (i + self.factors.upper()).min(to - 1);
+        let row = self.factors.row(i);
+        let mut s = x[i];
+        for j in i + 1..=j1 {
+            s -= row[j + kl - i] * x[j];
+        }
+        x[i] = s * self.inv_pivot[i];
     }
 
     fn solve_generic(&self, x: &mut [f64]) {

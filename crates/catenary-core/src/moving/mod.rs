@@ -406,10 +406,7 @@ impl MovingSimulation {
             let w = &mut self.work;
             if let Some(c) = &mut self.contacts {
                 let m = &self.model;
-                c.update_influence(|r| {
-                    m.zero_constrained(r);
-                    w.lu.solve_in_place(r);
-                });
+                c.update_influence(&w.lu, &m.constrained);
                 c.solve(&m.scheme, dt, &w.u_pred, &mut w.rhs);
             }
             w.solved_slack.clear();

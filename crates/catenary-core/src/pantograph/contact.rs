@@ -21,6 +21,7 @@
 use super::{PantographModel, PantographState};
 use crate::element::point::SparseVector;
 use crate::integrate::Newmark;
+use crate::linalg::BandedLu;
 use crate::scenario::pantograph::MAX_PANTOGRAPHS;
 
 const N: usize = MAX_PANTOGRAPHS;
@@ -34,8 +35,10 @@ pub struct Contacts {
     pub points: Vec<SparseVector>,
     /// Static contact-wire height at each contact point at the new time (m).
     pub static_height: Vec<f64>,
-    /// r_j = A_c^-1 g_j for the current effective matrix, (n_pantographs x n_dofs).
+    /// r_j = A_c^-1 g_j for the current effective matrix, (n_pantographs x n_dofs), zero outside
+    /// `influence_window[j]` (rows lo..hi).
     pub influence: Vec<Vec<f64>>,
+    pub influence_window: Vec<(usize, usize)>,
     /// Contact forces of the step being solved (N).
     pub force: [f64; N],
     /// Steps on which the contact-force set needed more than one pass.
@@ -59,6 +62,7 @@ impl Contacts {
             points: vec![SparseVector::EMPTY; count],
             static_height: wire_heights.to_vec(),
             influence: vec![vec![0.0; dofs]; count],
+            influence_window: vec![(0, 0); count],
             force,
             extra_passes: 0,
             element_hint: vec![0; count],
@@ -76,13 +80,24 @@ impl Contacts {
         }
     }
 
-    /// Recomputes the influences r_j = A_c^-1 g_j after the catenary's matrix changed; `solve`
-    /// applies A_c^-1 in place (and zeroes constrained rows first).
-    pub fn update_influence(&mut self, mut solve: impl FnMut(&mut [f64])) {
-        for (r, g) in self.influence.iter_mut().zip(&self.points) {
-            r.fill(0.0);
-            g.scatter_add(1.0, r);
-            solve(r);
+    /// Recomputes the influences r_j = A_c^-1 g_j for the catenary's factored effective matrix
+    /// `lu`, whose `constrained` rows are identity rows with zero right-hand side. Each is a local
+    /// solve ([`BandedLu::solve_sparse_local`]): O(window), not O(n).
+    pub fn update_influence(&mut self, lu: &BandedLu, constrained: &[usize]) {
+        for j in 0..self.points.len() {
+            let g = &self.points[j];
+            let mut dofs = [0usize; 8];
+            let mut coefs = [0.0; 8];
+            let mut m = 0;
+            for (&d, &c) in g.dofs().iter().zip(g.coefs()) {
+                if !constrained.contains(&d) {
+                    dofs[m] = d;
+                    coefs[m] = c;
+                    m += 1;
+                }
+            }
+            let window = self.influence_window[j];
+            self.influence_window[j] = lu.solve_sparse_local(&dofs[..m], &coefs[..m], &mut self.influence[j], window);
         }
     }
 
@@ -111,8 +126,9 @@ impl Contacts {
         let w = scheme.new_force_weight();
         for k in 0..n {
             let f = self.force[k];
+            let (lo, hi) = self.influence_window[k];
             if f != 0.0 {
-                for (a, r) in acceleration.iter_mut().zip(&self.influence[k]) {
+                for (a, r) in acceleration[lo..hi].iter_mut().zip(&self.influence[k][lo..hi]) {
                     *a += w * f * r;
                 }
             }
