@@ -126,3 +126,13 @@ def test_pantograph_and_force_are_exclusive():
     with pytest.raises(crt.ScenarioError) as err:
         crt.Scenario.builtin("en50318-2002-moving").with_overrides({"pantograph.count": 2})
     assert err.value.key == "pantograph.count"
+
+
+def test_stepwise_simulation_with_a_pantograph():
+    sim = crt.Simulation(crt.Scenario.builtin("en50318-2002-moving"))
+    assert sim.has_pantograph
+    sim.step(steps=200)
+    seen = sim.observe()
+    assert seen["contact_force"].shape == (1,) and seen["contact_force"][0] == sim.contact_force > 0.0
+    with pytest.raises(ValueError, match="cannot be prescribed"):
+        sim.step(contact_force=100.0)

@@ -8,6 +8,7 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .contact import ContactStatistics, contact_statistics
 from .errors import CatenaryError, CatenaryWarning, ModelError, ScenarioError, StepError
 from .result import Result
 from .scenario import Scenario, builtin_scenarios
@@ -22,6 +23,7 @@ except PackageNotFoundError:  # running from a source tree without installation
 __all__ = [
     "CatenaryError",
     "CatenaryWarning",
+    "ContactStatistics",
     "ContactPoint",
     "ModelError",
     "Result",
@@ -30,5 +32,6 @@ __all__ = [
     "Simulation",
     "StepError",
     "builtin_scenarios",
+    "contact_statistics",
     "simulate",
 ]

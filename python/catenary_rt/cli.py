@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -105,6 +106,22 @@ def _print_summary(summary: dict, output: Path | None) -> None:
         typer.echo(f"results         {output}")
 
 
+@contextmanager
+def _exit_codes():
+    """Bad input exits with 2, a numerical failure with 1; never a traceback."""
+    try:
+        yield
+    except (ModelError, ScenarioError) as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    except CatenaryError as err:
+        _fail(str(err), EXIT_DIVERGED)
+
+
+def _print_json(obj: dict) -> None:
+    """The one JSON object of ``--json``: the whole of stdout."""
+    sys.stdout.write(json.dumps(obj) + "\n")
+
+
 def _contact_summary(result: Result) -> dict:
     """Contact-force statistics over the default window, or why there are none."""
     from .contact import contact_statistics
@@ -128,15 +145,8 @@ def simulate(
     from .progress import TerminalProgress
 
     chosen = _scenario(scenario, set_)
-    try:
-        with TerminalProgress(f"simulating {chosen.name}", enabled=not quiet) as progress:
-            result: Result = run_simulation(chosen, progress=progress, check=False)
-    except ModelError as err:
-        _fail(str(err), EXIT_BAD_INPUT)
-    except ScenarioError as err:
-        _fail(str(err), EXIT_BAD_INPUT)
-    except CatenaryError as err:
-        _fail(str(err), EXIT_DIVERGED)
+    with _exit_codes(), TerminalProgress(f"simulating {chosen.name}", enabled=not quiet) as progress:
+        result: Result = run_simulation(chosen, progress=progress, check=False)
     if output is not None:
         result.save(output)
     if plot is not None and result.time.size > 1:
@@ -146,7 +156,7 @@ def simulate(
     if "pantograph" in chosen.data and result.time.size > 1:
         summary["contact_statistics"] = _contact_summary(result)
     if as_json:
-        sys.stdout.write(json.dumps(summary) + "\n")
+        _print_json(summary)
     else:
         _print_summary(summary, output)
     if result.status == "diverged":
@@ -165,13 +175,10 @@ def bench(
     from .bench.runner import run
     from .progress import TerminalProgress
 
-    try:
-        with TerminalProgress("benchmark cases", enabled=not quiet) as progress:
-            result = run(quick=quick, progress=progress)
-    except CatenaryError as err:
-        _fail(str(err), EXIT_BAD_INPUT)
+    with _exit_codes(), TerminalProgress("benchmark cases", enabled=not quiet) as progress:
+        result = run(quick=quick, progress=progress)
     if as_json:
-        sys.stdout.write(json.dumps(result) + "\n")
+        _print_json(result)
         return
     typer.echo(f"{'case':<16} {'solver':<11} {'DOF':>7} {'steps':>6} {'median us':>10} {'p99 us':>9} {'p99.9 us':>9} {'max us':>9}")
     for c in result["cases"]:
@@ -210,17 +217,12 @@ def validate_en50318(
             _fail(f"--speed = {v} km/h: the reference model defines 250 and 300 km/h only", EXIT_BAD_INPUT)
     base = _scenario(en50318.PRESET, set_)
     report: dict[str, dict] = {}
-    try:
-        for v in speeds:
-            with TerminalProgress(f"EN 50318 at {v} km/h", enabled=not quiet) as progress:
-                _, stats = en50318.run(v, base, progress=progress)
-            report[str(v)] = {row.statistic: row.as_dict() for row in en50318.rows(stats, v)}
-    except (ModelError, ScenarioError) as err:
-        _fail(str(err), EXIT_BAD_INPUT)
-    except CatenaryError as err:
-        _fail(str(err), EXIT_DIVERGED)
+    for v in speeds:
+        with _exit_codes(), TerminalProgress(f"EN 50318 at {v} km/h", enabled=not quiet) as progress:
+            _, stats = en50318.run(v, base, progress=progress)
+        report[str(v)] = {row.statistic: row.as_dict() for row in en50318.rows(stats, v)}
     if as_json:
-        sys.stdout.write(json.dumps(report) + "\n")
+        _print_json(report)
         return
     typer.echo(f"EN 50318:2002 reference model (preset {en50318.PRESET}; inputs not verified, see its provenance)")
     typer.echo(f"evaluated spans: {en50318.EVALUATION_WINDOW_M[0]:.0f}-{en50318.EVALUATION_WINDOW_M[1]:.0f} m, contact force low-pass 20 Hz")

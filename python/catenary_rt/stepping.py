@@ -52,12 +52,23 @@ class Simulation:
         return self._stepper.frame
 
     @property
+    def has_pantograph(self) -> bool:
+        """True when the scenario's pantograph is in contact with the wire (no prescribed force)."""
+        return "pantograph" in self.scenario.data
+
+    @property
     def contact_force(self) -> float:
-        """Upward force on the contact wire at the contact point for the coming steps (N)."""
+        """Upward force on the contact wire at the (leading) contact point (N): the prescribed force
+        for the coming steps, or the pantograph's contact force of the last step."""
         return self._stepper.contact_force
 
     @contact_force.setter
     def contact_force(self, value: float) -> None:
+        if self.has_pantograph:
+            raise ValueError(
+                f"{self.scenario.name} has a [pantograph]: its contact force follows from the contact and "
+                "cannot be prescribed; remove [pantograph] and give load.force to drive the wire with a force"
+            )
         self._stepper.contact_force = float(value)
 
     def step(self, contact_force: float | None = None, steps: int = 1) -> ContactPoint:

@@ -376,26 +376,12 @@ impl BandedLu {
     /// Forward substitution of row i with the unit lower triangle.
     #[inline]
     fn forward_generic(&self, x: &mut [f64], i: usize) {
-        let kl = self.factors.lower();
-        let row = self.factors.row(i);
-        let mut s = x[i];
-        for j in i.saturating_sub(kl)..i {
-            s -= row[j + kl - i] * x[j];
-        }
-        x[i] = s;
+        self.forward_window(x, i, 0);
     }
 
     /// Back substitution of row i with U.
     #[inline]
     fn backward_generic(&self, x: &mut [f64], i: usize) {
-        let n = self.factors.dim();
-        let kl = self.factors.lower();
-        let j1 = (i + self.factors.upper()).min(n - 1);
-        let row = self.factors.row(i);
-        let mut s = x[i];
-        for j in i + 1..=j1 {
-            s -= row[j + kl - i] * x[j];
-        }
-        x[i] = s * self.inv_pivot[i];
+        self.backward_window(x, i, self.factors.dim());
     }
 }
