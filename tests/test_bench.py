@@ -6,6 +6,7 @@ import subprocess
 import numpy as np
 
 import catenary_rt as crt
+from catenary_rt.bench.dense_baseline import DenseBaseline
 from catenary_rt.bench.scipy_baseline import ScipyBaseline
 
 
@@ -21,12 +22,24 @@ def test_scipy_baseline_is_the_same_model_and_step():
         assert abs(base.contact_point_displacement() - sim.contact_point().displacement) < 1e-12
 
 
-def test_bench_json_lists_every_case_for_both_solvers():
+def test_dense_variant_is_the_same_model_and_step():
+    # Dense matrices with a Woodbury update of a constant inverse: the same step, so the same
+    # contact-point history to round-off of the 43 mm response (measured 4e-16 m).
+    s = crt.Scenario.builtin("paper-linear").with_overrides({"moving_frame.interior_length": 60.0})
+    dense = DenseBaseline(s)
+    sim = crt.Simulation(s)
+    for _ in range(60):
+        dense.step()
+        sim.step()
+        assert abs(dense.contact_point_displacement() - sim.contact_point().displacement) < 1e-12
+
+
+def test_bench_json_lists_every_case_for_every_solver():
     out = subprocess.run(["catenary-rt", "bench", "--quick", "--json"], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     cases = result["cases"]
-    assert {c["solver"] for c in cases} == {"production", "scipy"}
+    assert {c["solver"] for c in cases} == {"production", "scipy", "dense"}
     paper = [c for c in cases if c["name"] == "paper-linear"]
     assert {c["dof"] for c in paper} == {1444}
     for c in cases:

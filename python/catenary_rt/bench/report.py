@@ -23,7 +23,7 @@ def plot(result: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8, 5))
-    for solver, style in (("production", "o-"), ("scipy", "s--")):
+    for solver, style in (("production", "o-"), ("dense", "^-."), ("scipy", "s--")):
         rows = sorted((c for c in result["cases"] if c["solver"] == solver), key=lambda c: c["dof"])
         dof = [c["dof"] for c in rows]
         ax.loglog(dof, [c["median_us"] for c in rows], style, label=f"{solver}: median")
@@ -46,15 +46,18 @@ def table(result: dict) -> str:
     prod = {c["name"]: c for c in result["cases"] if c["solver"] == "production"}
     scipy = {c["name"]: c for c in result["cases"] if c["solver"] == "scipy"}
     lines = [
-        "| case | DOF | production median / p99 / p99.9 / max (us) | ns per DOF | scipy median (us) | speed-up |",
-        "|---|---|---|---|---|---|",
+        "| case | DOF | production median / p99 / p99.9 / max (us) | ns per DOF | scipy median (us) | speed-up | dense median (us) | speed-up |",
+        "|---|---|---|---|---|---|---|---|",
     ]
+    dense = {c["name"]: c for c in result["cases"] if c["solver"] == "dense"}
     for name, p in sorted(prod.items(), key=lambda kv: kv[1]["dof"]):
         s = scipy.get(name)
+        d = dense.get(name)
         lines.append(
             f"| {name} | {p['dof']} | {p['median_us']:.1f} / {p['p99_us']:.1f} / {p['p999_us']:.1f} / {p['max_us']:.1f} "
             f"({p['steps']} steps) | {1e3 * p['median_us'] / p['dof']:.1f} | "
             + (f"{s['median_us']:.0f} ({s['steps']} steps) | {s['median_us'] / p['median_us']:.0f}x |" if s else "| |")
+            + (f" {d['median_us']:.0f} ({d['steps']} steps) | {d['median_us'] / p['median_us']:.0f}x |" if d else " | |")
         )
     per_dof = [1e3 * p["median_us"] / p["dof"] for p in prod.values() if 1e3 <= p["dof"] <= 1.2e5]
     lines.append("")
