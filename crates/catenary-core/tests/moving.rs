@@ -133,10 +133,24 @@ fn speeds_at_or_above_the_wave_speed_are_rejected_and_70_percent_warned() {
 fn compact_beam_products_equal_the_band_products() {
     use catenary_core::linalg::WireBand;
     let m = MovingModel::build(&moving(&[])).unwrap();
-    let n = m.dof_count();
-    // A deterministic, non-trivial vector.
-    let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0).collect();
-    for (name, a) in [("M", &m.mass), ("C", &m.damping), ("K", &m.stiffness)] {
+    // The resting frame's structure too: masts, steady arms and clamp masses on the wires.
+    let r = catenary_core::resting::RestingModel::build(&common::scenarios::paper(
+        "en50318-2002",
+        &[("catenary.spans", "3"), ("load.start_position", "10.0"), ("integrator.duration", "0.1")],
+    ))
+    .unwrap();
+    let s = &r.structure;
+    for (name, a) in [
+        ("M", &m.mass),
+        ("C", &m.damping),
+        ("K", &m.stiffness),
+        ("resting M", &s.mass),
+        ("resting C", &s.damping),
+        ("resting K", &s.stiffness),
+    ] {
+        let n = a.dim();
+        // A deterministic, non-trivial vector.
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 / 500.0 - 1.0).collect();
         let compact = WireBand::from_banded(a).unwrap_or_else(|| panic!("{name} has cross-wire entries"));
         let (mut y_band, mut y_compact) = (vec![0.0; n], vec![0.0; n]);
         a.mul_vec(&x, &mut y_band);

@@ -60,14 +60,41 @@ impl WireBand {
     /// f -= scale * A x.
     pub fn sub_product(&self, scale: f64, x: &[f64], f: &mut [f64]) {
         assert!(x.len() == self.n && f.len() == self.n);
-        for i in 0..self.n {
-            let b = first(i, self.n);
-            let v: &[f64; 6] = self.values[6 * i..6 * i + 6].try_into().expect("six entries");
-            let s = (v[0] * x[b] + v[1] * x[b + 1])
-                + (v[2] * x[b + 4] + v[3] * x[b + 5])
-                + (v[4] * x[b + 8] + v[5] * x[b + 9]);
-            f[i] -= scale * s;
+        let nodes = self.n / DOFS_PER_NODE;
+        for i in (0..DOFS_PER_NODE).chain(self.n - DOFS_PER_NODE..self.n) {
+            self.sub_row(i, scale, x, f);
         }
+        // Interior nodes, one at a time: the node's two carrier rows share one gather of six x
+        // values and its two contact rows another, so each x value is loaded once per node rather
+        // than once per row, and the 24 entries stream contiguously (16 -> 6 us for C v + K u at
+        // 1444 DOF: the products were load-bound on the per-row gathers).
+        for node in 1..nodes - 1 {
+            let b = DOFS_PER_NODE * (node - 1);
+            let window: &[f64; 12] = x[b..b + 12].try_into().expect("three nodes");
+            let gather =
+                |w: usize| [window[w], window[w + 1], window[w + 4], window[w + 5], window[w + 8], window[w + 9]];
+            let (carrier, contact) = (gather(0), gather(2));
+            let v: &[f64; 24] = self.values[24 * node..24 * node + 24].try_into().expect("four rows");
+            let out: &mut [f64; 4] = (&mut f[4 * node..4 * node + 4]).try_into().expect("four rows");
+            for r in 0..4 {
+                let xs = if r < 2 { &carrier } else { &contact };
+                let row = &v[6 * r..6 * r + 6];
+                let s = (row[0] * xs[0] + row[1] * xs[1])
+                    + (row[2] * xs[2] + row[3] * xs[3])
+                    + (row[4] * xs[4] + row[5] * xs[5]);
+                out[r] -= scale * s;
+            }
+        }
+    }
+
+    /// f_i -= scale (A x)_i for one row, any row (the edge rows, whose window is clamped).
+    #[inline]
+    fn sub_row(&self, i: usize, scale: f64, x: &[f64], f: &mut [f64]) {
+        let b = first(i, self.n);
+        let v: &[f64; 6] = self.values[6 * i..6 * i + 6].try_into().expect("six entries");
+        let s =
+            (v[0] * x[b] + v[1] * x[b + 1]) + (v[2] * x[b + 4] + v[3] * x[b + 5]) + (v[4] * x[b + 8] + v[5] * x[b + 9]);
+        f[i] -= scale * s;
     }
 
     /// y = A x.

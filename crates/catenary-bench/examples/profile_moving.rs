@@ -1,0 +1,20 @@
+//! Runs the paper case's moving step in a loop for a profiler: `perf record` on this example.
+use catenary_core::moving::MovingSimulation;
+use catenary_core::scenario::builtin;
+use catenary_core::Scenario;
+
+fn main() {
+    let interior = std::env::args().nth(1).unwrap_or_else(|| "60.0".to_string());
+    let o = vec![
+        ("moving_frame.interior_length".to_string(), interior),
+        ("integrator.duration".to_string(), "1000.0".to_string()),
+    ];
+    let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
+    let mut sim = MovingSimulation::from_scenario(&s).unwrap();
+    let t0 = std::time::Instant::now();
+    let steps = 40_000;
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    println!("{} DOF: {:.1} us per step", sim.model.dof_count(), t0.elapsed().as_secs_f64() * 1e6 / steps as f64);
+}
