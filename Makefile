@@ -16,7 +16,7 @@ demo: install
 test: install test-rust test-python
 
 test-rust:
-	$(CARGO) test --locked -p catenary-core
+	$(CARGO) test --locked -p catenary-core -p catenary-hil
 
 test-python:
 	$(PYTHON) -m pytest -q

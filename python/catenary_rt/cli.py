@@ -1,4 +1,4 @@
-"""Command line: ``catenary-rt scenarios | show | simulate | validate en50318 | bench``.
+"""Command line: ``catenary-rt scenarios | show | simulate | validate en50318 | bench | serve | rig``.
 
 Exit codes: 0 success, 1 numerical blow-up (partial results saved), 2 bad input, 130 interrupted
 (partial results saved). ``--json`` prints one JSON object on stdout and nothing else there.
@@ -191,6 +191,117 @@ def bench(
         typer.echo(
             f"{e['name']}: {e['dof']} DOF, {e['wall_s']:.2f} s wall for {e['simulated_s']:.2f} s simulated "
             f"(wall / simulated {e['wall_per_simulated']:.2f})"
+        )
+
+
+RealtimeOption = Annotated[
+    bool, typer.Option("--realtime", help="Ask for SCHED_FIFO (priority 80) and locked memory; a warning, not a failure, where refused.")
+]
+CpuOption = Annotated[Optional[int], typer.Option("--cpu", help="Pin the loop thread to this CPU.")]
+
+
+def _print_rig_or_server(kind: str, stats: dict) -> None:
+    typer.echo(f"{kind}: {stats['periods']} periods at {stats['rate_hz']:g} Hz, {stats['overruns']} overruns, stopped by {stats['stopped_by']}")
+    w = stats["wake_latency"]
+    typer.echo(f"  wake latency     p50 {w['p50_us']:.0f} us, p99 {w['p99_us']:.0f} us, max {w['max_us']:.0f} us")
+    for warning in stats.get("warnings", []):
+        typer.echo(f"  warning: {warning}", err=True)
+
+
+@app.command()
+def serve(
+    scenario: Annotated[str, typer.Argument(help="Moving-frame scenario (file or built-in); a [pantograph] in it is the rig's and is removed.")],
+    bind: Annotated[str, typer.Option("--bind", help="Address to listen on, HOST:PORT.")] = "127.0.0.1:50000",
+    rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz); the model's time step is one period.")] = 1000.0,
+    duration: Annotated[Optional[float], typer.Option("--duration", help="Stop after this much model time (s); default: until SIGINT/SIGTERM.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the statistics as one JSON object on stdout.")] = False,
+    watchdog_periods: Annotated[int, typer.Option("--watchdog-periods", help="Periods without valid input before the safe behaviour.")] = 50,
+    safe_ramp: Annotated[float, typer.Option("--safe-ramp", help="Safe behaviour: contact force ramps to zero over this time (s).")] = 0.5,
+    compensate: Annotated[float, typer.Option("--compensate", help="Predict the outputs over this loop delay (s).")] = 0.0,
+    realtime: RealtimeOption = False,
+    cpu: CpuOption = None,
+    log: Annotated[Optional[Path], typer.Option("--log", help="Per-period CSV log, written by a non-real-time thread.")] = None,
+    set_: SetOption = None,
+) -> None:
+    """Fixed-rate UDP server: the moving-frame catenary as a test rig's virtual environment."""
+    from . import hil
+
+    chosen = _scenario(scenario, set_)
+    with _exit_codes():
+        try:
+            stats = hil.serve(
+                chosen, bind, rate, duration, watchdog_periods=watchdog_periods, safe_ramp_s=safe_ramp,
+                compensate_delay_s=compensate, fifo_priority=80 if realtime else None, lock_memory=realtime,
+                cpu=cpu, log_path=str(log) if log else None,
+                ready=lambda addr: typer.echo(f"serving {chosen.name} on {addr} at {rate:g} Hz", err=True),
+            )
+        except (ValueError, OSError) as err:
+            _fail(str(err), EXIT_BAD_INPUT)
+    if as_json:
+        _print_json(stats)
+        return
+    _print_rig_or_server("server", stats)
+    c, f = stats["compute"], stats["frames"]
+    typer.echo(f"  compute          p50 {c['p50_us']:.0f} us, p99 {c['p99_us']:.0f} us, max {c['max_us']:.0f} us ({stats['dof']} DOF)")
+    typer.echo(f"  model steps      {stats['model_steps']}, missed periods {stats['missed_periods']}, divergences {stats['divergences']}")
+    typer.echo(f"  frames           received {f['received']}, used {f['used']}, superseded {f['superseded']}, late {f['late']}, lost {f['lost']}")
+    typer.echo("  rejected         " + ", ".join(f"{k} {v}" for k, v in f["rejected"].items()))
+    typer.echo(f"  watchdog         {stats['watchdog_engagements']} engagements, {stats['watchdog_periods']} periods")
+
+
+@app.command()
+def rig(
+    connect: Annotated[str, typer.Option("--connect", help="Server address, HOST:PORT.")] = "127.0.0.1:50000",
+    rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz).")] = 1000.0,
+    duration: Annotated[float, typer.Option("--duration", help="Recorded time after the model's first answer (s).")] = 10.0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print statistics and contact-force figures as one JSON object.")] = False,
+    scenario: Annotated[str, typer.Option("--scenario", help="Scenario whose [pantograph] is on the rig.")] = "en50318-2002-moving",
+    delay: Annotated[float, typer.Option("--delay", help="Actuator pure delay (s).")] = 0.0,
+    lag: Annotated[float, typer.Option("--lag", help="Actuator first-order lag time constant (s).")] = 0.0,
+    compensate: Annotated[bool, typer.Option("--compensate", help="Predict the wire height over the answer's age plus the actuator delay.")] = False,
+    noise: Annotated[float, typer.Option("--noise", help="Force-sensor noise, standard deviation (N).")] = 0.0,
+    seed: Annotated[int, typer.Option("--seed", help="Sensor-noise seed.")] = 1,
+    settle: Annotated[float, typer.Option("--settle", help="Contact-force statistics start after this time (s).")] = 2.0,
+    output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write the record as .npz.")] = None,
+    realtime: RealtimeOption = False,
+    cpu: CpuOption = None,
+) -> None:
+    """Virtual pantograph test rig: closes the loop with `catenary-rt serve` over UDP."""
+    import numpy as np
+
+    from . import hil
+
+    chosen = _scenario(scenario, None)
+    with _exit_codes():
+        try:
+            result = hil.rig(
+                connect, rate, duration, chosen, actuator_delay_s=delay, actuator_lag_s=lag, compensate=compensate,
+                sensor_noise_n=noise,
+                seed=seed, fifo_priority=80 if realtime else None, lock_memory=realtime, cpu=cpu,
+            )
+        except (ValueError, OSError) as err:
+            _fail(str(err), EXIT_BAD_INPUT)
+    if output is not None:
+        np.savez(output, **result.record)
+    summary = dict(result.statistics)
+    try:
+        summary["contact_statistics"] = result.contact_statistics(settle)
+    except ValueError as err:
+        summary["contact_statistics"] = {"unavailable": str(err)}
+    if as_json:
+        _print_json(summary)
+        return
+    _print_rig_or_server("rig", summary)
+    r = summary["round_trip"]
+    typer.echo(f"  round trip       p50 {r['p50_us']:.0f} us, p99 {r['p99_us']:.0f} us, max {r['max_us']:.0f} us")
+    typer.echo(f"  answers          {summary['answers_received']}, periods without one {summary['periods_without_answer']}")
+    cs = summary["contact_statistics"]
+    if "unavailable" in cs:
+        typer.echo(f"  contact force    {cs['unavailable']}")
+    else:
+        typer.echo(
+            f"  contact force    20 Hz low-pass after {settle:g} s: mean {cs['mean_contact_force_N']:.1f} N, sigma "
+            f"{cs['standard_deviation_N']:.1f} N, max {cs['actual_maximum_N']:.1f} N, min {cs['actual_minimum_N']:.1f} N"
         )
 
 

@@ -1,6 +1,8 @@
 //! Thin PyO3 adapter over catenary-core: numpy arrays out, the GIL released while stepping, Rust
 //! errors mapped to Python exceptions. No logic of its own.
 
+mod hil;
+
 use catenary_core::run::Run;
 use catenary_core::scenario::{builtin, Frame, Signal};
 use catenary_core::simulation::{build, Observation, Simulation};
@@ -357,6 +359,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(normalize_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(signal_info, m)?)?;
+    m.add_function(wrap_pyfunction!(hil::serve, m)?)?;
+    m.add_function(wrap_pyfunction!(hil::rig, m)?)?;
     m.add_class::<PyRun>()?;
     m.add_class::<PyStepper>()?;
     m.add("CatenaryError", m.py().get_type::<CatenaryError>())?;

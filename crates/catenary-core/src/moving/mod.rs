@@ -158,6 +158,11 @@ impl MovingModel {
         self.mesh.dof_count()
     }
 
+    /// Displacement vector of the contact wire at the pantograph's fixed point.
+    pub fn contact_point(&self) -> &SparseVector {
+        &self.contact_point
+    }
+
     /// Line position of the pantograph at time t (m).
     pub fn load_position(&self, t: f64) -> f64 {
         self.pantograph + self.scenario.load.speed * t

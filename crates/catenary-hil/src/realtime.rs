@@ -1,0 +1,49 @@
+//! Optional real-time measures: SCHED_FIFO, locked memory, CPU pinning. Each one that the system
+//! refuses (no CAP_SYS_NICE, an rlimit, a container) becomes a warning, never a failure.
+
+use serde::{Deserialize, Serialize};
+
+/// What to ask for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RealtimeOptions {
+    /// SCHED_FIFO priority (1-99) for the loop thread.
+    pub fifo_priority: Option<i32>,
+    /// mlockall(MCL_CURRENT | MCL_FUTURE): no page faults in the loop.
+    pub lock_memory: bool,
+    /// Pin the loop thread to this CPU.
+    pub cpu: Option<usize>,
+}
+
+/// Applies the measures to the calling thread; returns one warning per measure refused.
+pub fn apply(options: &RealtimeOptions) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let errno = || std::io::Error::last_os_error();
+    if let Some(priority) = options.fifo_priority {
+        let param = libc::sched_param { sched_priority: priority };
+        // SAFETY: plain syscall on the calling thread (pid 0) with a valid parameter struct.
+        if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } != 0 {
+            warnings.push(format!(
+                "SCHED_FIFO priority {priority} refused ({}); running with normal scheduling, expect jitter",
+                errno()
+            ));
+        }
+    }
+    if options.lock_memory {
+        // SAFETY: mlockall takes flags only.
+        if unsafe { libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) } != 0 {
+            warnings.push(format!("mlockall refused ({}); memory may be paged out during the run", errno()));
+        }
+    }
+    if let Some(cpu) = options.cpu {
+        // SAFETY: a zeroed cpu_set_t is a valid empty set; CPU_SET writes inside it.
+        let ok = unsafe {
+            let mut set: libc::cpu_set_t = std::mem::zeroed();
+            libc::CPU_SET(cpu, &mut set);
+            libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) == 0
+        };
+        if !ok {
+            warnings.push(format!("pinning to CPU {cpu} refused ({}); the thread may migrate", errno()));
+        }
+    }
+    warnings
+}

@@ -1,0 +1,249 @@
+//! A virtual pantograph test rig for development and CI: a lumped-mass pantograph pressed against
+//! an actuator that reproduces the model's contact-wire height (first-order lag and pure delay), a
+//! force sensor with noise, closing the loop with the server over UDP at a fixed rate.
+//!
+//! Impedance control as on a real rig: the rig measures the contact force between actuator and
+//! pan head and sends it; the model answers with the wire height at the contact point, which the
+//! actuator follows. The pantograph is integrated with the catenary's scheme against the actuator
+//! as a rigid wire ([`PantographState::step_on_rigid_wire`]).
+
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use catenary_core::integrate::Newmark;
+use catenary_core::pantograph::{PantographModel, PantographState};
+use catenary_core::scenario::PantographSpec;
+use serde::Serialize;
+
+use crate::clock::{now_ns, sleep_until};
+use crate::histogram::{Histogram, Percentiles};
+use crate::protocol::{sequence_distance, status, InputFrame, OutputFrame, Reject, INPUT_SIZE};
+use crate::realtime::{apply, RealtimeOptions};
+use crate::HilError;
+
+/// Rig settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigConfig {
+    pub connect: SocketAddr,
+    pub rate_hz: f64,
+    /// Recorded run length after the first answer (s).
+    pub duration_s: f64,
+    pub pantograph: PantographSpec,
+    /// Train speed (m/s): sets the aerodynamic uplift.
+    pub speed: f64,
+    /// The pantograph's integration scheme (the scenario's).
+    pub scheme: Newmark,
+    /// Actuator: pure delay (s) and first-order lag time constant (s; 0: none).
+    pub actuator_delay_s: f64,
+    pub actuator_lag_s: f64,
+    /// Delay compensation: command the actuator with the wire height predicted to the moment it
+    /// will be reached, `z + h z' + h^2/2 z''`, h = the answer's age (from the echoed send time)
+    /// plus the actuator delay.
+    pub compensate: bool,
+    /// Force-sensor noise, standard deviation (N), and its random seed.
+    pub sensor_noise_n: f64,
+    pub seed: u64,
+    pub realtime: RealtimeOptions,
+}
+
+/// What the rig recorded, one entry per period after the first answer.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct RigRecord {
+    /// Time since the first answer (s).
+    pub time: Vec<f64>,
+    /// True contact force (N) and the sensor's reading sent to the model (N).
+    pub contact_force: Vec<f64>,
+    pub measured_force: Vec<f64>,
+    /// Actuator position (m) and the height the model commanded (m).
+    pub actuator_position: Vec<f64>,
+    pub commanded_height: Vec<f64>,
+    /// Pan-head displacement from its static configuration (m).
+    pub head_displacement: Vec<f64>,
+}
+
+/// What the rig reports.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct RigStatistics {
+    pub rate_hz: f64,
+    pub periods: u64,
+    pub overruns: u64,
+    pub wake_latency: Percentiles,
+    /// Input send -> answer received, from the echoed timestamps (us).
+    pub round_trip: Percentiles,
+    pub answers_received: u64,
+    pub answers_rejected: std::collections::BTreeMap<&'static str, u64>,
+    /// Periods without a new answer (the actuator held its last command).
+    pub periods_without_answer: u64,
+    pub answers_with_watchdog: u64,
+    pub answers_diverged: u64,
+    pub compensated: bool,
+    pub warnings: Vec<String>,
+    pub stopped_by: &'static str,
+}
+
+pub struct Rig {
+    config: RigConfig,
+    socket: UdpSocket,
+    model: PantographModel,
+}
+
+impl Rig {
+    pub fn new(config: RigConfig) -> Result<Self, HilError> {
+        if !(config.rate_hz.is_finite() && (1.0..=100_000.0).contains(&config.rate_hz)) {
+            return Err(HilError::Config(format!(
+                "rate = {} Hz is out of range: allowed 1 ..= 100000 Hz",
+                config.rate_hz
+            )));
+        }
+        for (key, value) in [
+            ("duration", config.duration_s),
+            ("delay", config.actuator_delay_s),
+            ("lag", config.actuator_lag_s),
+            ("noise", config.sensor_noise_n),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0")));
+            }
+        }
+        let dt = 1.0 / config.rate_hz;
+        let model = PantographModel::build(&config.pantograph, &config.scheme, dt, config.speed)
+            .map_err(|e| HilError::Config(format!("pantograph: {e}")))?;
+        let socket = UdpSocket::bind("0.0.0.0:0").map_err(|e| HilError::Io(e.to_string()))?;
+        socket.connect(config.connect).map_err(|e| HilError::Io(format!("connect {}: {e}", config.connect)))?;
+        socket.set_nonblocking(true).map_err(|e| HilError::Io(e.to_string()))?;
+        Ok(Rig { config, socket, model })
+    }
+
+    /// Runs the rig until `duration_s` after the first answer, or `stop`. Allocates nothing per
+    /// period (the record is sized up front).
+    pub fn run(&mut self, stop: &AtomicBool) -> (RigStatistics, RigRecord) {
+        let c = &self.config;
+        let dt = 1.0 / c.rate_hz;
+        let period_ns = (1e9 * dt).round() as u64;
+        let capacity = (c.duration_s * c.rate_hz).ceil() as usize + 1;
+        let mut record = RigRecord {
+            time: Vec::with_capacity(capacity),
+            contact_force: Vec::with_capacity(capacity),
+            measured_force: Vec::with_capacity(capacity),
+            actuator_position: Vec::with_capacity(capacity),
+            commanded_height: Vec::with_capacity(capacity),
+            head_displacement: Vec::with_capacity(capacity),
+        };
+        let mut stats = RigStatistics { rate_hz: c.rate_hz, warnings: apply(&c.realtime), ..Default::default() };
+        let mut rejected = [0u64; 8];
+        let delay_periods = (c.actuator_delay_s * c.rate_hz).round() as usize;
+        let mut delay_line = vec![0.0; delay_periods + 1];
+        let lag = if c.actuator_lag_s > 0.0 { 1.0 - (-dt / c.actuator_lag_s).exp() } else { 1.0 };
+        let mut rng = fastrand::Rng::with_seed(c.seed);
+        let mut wake = Histogram::new();
+        let mut round_trip = Histogram::new();
+        let mut state: Option<PantographState> = None;
+        let mut newest: Option<OutputFrame> = None;
+        let mut actuator = 0.0;
+        let mut sequence = 0u32;
+        let mut step = 0usize;
+        let mut buffer = [0u8; 2048];
+        let mut out = [0u8; INPUT_SIZE];
+        let mut deadline = now_ns() + period_ns;
+        stats.stopped_by = "signal";
+        while !stop.load(Ordering::Relaxed) {
+            if record.time.len() >= capacity {
+                stats.stopped_by = "duration";
+                break;
+            }
+            sleep_until(deadline);
+            let woke = now_ns();
+            wake.record(woke.saturating_sub(deadline));
+            stats.periods += 1;
+            let mut fresh = false;
+            while let Ok(len) = self.socket.recv(&mut buffer) {
+                match OutputFrame::decode(&buffer[..len]) {
+                    Ok(f) => {
+                        if newest.is_some_and(|n| sequence_distance(f.sequence, n.sequence) <= 0) {
+                            rejected[Reject::OutOfOrder.index()] += 1;
+                            continue;
+                        }
+                        stats.answers_received += 1;
+                        round_trip.record(woke.saturating_sub(f.answered_send_time_ns));
+                        stats.answers_with_watchdog += (f.status & status::WATCHDOG != 0) as u64;
+                        stats.answers_diverged += (f.status & status::DIVERGED != 0) as u64;
+                        stats.compensated |= f.status & status::COMPENSATED != 0;
+                        newest = Some(f);
+                        fresh = true;
+                    }
+                    Err(reason) => rejected[reason.index()] += 1,
+                }
+            }
+            let uplift = self.model.uplift;
+            let (force, head) = match (&mut state, newest) {
+                (None, None) => (uplift, 0.0), // at rest, waiting for the model
+                (None, Some(first)) => {
+                    // First answer: the pantograph is at rest on the wire at that height.
+                    actuator = first.height;
+                    delay_line.fill(first.height);
+                    state = Some(self.model.at_rest(first.height));
+                    (uplift, 0.0)
+                }
+                (Some(p), Some(answer)) => {
+                    if !fresh {
+                        stats.periods_without_answer += 1;
+                    }
+                    let slots = delay_line.len();
+                    let command = if c.compensate {
+                        // The answer is the wire at the end of the step driven by the force sent at
+                        // `answered_send_time`; it will act after the actuator's delay.
+                        let age = woke.saturating_sub(answer.answered_send_time_ns) as f64 * 1e-9 - dt;
+                        let h = age.max(0.0) + c.actuator_delay_s;
+                        answer.height + h * answer.velocity + 0.5 * h * h * answer.acceleration
+                    } else {
+                        answer.height
+                    };
+                    // Written now, read `delay_periods` periods later (the pure delay).
+                    delay_line[step % slots] = command;
+                    let target = delay_line[(step + 1) % slots];
+                    step += 1;
+                    actuator += lag * (target - actuator);
+                    p.step_on_rigid_wire(&self.model, &c.scheme, dt, actuator);
+                    let force = p.contact_force;
+                    let noise = if c.sensor_noise_n > 0.0 {
+                        // Box-Muller: a standard normal from two uniforms.
+                        let (u1, u2) = (1.0 - rng.f64(), rng.f64());
+                        c.sensor_noise_n * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+                    } else {
+                        0.0
+                    };
+                    record.time.push(record.time.len() as f64 * dt);
+                    record.contact_force.push(force);
+                    record.measured_force.push(force + noise);
+                    record.actuator_position.push(actuator);
+                    record.commanded_height.push(answer.height);
+                    record.head_displacement.push(p.displacement[0]);
+                    (force + noise, p.displacement[0])
+                }
+                (Some(_), None) => unreachable!("a state exists only after an answer"),
+            };
+            sequence = sequence.wrapping_add(1);
+            let head_velocity = state.as_ref().map_or(0.0, |p| p.velocity[0]);
+            InputFrame {
+                flags: 0,
+                sequence,
+                send_time_ns: now_ns(),
+                contact_force: force,
+                head_position: head,
+                head_velocity,
+            }
+            .encode(&mut out);
+            let _ = self.socket.send(&out); // a refused send (server not up yet) is retried next period
+            deadline += period_ns;
+            let done = now_ns();
+            if done > deadline {
+                stats.overruns += 1;
+                deadline += (done - deadline) / period_ns * period_ns;
+            }
+        }
+        stats.wake_latency = wake.percentiles();
+        stats.round_trip = round_trip.percentiles();
+        stats.answers_rejected = Reject::ALL.iter().map(|r| (r.name(), rejected[r.index()])).collect();
+        (stats, record)
+    }
+}

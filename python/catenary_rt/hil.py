@@ -1,0 +1,132 @@
+"""Hardware-in-the-loop: the fixed-rate UDP server around the moving-frame model and a virtual rig.
+
+Both loops run in Rust (``crates/catenary-hil``) with the GIL released, no Python and no allocation
+per period. SIGINT and SIGTERM end them cleanly with their statistics. The wire protocol is in
+``docs/hil-protocol.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import _core
+from .contact import lowpass
+from .scenario import Scenario
+
+#: The rig's default pantograph: the EN 50318 two-mass model of the moving-frame preset.
+DEFAULT_SCENARIO = "en50318-2002-moving"
+
+
+@contextmanager
+def _signals_to_rust():
+    """Lets SIGINT/SIGTERM reach the Rust loop's stop flag instead of raising in Python."""
+    previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    for s in previous:
+        signal.signal(s, lambda *_: None)
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def serve(
+    scenario: Scenario | str,
+    bind: str,
+    rate_hz: float,
+    duration_s: float | None = None,
+    *,
+    watchdog_periods: int = 50,
+    safe_ramp_s: float = 0.5,
+    compensate_delay_s: float = 0.0,
+    fifo_priority: int | None = None,
+    lock_memory: bool = False,
+    cpu: int | None = None,
+    log_path: str | None = None,
+    ready: Callable[[str], None] | None = None,
+) -> dict:
+    """Runs the server until ``duration_s`` of model time or SIGINT/SIGTERM; returns its statistics."""
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.resolve(scenario)
+    with _signals_to_rust():
+        text = _core.serve(
+            scenario.text, list(scenario.overrides), bind, float(rate_hz), duration_s,
+            watchdog_periods=watchdog_periods, safe_ramp_s=safe_ramp_s, compensate_delay_s=compensate_delay_s,
+            fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu, log_path=log_path, ready=ready,
+        )
+    return json.loads(text)
+
+
+@dataclass
+class RigResult:
+    statistics: dict
+    #: time (s), contact_force, measured_force (N), actuator_position, commanded_height,
+    #: head_displacement (m), one entry per period after the model's first answer.
+    record: dict[str, np.ndarray]
+
+    def contact_statistics(self, settle_s: float = 2.0) -> dict:
+        """Mean, sigma, max, min (N) of the true contact force, 20 Hz low-pass, after ``settle_s``."""
+        return force_statistics(self.record["time"], self.record["contact_force"], settle_s)
+
+
+def force_statistics(time: np.ndarray, force: np.ndarray, settle_s: float = 2.0) -> dict:
+    time, force = np.asarray(time, dtype=float), np.asarray(force, dtype=float)
+    if time.size < 10 or time[-1] <= settle_s:
+        raise ValueError(f"the record ends at {time[-1] if time.size else 0:.3f} s, before the settling time {settle_s} s")
+    filtered = lowpass(force, float(np.median(np.diff(time))))[time >= settle_s]
+    return {
+        "mean_contact_force_N": float(filtered.mean()),
+        "standard_deviation_N": float(filtered.std()),
+        "actual_maximum_N": float(filtered.max()),
+        "actual_minimum_N": float(filtered.min()),
+        "loss_of_contact_percent": float(100.0 * np.mean(force[time >= settle_s] <= 0.0)),
+        "window_s": [float(settle_s), float(time[-1])],
+    }
+
+
+def rig(
+    connect: str,
+    rate_hz: float,
+    duration_s: float,
+    scenario: Scenario | str = DEFAULT_SCENARIO,
+    *,
+    actuator_delay_s: float = 0.0,
+    actuator_lag_s: float = 0.0,
+    compensate: bool = False,
+    sensor_noise_n: float = 0.0,
+    seed: int = 1,
+    fifo_priority: int | None = None,
+    lock_memory: bool = False,
+    cpu: int | None = None,
+) -> RigResult:
+    """Runs the virtual rig (the scenario's [pantograph]) against a server at ``connect``."""
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.resolve(scenario)
+    with _signals_to_rust():
+        text, record = _core.rig(
+            scenario.text, list(scenario.overrides), connect, float(rate_hz), float(duration_s),
+            actuator_delay_s=actuator_delay_s, actuator_lag_s=actuator_lag_s, compensate=compensate,
+            sensor_noise_n=sensor_noise_n,
+            seed=seed, fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu,
+        )
+    return RigResult(json.loads(text), dict(record))
+
+
+def monolithic(scenario: Scenario | str, rate_hz: float, duration_s: float, settle_s: float = 2.0) -> dict:
+    """The same pantograph and catenary in one simulation at the loop's step: the HiL reference."""
+    from .simulate import simulate
+
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.resolve(scenario)
+    s = scenario.with_overrides(
+        {"integrator.time_step": 1.0 / rate_hz, "integrator.duration": duration_s, "outputs.signals": '["contact_force"]'}
+    )
+    result = simulate(s)
+    force = np.asarray(result.contact_force).reshape(len(result.time), -1)[:, 0]
+    return force_statistics(result.time, force, settle_s)

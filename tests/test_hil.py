@@ -1,0 +1,75 @@
+"""The HiL loop end to end over loopback: `catenary-rt serve` and `catenary-rt rig` as separate
+processes at 1 kHz, against the monolithic simulation of the same pantograph and catenary.
+Behaviour and statistics only; latency figures are a benchmark (docs/hil-protocol.md)."""
+
+import json
+import re
+import subprocess
+
+import pytest
+
+from catenary_rt import hil
+
+RATE = 1000.0
+DURATION = 10.0
+SETTLE = 2.0
+
+
+@pytest.fixture(scope="module")
+def monolithic():
+    return hil.monolithic("en50318-2002-moving", RATE, DURATION, SETTLE)
+
+
+def closed_loop(*rig_args):
+    server = subprocess.Popen(
+        ["catenary-rt", "serve", "en50318-2002-moving", "--bind", "127.0.0.1:0", "--rate", str(RATE),
+         "--duration", str(DURATION), "--json"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        line = server.stderr.readline()
+        address = re.search(r"on (\S+:\d+)", line).group(1)
+        rig = subprocess.run(
+            ["catenary-rt", "rig", "--connect", address, "--rate", str(RATE), "--duration", str(DURATION),
+             "--settle", str(SETTLE), "--json", *rig_args],
+            capture_output=True, text=True, timeout=120,
+        )
+        assert rig.returncode == 0, rig.stderr
+        out, err = server.communicate(timeout=60)
+    finally:
+        server.kill()
+    assert server.returncode == 0, err
+    return json.loads(rig.stdout), json.loads(out)
+
+
+def test_closed_loop_agrees_with_the_monolithic_simulation(monolithic):
+    rig, server = closed_loop()
+    got = rig["contact_statistics"]
+    print("closed loop", got, "monolithic", monolithic)
+    # The issue's bounds: 2 % on the mean, 10 % on sigma (measured: 0.05 % and 0.4 %).
+    assert got["mean_contact_force_N"] == pytest.approx(monolithic["mean_contact_force_N"], rel=0.02)
+    assert got["standard_deviation_N"] == pytest.approx(monolithic["standard_deviation_N"], rel=0.10)
+    assert got["loss_of_contact_percent"] == 0.0
+    assert server["stopped_by"] == "duration" and server["model_steps"] == int(RATE * DURATION)
+    assert server["frames"]["used"] > 0.9 * RATE * DURATION
+    assert sum(server["frames"]["rejected"].values()) == 0 and server["divergences"] == 0
+
+
+def test_delay_compensation_reduces_the_sigma_error(monolithic):
+    reference = monolithic["standard_deviation_N"]
+    plain, _ = closed_loop("--delay", "0.002")
+    compensated, _ = closed_loop("--delay", "0.002", "--compensate")
+    error = abs(plain["contact_statistics"]["standard_deviation_N"] / reference - 1.0)
+    error_compensated = abs(compensated["contact_statistics"]["standard_deviation_N"] / reference - 1.0)
+    print(f"sigma error with 2 ms delay: {100 * error:.2f} % plain, {100 * error_compensated:.2f} % compensated")
+    assert compensated["compensated"] is False  # the rig predicts; the server's outputs are plain
+    assert error_compensated < error
+
+
+def test_rig_and_server_reject_bad_options():
+    out = subprocess.run(["catenary-rt", "serve", "paper-linear-resting", "--duration", "0.1"], capture_output=True, text=True)
+    assert out.returncode == 2 and "moving" in out.stderr and "Traceback" not in out.stderr
+    out = subprocess.run(["catenary-rt", "serve", "paper-linear", "--bind", "nonsense"], capture_output=True, text=True)
+    assert out.returncode == 2 and "HOST:PORT" in out.stderr
+    out = subprocess.run(["catenary-rt", "rig", "--rate", "0"], capture_output=True, text=True)
+    assert out.returncode == 2 and "rate" in out.stderr
