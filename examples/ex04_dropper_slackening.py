@@ -30,6 +30,16 @@ CASES = {
         "paper-nonlinear",
         {"integrator.scheme": '"average_acceleration"', "integrator.spectral_radius": None, "integrator.time_step": 0.001},
     ),
+    "moving frame, average acceleration, raised damping (x5, the paper's other workaround)": (
+        "paper-nonlinear",
+        {
+            "integrator.scheme": '"average_acceleration"',
+            "integrator.spectral_radius": None,
+            "integrator.divergence_limit": 1e3,
+            "catenary.carrier_wire.damping": 3.0,
+            "catenary.contact_wire.damping": 1.0,
+        },
+    ),
     "moving frame, generalized-alpha 0.7 (default)": ("paper-nonlinear", {}),
 }
 

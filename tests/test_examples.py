@@ -42,3 +42,27 @@ def test_ex05_sponge_reflection():
     # docs/moving-frame.md: at most 0.79 % over 2-20 Hz (the bar: 1 %).
     assert default["max_2_20_Hz"] == pytest.approx(0.0079, abs=0.0005)
     assert default["max_2_20_Hz"] < 0.01
+
+
+def test_ex01_runtime_scaling():
+    # Timings are never asserted (benchmarks, not tests): the study runs, covers the paper case and
+    # every solver, and writes its figure. The dense variant's equality with production is tested
+    # in test_bench.py.
+    out = load("ex01_runtime_scaling").main(quick=True)
+    assert {c["solver"] for c in out["cases"]} == {"production", "dense", "scipy"}
+    assert 1444 in {c["dof"] for c in out["cases"] if c["solver"] == "dense"}
+    assert (EXAMPLES.parent / "docs" / "figures" / "runtime_vs_dof.png").exists()
+
+
+def test_ex02_fe_vs_fd():
+    rows = load("ex02_fe_vs_fd").main(plot=False)
+    fe20, fe200 = rows["FE 20 elements"], rows["FE 200 elements"]
+    fd40, fd400 = rows["FD 40 points (DOF of FE 20)"], rows["FD 400 points (DOF of FE 200)"]
+    # Golden numbers (docs/paper-comparison.md); deterministic, so tight: 1 %.
+    assert fe20["error"] == pytest.approx(8.56e-3, rel=0.01)
+    assert rows["FD 20 points"]["error"] == pytest.approx(7.09e-2, rel=0.01)
+    assert fe20["cond_stiffness"] == pytest.approx(313, rel=0.01)  # the paper: "about 320"
+    # The claims: at equal DOF, FE is more accurate and its stiffness matrix better conditioned.
+    assert fe20["dof"] == fd40["dof"] and fe200["dof"] == fd400["dof"]
+    assert fe20["error"] < fd40["error"] / 3 and fe200["error"] < fd400["error"] / 10
+    assert fe20["cond_stiffness"] < fd40["cond_stiffness"] and fe200["cond_stiffness"] < fd400["cond_stiffness"]

@@ -89,6 +89,16 @@ fn scenario_from_json(py: Python<'_>, json: &str) -> PyResult<String> {
     Scenario::from_json(json).map(|s| s.to_toml()).map_err(|e| scenario_error(py, &e))
 }
 
+/// Mass and stiffness matrices (4 x 4, DOFs [w1, phi1, w2, phi2]) of one resting-frame Hermite
+/// beam element: rhoA (kg/m), EI (N m^2), T (N), length h (m).
+#[pyfunction]
+fn beam_element_matrices(mass_per_length: f64, bending_stiffness: f64, tension: f64, length: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    use catenary_core::element::beam::{beam_element, BeamSection, UniformDamping};
+    let section = BeamSection { mass_per_length, bending_stiffness, tension, stiffness_damping: 0.0 };
+    let e = beam_element(&section, length, 0.0, &UniformDamping(0.0));
+    (e.mass.iter().map(|r| r.to_vec()).collect(), e.stiffness.iter().map(|r| r.to_vec()).collect())
+}
+
 /// (name, unit, description) of every signal.
 #[pyfunction]
 fn signal_info() -> Vec<(&'static str, &'static str, &'static str)> {
@@ -359,6 +369,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(normalize_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(signal_info, m)?)?;
+    m.add_function(wrap_pyfunction!(beam_element_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(hil::serve, m)?)?;
     m.add_function(wrap_pyfunction!(hil::rig, m)?)?;
     m.add_class::<PyRun>()?;

@@ -1,0 +1,48 @@
+"""Runtime per Newmark step vs state dimension (the seed paper's Fig. 4), from the benchmark.
+
+Runs the step-time benchmark (`catenary_rt.bench.runner`: the production Rust step, the dense-matrix
+variant and the scipy.sparse baseline, same model and step, one core) and plots time per step
+against DOF with the 400 Hz, 1 kHz and 10 kHz budgets, to docs/figures/runtime_vs_dof.png. Prints
+the fitted growth exponent of each solver (time ~ DOF^p): the paper reports linear growth for
+sparse and quadratic for dense algebra.
+
+    python examples/ex01_runtime_scaling.py            # the full study, ~500 to ~1e5 DOF (minutes)
+    python examples/ex01_runtime_scaling.py --quick    # three sizes (under a minute)
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from catenary_rt.bench.report import plot
+from catenary_rt.bench.runner import run
+
+FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
+
+
+def main(quick: bool = False) -> dict:
+    result = run(quick=quick)
+    plot(result, FIGURES / "runtime_vs_dof.png")
+    out = {"cases": result["cases"], "exponent": {}}
+    for solver in ("production", "dense", "scipy"):
+        rows = sorted((c for c in result["cases"] if c["solver"] == solver), key=lambda c: c["dof"])
+        if len(rows) >= 2:
+            dof = np.log([c["dof"] for c in rows])
+            t = np.log([c["median_us"] for c in rows])
+            out["exponent"][solver] = float(np.polyfit(dof, t, 1)[0])
+    print("| solver | DOF | median step (us) |")
+    print("|---|---|---|")
+    for c in sorted(result["cases"], key=lambda c: (c["solver"], c["dof"])):
+        print(f"| {c['solver']} | {c['dof']} | {c['median_us']:.1f} |")
+    for solver, p in out["exponent"].items():
+        print(f"{solver}: time ~ DOF^{p:.2f}")
+    return out
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    main(quick=parser.parse_args().quick)
