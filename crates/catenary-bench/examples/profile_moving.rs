@@ -1,4 +1,5 @@
-//! Runs the paper case's moving step in a loop for a profiler: `perf record` on this example.
+//! Runs the paper case's moving step in a loop for a profiler (`perf record` on this example).
+//! Arguments: interior length (m, default 60) and steps (default 40 000).
 use catenary_core::moving::MovingSimulation;
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
@@ -12,7 +13,7 @@ fn main() {
     let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
     let mut sim = MovingSimulation::from_scenario(&s).unwrap();
     let t0 = std::time::Instant::now();
-    let steps = 40_000;
+    let steps: usize = std::env::args().nth(2).map(|s| s.parse().expect("steps")).unwrap_or(40_000);
     for _ in 0..steps {
         sim.step().unwrap();
     }
