@@ -4,34 +4,26 @@ import json
 import subprocess
 
 import numpy as np
+import pytest
 
 import catenary_rt as crt
 from catenary_rt.bench.dense_baseline import DenseBaseline
 from catenary_rt.bench.scipy_baseline import ScipyBaseline
 
 
-def test_scipy_baseline_is_the_same_model_and_step():
-    # A baseline that computed something else would make the speed-up meaningless.
+@pytest.mark.parametrize("baseline", [ScipyBaseline, DenseBaseline])
+def test_baselines_are_the_same_model_and_step(baseline):
+    # A baseline that computed something else would make the speed-up meaningless. scipy.sparse
+    # with splu every step, and dense matrices with a Woodbury update of a constant inverse: the
+    # same arithmetic up to summation order, so the same history to 1e-12 of the 43 mm response
+    # (measured 4e-16 m).
     s = crt.Scenario.builtin("paper-linear").with_overrides({"moving_frame.interior_length": 60.0})
-    base = ScipyBaseline(s)
+    base = baseline(s)
     sim = crt.Simulation(s)
     for _ in range(60):
         base.step()
         sim.step()
-        # Same arithmetic up to summation order: agreement to 1e-12 of the 40 mm response.
         assert abs(base.contact_point_displacement() - sim.contact_point().displacement) < 1e-12
-
-
-def test_dense_variant_is_the_same_model_and_step():
-    # Dense matrices with a Woodbury update of a constant inverse: the same step, so the same
-    # contact-point history to round-off of the 43 mm response (measured 4e-16 m).
-    s = crt.Scenario.builtin("paper-linear").with_overrides({"moving_frame.interior_length": 60.0})
-    dense = DenseBaseline(s)
-    sim = crt.Simulation(s)
-    for _ in range(60):
-        dense.step()
-        sim.step()
-        assert abs(dense.contact_point_displacement() - sim.contact_point().displacement) < 1e-12
 
 
 def test_bench_json_lists_every_case_for_every_solver():

@@ -92,7 +92,12 @@ fn scenario_from_json(py: Python<'_>, json: &str) -> PyResult<String> {
 /// Mass and stiffness matrices (4 x 4, DOFs [w1, phi1, w2, phi2]) of one resting-frame Hermite
 /// beam element: rhoA (kg/m), EI (N m^2), T (N), length h (m).
 #[pyfunction]
-fn beam_element_matrices(mass_per_length: f64, bending_stiffness: f64, tension: f64, length: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+fn beam_element_matrices(
+    mass_per_length: f64,
+    bending_stiffness: f64,
+    tension: f64,
+    length: f64,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     use catenary_core::element::beam::{beam_element, BeamSection, UniformDamping};
     let section = BeamSection { mass_per_length, bending_stiffness, tension, stiffness_damping: 0.0 };
     let e = beam_element(&section, length, 0.0, &UniformDamping(0.0));

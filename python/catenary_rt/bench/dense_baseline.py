@@ -75,10 +75,4 @@ class DenseBaseline(ScipyBaseline):
             internal[d] += k[j] * cj * (cj @ u_pred[d])
         rhs = known - (1.0 - af) * internal
         rhs[self.constrained] = 0.0
-        a_new = self._solve(rhs, dofs, coefs, np.asarray(k, dtype=float))
-        self.u = u_pred + b * dt * dt * a_new
-        self.v = v_pred + g * dt * a_new
-        self.a = a_new
-        self.mass_acceleration = self.mass @ a_new
-        self.internal_force = (known - (1.0 - am) * self.mass_acceleration) / (1.0 - af)
-        self.step_index += 1
+        self._correct(u_pred, v_pred, self._solve(rhs, dofs, coefs, np.asarray(k, dtype=float)), known)

@@ -78,12 +78,17 @@ class ScipyBaseline:
         rhs = known - (1.0 - af) * (self.damping @ v_pred + k_t @ u_pred)
         rhs[self.constrained] = 0.0
         effective = (1.0 - am) * self.mass + (1.0 - af) * g * dt * self.damping + (1.0 - af) * b * dt * dt * k_t
-        a_new = splu(effective.tocsc()).solve(rhs)
+        self._correct(u_pred, v_pred, splu(effective.tocsc()).solve(rhs), known)
+
+    def _correct(self, u_pred: np.ndarray, v_pred: np.ndarray, a_new: np.ndarray, known: np.ndarray) -> None:
+        """Newmark's corrector and generalized-alpha's history: M a' and f_int' from the weighted
+        equation of motion."""
+        dt, g, b = self.dt, self.gamma, self.beta
         self.u = u_pred + b * dt * dt * a_new
         self.v = v_pred + g * dt * a_new
         self.a = a_new
         self.mass_acceleration = self.mass @ a_new
-        self.internal_force = (known - (1.0 - am) * self.mass_acceleration) / (1.0 - af)
+        self.internal_force = (known - (1.0 - self.am) * self.mass_acceleration) / (1.0 - self.af)
         self.step_index += 1
 
     def contact_point_displacement(self) -> float:
