@@ -87,20 +87,29 @@ def contact_statistics(
     inside = (position >= lo) & (position <= hi)
     if inside.sum() < 10:
         raise ValueError(f"evaluation window {lo}..{hi} m holds {inside.sum()} samples; the run does not cover it")
-    filtered = lowpass(force, float(np.median(np.diff(time))))[inside]
-    mean, sigma = float(filtered.mean()), float(filtered.std())
+    figures = force_figures(time, force, inside)
+    mean, sigma = figures["mean_contact_force_N"], figures["standard_deviation_N"]
     return ContactStatistics(
-        mean_contact_force_N=mean,
-        standard_deviation_N=sigma,
+        **figures,
         statistical_maximum_N=mean + 3.0 * sigma,
         statistical_minimum_N=mean - 3.0 * sigma,
-        actual_maximum_N=float(filtered.max()),
-        actual_minimum_N=float(filtered.min()),
         maximum_support_uplift_mm=1e3 * _support_uplift(result, inside, lo, hi),
-        loss_of_contact_percent=100.0 * float(np.mean(force[inside] <= 0.0)),
         window_m=(float(lo), float(hi)),
         samples=int(inside.sum()),
     )
+
+
+def force_figures(time: np.ndarray, force: np.ndarray, inside: np.ndarray) -> dict[str, float]:
+    """Mean, sigma, extremes (N) of the 20 Hz low-passed force, and the loss of contact (%, raw
+    force), over the samples ``inside`` (a boolean mask) of a uniformly sampled record."""
+    filtered = lowpass(force, float(np.median(np.diff(time))))[inside]
+    return {
+        "mean_contact_force_N": float(filtered.mean()),
+        "standard_deviation_N": float(filtered.std()),
+        "actual_maximum_N": float(filtered.max()),
+        "actual_minimum_N": float(filtered.min()),
+        "loss_of_contact_percent": 100.0 * float(np.mean(force[inside] <= 0.0)),
+    }
 
 
 def _support_uplift(result: Result, inside: np.ndarray, lo: float, hi: float) -> float:

@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from . import _core
-from .contact import lowpass
+from .contact import force_figures
 from .scenario import Scenario
 
 #: The rig's default pantograph: the EN 50318 two-mass model of the moving-frame preset.
@@ -79,15 +79,7 @@ def force_statistics(time: np.ndarray, force: np.ndarray, settle_s: float = 2.0)
     time, force = np.asarray(time, dtype=float), np.asarray(force, dtype=float)
     if time.size < 10 or time[-1] <= settle_s:
         raise ValueError(f"the record ends at {time[-1] if time.size else 0:.3f} s, before the settling time {settle_s} s")
-    filtered = lowpass(force, float(np.median(np.diff(time))))[time >= settle_s]
-    return {
-        "mean_contact_force_N": float(filtered.mean()),
-        "standard_deviation_N": float(filtered.std()),
-        "actual_maximum_N": float(filtered.max()),
-        "actual_minimum_N": float(filtered.min()),
-        "loss_of_contact_percent": float(100.0 * np.mean(force[time >= settle_s] <= 0.0)),
-        "window_s": [float(settle_s), float(time[-1])],
-    }
+    return {**force_figures(time, force, time >= settle_s), "window_s": [float(settle_s), float(time[-1])]}
 
 
 def rig(

@@ -13,15 +13,15 @@ use crate::assemble::Structure;
 use crate::dropper::{update_slack, Dropper};
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
-use crate::integrate::newmark::residual_scaled;
-use crate::integrate::{AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix, WireBand};
+use crate::integrate::{nan_max, AlphaHistory, Newmark};
+use crate::linalg::{BandedLu, BandedMatrix, BeamProducts};
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::contact::Contacts;
 use crate::pantograph::PantographModel;
 use crate::scenario::{DropperKind, Frame, Scenario};
 use crate::simulation::{
-    observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+    leading_contact_force, observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation,
+    OutputWidths, Simulation,
 };
 use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
 
@@ -41,8 +41,8 @@ pub struct RestingModel {
     effective_all_taut: BandedMatrix,
     /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
     pub pantograph: Option<PantographModel>,
-    /// M, C, K without their structural zeros, for the step's products (None: use the bands).
-    compact: Option<[WireBand; 3]>,
+    /// The step's M, C, K products (compact where the matrices allow).
+    products: BeamProducts,
 }
 
 /// The evolving state.
@@ -132,22 +132,10 @@ impl RestingModel {
             let g = &d.elongation;
             effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
         }
-        let pantograph = scenario
-            .pantograph
-            .as_ref()
-            .map(|p| PantographModel::build(p, &scheme, dt, scenario.load.speed))
-            .transpose()
-            .map_err(|source| ModelError::Factor { matrix: "pantograph effective matrix", source })?;
-        let compact = match (
-            WireBand::from_banded(&structure.mass),
-            WireBand::from_banded(&structure.damping),
-            WireBand::from_banded(&structure.stiffness),
-        ) {
-            (Some(m), Some(c), Some(k)) => Some([m, c, k]),
-            _ => None,
-        };
+        let pantograph = PantographModel::for_scenario(scenario)?;
+        let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
         Ok(RestingModel {
-            compact,
+            products,
             pantograph,
             scenario: scenario.clone(),
             step_count: scenario.step_count(),
@@ -254,23 +242,16 @@ impl RestingSimulation {
         // internal forces of the coupled system: f_int,0 = -sum g F_u) and slack release loads.
         let mut a0 = vec![0.0; n];
         load.scatter_add(1.0, &mut a0);
-        let mut contact_load = vec![0.0; n];
-        if let Some(c) = &contacts {
-            for g in &c.points {
-                g.scatter_add(c.model.uplift, &mut contact_load);
-            }
-        }
-        model.structure.zero_constrained(&mut contact_load);
         let zero = vec![0.0; n];
         for (d, &s) in model.droppers.iter().zip(&slack) {
             d.add_load(&zero, s, 1.0, &mut a0);
         }
+        let mut contact_load = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| c.load(n));
         model.structure.zero_constrained(&mut a0);
-        let mut history = AlphaHistory::at_rest(&a0);
-        for i in 0..n {
-            history.mass_acceleration[i] += contact_load[i];
-            history.internal_force[i] = -contact_load[i];
-            a0[i] += contact_load[i];
+        model.structure.zero_constrained(&mut contact_load);
+        let history = AlphaHistory::at_rest_coupled(&a0, &contact_load);
+        for (a, p) in a0.iter_mut().zip(&contact_load) {
+            *a += p;
         }
         BandedLu::factor(&model.structure.mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
@@ -338,20 +319,8 @@ impl RestingSimulation {
         w.last_load.scatter_add(s.alpha_f, &mut w.known);
         w.history.subtract_old(s, &mut w.known);
         w.rhs_base.copy_from_slice(&w.known);
-        match &m.compact {
-            Some([_, c, k]) => {
-                c.sub_product(weight, &w.v_pred, &mut w.rhs_base);
-                k.sub_product(weight, &w.u_pred, &mut w.rhs_base);
-            }
-            None => residual_scaled(
-                &m.structure.damping,
-                &m.structure.stiffness,
-                &w.u_pred,
-                &w.v_pred,
-                weight,
-                &mut w.rhs_base,
-            ),
-        }
+        let (c, k) = (&m.structure.damping, &m.structure.stiffness);
+        m.products.sub_internal_force(c, k, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
         w.trial_slack.copy_from_slice(&st.dropper_slack);
         if let Some(c) = &mut self.contacts {
             c.predict(s, dt);
@@ -404,15 +373,10 @@ impl RestingSimulation {
         std::mem::swap(&mut st.acceleration, &mut w.rhs);
         let mut largest = s.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
         if let Some(c) = &mut self.contacts {
-            let chain = c.correct(s, dt);
-            if chain.is_nan() || chain > largest {
-                largest = chain;
-            }
+            largest = nan_max(largest, c.correct(s, dt));
         }
-        match &m.compact {
-            Some([mass, _, _]) => w.history.advance_with(s, |a, ma| mass.mul_vec(a, ma), &w.known, &st.acceleration),
-            None => w.history.advance(s, &m.structure.mass, &w.known, &st.acceleration),
-        }
+        let mass = &m.structure.mass;
+        w.history.advance_with(s, |a, ma| m.products.mass_product(mass, a, ma), &w.known, &st.acceleration);
         w.last_load = load;
         for ((old, &new), last) in st.dropper_slack.iter_mut().zip(&w.trial_slack).zip(w.last_switch.iter_mut()) {
             if *old != new {
@@ -449,10 +413,7 @@ impl Simulation for RestingSimulation {
         self.state.contact_force = force;
     }
     fn contact_force(&self) -> f64 {
-        match &self.contacts {
-            Some(c) => c.pantographs[0].contact_force,
-            None => self.state.contact_force,
-        }
+        leading_contact_force(self.contacts.as_ref(), self.state.contact_force)
     }
     fn output_widths(&self) -> OutputWidths {
         OutputWidths {

@@ -73,6 +73,12 @@ pub struct Observation {
     pub pantograph_head_displacement: Vec<f64>,
 }
 
+/// The force on the wire at the leading contact point: the leading pantograph's contact force, or
+/// the prescribed force without pantographs (N).
+pub fn leading_contact_force(contacts: Option<&crate::pantograph::contact::Contacts>, prescribed: f64) -> f64 {
+    contacts.map_or(prescribed, |c| c.pantographs[0].contact_force)
+}
+
 /// Writes the pantograph signals of `out`: from the contacts, or the prescribed `force`.
 pub fn observe_pantographs(contacts: Option<&crate::pantograph::contact::Contacts>, force: f64, out: &mut Observation) {
     match contacts {

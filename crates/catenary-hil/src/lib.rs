@@ -24,3 +24,12 @@ pub enum HilError {
     #[error("{0}")]
     Io(String),
 }
+
+/// Checks a loop rate (Hz): 1 ..= 100 000.
+pub fn check_rate(rate_hz: f64) -> Result<(), HilError> {
+    if rate_hz.is_finite() && (1.0..=100_000.0).contains(&rate_hz) {
+        Ok(())
+    } else {
+        Err(HilError::Config(format!("rate = {rate_hz} Hz is out of range: allowed 1 ..= 100000 Hz")))
+    }
+}

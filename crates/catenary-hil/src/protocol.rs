@@ -73,6 +73,11 @@ impl Reject {
     pub fn index(self) -> usize {
         self as usize
     }
+
+    /// Counters indexed by [`Reject::index`] as a name -> count map (for the statistics; allocates).
+    pub fn named_counts(counts: &[u64; 8]) -> std::collections::BTreeMap<&'static str, u64> {
+        Reject::ALL.iter().map(|r| (r.name(), counts[r.index()])).collect()
+    }
 }
 
 /// Rig -> model.

@@ -89,12 +89,7 @@ pub struct Rig {
 
 impl Rig {
     pub fn new(config: RigConfig) -> Result<Self, HilError> {
-        if !(config.rate_hz.is_finite() && (1.0..=100_000.0).contains(&config.rate_hz)) {
-            return Err(HilError::Config(format!(
-                "rate = {} Hz is out of range: allowed 1 ..= 100000 Hz",
-                config.rate_hz
-            )));
-        }
+        crate::check_rate(config.rate_hz)?;
         for (key, value) in [
             ("duration", config.duration_s),
             ("delay", config.actuator_delay_s),
@@ -243,7 +238,7 @@ impl Rig {
         }
         stats.wake_latency = wake.percentiles();
         stats.round_trip = round_trip.percentiles();
-        stats.answers_rejected = Reject::ALL.iter().map(|r| (r.name(), rejected[r.index()])).collect();
+        stats.answers_rejected = Reject::named_counts(&rejected);
         (stats, record)
     }
 }

@@ -122,9 +122,7 @@ struct LogRecord {
 /// `[pantograph]` in the scenario is the rig's: it is removed and its uplift becomes the initial
 /// force (the rig's pantograph presses with it at rest).
 pub fn prepare_scenario(scenario: &Scenario, rate_hz: f64, duration_s: Option<f64>) -> Result<Scenario, HilError> {
-    if !(rate_hz.is_finite() && (1.0..=100_000.0).contains(&rate_hz)) {
-        return Err(HilError::Config(format!("rate = {rate_hz} Hz is out of range: allowed 1 ..= 100000 Hz")));
-    }
+    crate::check_rate(rate_hz)?;
     if scenario.frame != catenary_core::scenario::Frame::Moving {
         return Err(HilError::Config(
             "the HiL server runs the moving-frame model: the scenario needs frame = \"moving\"".to_string(),
@@ -404,7 +402,7 @@ impl Server {
         stats.periods = s.period;
         stats.wake_latency = s.wake.percentiles();
         stats.compute = s.compute.percentiles();
-        stats.frames.rejected = Reject::ALL.iter().map(|r| (r.name(), s.rejected[r.index()])).collect();
+        stats.frames.rejected = Reject::named_counts(&s.rejected);
         stats
     }
 }

@@ -11,7 +11,7 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::{array, model_error, parse, scenario_error};
+use crate::{model_error, parse, scenario_error, set_arrays};
 
 fn hil_error(py: Python<'_>, e: &HilError) -> PyErr {
     match e {
@@ -138,15 +138,17 @@ pub fn rig<'py>(
     let (stats, record) = with_stop_signals(py, |stop| rig.run(stop))?;
     let json = serde_json::to_string(&stats).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let d = PyDict::new(py);
-    for (name, values) in [
-        ("time", &record.time),
-        ("contact_force", &record.contact_force),
-        ("measured_force", &record.measured_force),
-        ("actuator_position", &record.actuator_position),
-        ("commanded_height", &record.commanded_height),
-        ("head_displacement", &record.head_displacement),
-    ] {
-        d.set_item(name, array(py, values))?;
-    }
+    set_arrays(
+        py,
+        &d,
+        &[
+            ("time", &record.time),
+            ("contact_force", &record.contact_force),
+            ("measured_force", &record.measured_force),
+            ("actuator_position", &record.actuator_position),
+            ("commanded_height", &record.commanded_height),
+            ("head_displacement", &record.head_displacement),
+        ],
+    )?;
     Ok((json, d))
 }

@@ -1,3 +1,3 @@
 //! Time integration: Newmark's method in effective-stiffness (acceleration) form.
 pub mod newmark;
-pub use newmark::{AlphaHistory, LinearNewmark, Newmark};
+pub use newmark::{nan_max, AlphaHistory, LinearNewmark, Newmark};

@@ -101,12 +101,19 @@ impl Newmark {
         for i in 0..u.len() {
             u[i] = u_pred[i] + cu * a_new[i];
             v[i] = v_pred[i] + cv * a_new[i];
-            let m = u[i].abs();
-            // A NaN sticks, so that the caller sees a non-finite state.
-            if m.is_nan() || m > largest {
-                largest = m;
-            }
+            largest = nan_max(largest, u[i].abs());
         }
+        largest
+    }
+}
+
+/// The larger of two magnitudes, NaN-propagating: a NaN sticks, so that the divergence check
+/// sees a non-finite state.
+#[inline(always)]
+pub fn nan_max(largest: f64, m: f64) -> f64 {
+    if m.is_nan() || m > largest {
+        m
+    } else {
         largest
     }
 }
@@ -124,6 +131,15 @@ impl AlphaHistory {
     /// History at rest with `M a_0 = F_0`: f_int,0 = 0, M a_0 = F_0.
     pub fn at_rest(initial_load: &[f64]) -> Self {
         AlphaHistory { mass_acceleration: initial_load.to_vec(), internal_force: vec![0.0; initial_load.len()] }
+    }
+
+    /// History at rest with `M a_0 = F_0 + P_0`, where `P_0` are internal forces of a coupled
+    /// system already acting at rest (the pantographs' contact forces): f_int,0 = -P_0.
+    pub fn at_rest_coupled(external: &[f64], internal: &[f64]) -> Self {
+        AlphaHistory {
+            mass_acceleration: external.iter().zip(internal).map(|(f, p)| f + p).collect(),
+            internal_force: internal.iter().map(|p| -p).collect(),
+        }
     }
 
     /// known -= am M a_n + af f_int,n. `known` holds `(1-af) F' + af F` on entry.

@@ -19,15 +19,15 @@ use crate::dropper::update_slack;
 use crate::element::beam::beam_element;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
-use crate::integrate::newmark::residual_scaled;
-use crate::integrate::{AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix, WireBand};
+use crate::integrate::{nan_max, AlphaHistory, Newmark};
+use crate::linalg::{BandedLu, BandedMatrix, BeamProducts};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::pantograph::contact::Contacts;
 use crate::pantograph::PantographModel;
 use crate::scenario::{DropperKind, EndCondition, Frame, MovingFrameSpec, Scenario};
 use crate::simulation::{
-    observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+    leading_contact_force, observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation,
+    OutputWidths, Simulation,
 };
 use periodic::PeriodicStatics;
 use sponge::SpongeDamping;
@@ -55,8 +55,8 @@ pub struct MovingModel {
     pub step_count: u64,
     /// M + gamma dt C + beta dt^2 K without supports.
     effective_base: BandedMatrix,
-    /// M, C, K without their structural zeros, for the step's products (None: use the bands).
-    compact: Option<[WireBand; 3]>,
+    /// The step's M, C, K products (compact where the matrices allow).
+    products: BeamProducts,
     /// Displacement vector at the pantograph (contact wire).
     contact_point: SparseVector,
     /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
@@ -123,17 +123,8 @@ impl MovingModel {
         let mut effective_base = mass.clone();
         effective_base.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
-        let compact =
-            match (WireBand::from_banded(&mass), WireBand::from_banded(&damping), WireBand::from_banded(&stiffness)) {
-                (Some(m), Some(c), Some(k)) => Some([m, c, k]),
-                _ => None,
-            };
-        let pantograph_model = scenario
-            .pantograph
-            .as_ref()
-            .map(|p| PantographModel::build(p, &scheme, dt, speed))
-            .transpose()
-            .map_err(|source| ModelError::Factor { matrix: "pantograph effective matrix", source })?;
+        let products = BeamProducts::new(&mass, &damping, &stiffness);
+        let pantograph_model = PantographModel::for_scenario(scenario)?;
         Ok(MovingModel {
             pantograph_model,
             scenario: scenario.clone(),
@@ -149,7 +140,7 @@ impl MovingModel {
             time_step: dt,
             step_count: scenario.step_count(),
             effective_base,
-            compact,
+            products,
             contact_point,
         })
     }
@@ -268,15 +259,14 @@ impl MovingSimulation {
             c.points[0] = model.contact_point;
             c
         });
-        let uplift = contacts.as_ref().map_or(0.0, |c| c.model.uplift);
         let mut a0 = vec![0.0; n];
-        model.contact_point.scatter_add(force + uplift, &mut a0);
+        model.contact_point.scatter_add(force, &mut a0);
+        let mut contact_load = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| c.load(n));
         model.zero_constrained(&mut a0);
-        let mut history = AlphaHistory::at_rest(&a0);
-        if uplift != 0.0 {
-            for (f, &ma) in history.internal_force.iter_mut().zip(&a0) {
-                *f = -ma;
-            }
+        model.zero_constrained(&mut contact_load);
+        let history = AlphaHistory::at_rest_coupled(&a0, &contact_load);
+        for (a, p) in a0.iter_mut().zip(&contact_load) {
+            *a += p;
         }
         // With the travelling point masses at their initial positions.
         let mut mass = model.mass.clone();
@@ -370,13 +360,7 @@ impl MovingSimulation {
             m.contact_point.scatter_add(weight * st.contact_force + s.alpha_f * w.last_force, &mut w.known);
             w.history.subtract_old(s, &mut w.known);
             w.rhs_base.copy_from_slice(&w.known);
-            match &m.compact {
-                Some([_, c, k]) => {
-                    c.sub_product(weight, &w.v_pred, &mut w.rhs_base);
-                    k.sub_product(weight, &w.u_pred, &mut w.rhs_base);
-                }
-                None => residual_scaled(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base),
-            }
+            m.products.sub_internal_force(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
             for sp in &self.supports.springs {
                 sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
             }
@@ -438,38 +422,17 @@ impl MovingSimulation {
         let mut largest =
             m.scheme.correct(dt, &w.u_pred, &w.v_pred, &st.acceleration, &mut st.displacement, &mut st.velocity);
         if let Some(c) = &mut self.contacts {
-            let chain = c.correct(&m.scheme, dt);
-            if chain.is_nan() || chain > largest {
-                largest = chain;
-            }
+            largest = nan_max(largest, c.correct(&m.scheme, dt));
         }
         // M(t') a' with the travelling point masses at their new positions.
         let masses = &self.supports.masses;
-        let add_point_masses = |a: &[f64], ma: &mut [f64]| {
+        let mass_product = |a: &[f64], ma: &mut [f64]| {
+            m.products.mass_product(&m.mass, a, ma);
             for pm in masses {
                 pm.g.scatter_add(pm.mass * pm.g.dot(a), ma);
             }
         };
-        match &m.compact {
-            Some([mass, _, _]) => w.history.advance_with(
-                &m.scheme,
-                |a, ma| {
-                    mass.mul_vec(a, ma);
-                    add_point_masses(a, ma);
-                },
-                &w.known,
-                &st.acceleration,
-            ),
-            None => w.history.advance_with(
-                &m.scheme,
-                |a, ma| {
-                    m.mass.mul_vec(a, ma);
-                    add_point_masses(a, ma);
-                },
-                &w.known,
-                &st.acceleration,
-            ),
-        }
+        w.history.advance_with(&m.scheme, mass_product, &w.known, &st.acceleration);
         w.last_force = st.contact_force;
         for (d, &s) in self.supports.droppers.iter().zip(&w.trial_slack) {
             if self.supports.ring_slack[d.slot] != s {
@@ -506,10 +469,7 @@ impl Simulation for MovingSimulation {
         self.state.contact_force = force;
     }
     fn contact_force(&self) -> f64 {
-        match &self.contacts {
-            Some(c) => c.pantographs[0].contact_force,
-            None => self.state.contact_force,
-        }
+        leading_contact_force(self.contacts.as_ref(), self.state.contact_force)
     }
     fn output_widths(&self) -> OutputWidths {
         OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs: 1 }

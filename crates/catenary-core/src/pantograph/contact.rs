@@ -20,7 +20,7 @@
 
 use super::{PantographModel, PantographState};
 use crate::element::point::SparseVector;
-use crate::integrate::Newmark;
+use crate::integrate::{nan_max, Newmark};
 use crate::linalg::BandedLu;
 use crate::scenario::pantograph::MAX_PANTOGRAPHS;
 
@@ -67,6 +67,15 @@ impl Contacts {
             extra_passes: 0,
             element_hint: vec![0; count],
         }
+    }
+
+    /// The contact forces on the catenary's DOFs now, `sum_j g_j F_j` (N) (allocates; start-up).
+    pub fn load(&self, dofs: usize) -> Vec<f64> {
+        let mut f = vec![0.0; dofs];
+        for (g, p) in self.points.iter().zip(&self.pantographs) {
+            g.scatter_add(p.contact_force, &mut f);
+        }
+        f
     }
 
     pub fn count(&self) -> usize {
@@ -139,10 +148,7 @@ impl Contacts {
     pub fn correct(&mut self, scheme: &Newmark, dt: f64) -> f64 {
         let mut largest = 0.0_f64;
         for (p, &f) in self.pantographs.iter_mut().zip(&self.force) {
-            let m = p.correct(&self.model, scheme, dt, f);
-            if m.is_nan() || m > largest {
-                largest = m;
-            }
+            largest = nan_max(largest, p.correct(&self.model, scheme, dt, f));
         }
         largest
     }

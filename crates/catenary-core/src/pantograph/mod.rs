@@ -92,6 +92,15 @@ impl PantographModel {
         })
     }
 
+    /// The scenario's pantograph with its integrator, or None without a `[pantograph]`.
+    pub fn for_scenario(scenario: &crate::Scenario) -> Result<Option<Self>, crate::ModelError> {
+        let Some(spec) = &scenario.pantograph else { return Ok(None) };
+        let (scheme, dt) = (scenario.integrator.newmark(), scenario.integrator.time_step);
+        Self::build(spec, &scheme, dt, scenario.load.speed)
+            .map(Some)
+            .map_err(|source| crate::ModelError::Factor { matrix: "pantograph effective matrix", source })
+    }
+
     pub fn stage_count(&self) -> usize {
         self.mass.dim()
     }

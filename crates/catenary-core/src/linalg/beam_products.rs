@@ -1,0 +1,50 @@
+//! The step's products with the beam matrices M, C and K: the compact forms ([`WireBand`]) where
+//! all three allow them (no cross-wire entries), else the band products. Shared by both frames.
+
+use super::{BandedMatrix, WireBand};
+
+#[derive(Clone, Debug)]
+pub struct BeamProducts {
+    /// M, C, K without their structural zeros, when all three have the same-wire pattern.
+    compact: Option<[WireBand; 3]>,
+}
+
+impl BeamProducts {
+    pub fn new(mass: &BandedMatrix, damping: &BandedMatrix, stiffness: &BandedMatrix) -> Self {
+        let compact =
+            match (WireBand::from_banded(mass), WireBand::from_banded(damping), WireBand::from_banded(stiffness)) {
+                (Some(m), Some(c), Some(k)) => Some([m, c, k]),
+                _ => None,
+            };
+        BeamProducts { compact }
+    }
+
+    /// f -= scale (C v + K u), with `damping` and `stiffness` the matrices this was built from.
+    #[inline]
+    pub fn sub_internal_force(
+        &self,
+        damping: &BandedMatrix,
+        stiffness: &BandedMatrix,
+        u: &[f64],
+        v: &[f64],
+        scale: f64,
+        f: &mut [f64],
+    ) {
+        match &self.compact {
+            Some([_, c, k]) => {
+                c.sub_product(scale, v, f);
+                k.sub_product(scale, u, f);
+            }
+            None => crate::integrate::newmark::residual_scaled(damping, stiffness, u, v, scale, f),
+        }
+    }
+
+    /// out = M a, with `mass` the matrix this was built from.
+    #[inline]
+    pub fn mass_product(&self, mass: &BandedMatrix, a: &[f64], out: &mut [f64]) {
+        match &self.compact {
+            Some([m, _, _]) => m.mul_vec(a, out),
+            None => mass.mul_vec(a, out),
+        }
+    }
+}
