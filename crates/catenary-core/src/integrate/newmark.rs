@@ -97,13 +97,22 @@ impl Newmark {
     pub fn correct(&self, dt: f64, u_pred: &[f64], v_pred: &[f64], a_new: &[f64], u: &mut [f64], v: &mut [f64]) -> f64 {
         let cu = self.beta * dt * dt;
         let cv = self.gamma * dt;
+        // Branch-free: the maximum with `max` (which skips NaN) and a separate NaN sentinel
+        // (u * 0 is NaN exactly when u is NaN or infinite). The per-entry test of `nan_max` cost
+        // a third of the paper case's step outside the solver (a compare-and-branch per DOF).
         let mut largest = 0.0_f64;
+        let mut poison = 0.0_f64;
         for i in 0..u.len() {
             u[i] = u_pred[i] + cu * a_new[i];
             v[i] = v_pred[i] + cv * a_new[i];
-            largest = nan_max(largest, u[i].abs());
+            largest = largest.max(u[i].abs());
+            poison += u[i] * 0.0;
         }
-        largest
+        if poison.is_nan() {
+            f64::NAN
+        } else {
+            largest
+        }
     }
 }
 
@@ -170,9 +179,10 @@ impl AlphaHistory {
             return;
         }
         mass_product(acceleration, &mut self.mass_acceleration);
-        let (cm, f) = (1.0 - scheme.alpha_m, 1.0 - scheme.alpha_f);
+        // One division, then products: a division per DOF was a sixth of the step outside the solver.
+        let (cm, inv_f) = (1.0 - scheme.alpha_m, 1.0 / (1.0 - scheme.alpha_f));
         for i in 0..known.len() {
-            self.internal_force[i] = (known[i] - cm * self.mass_acceleration[i]) / f;
+            self.internal_force[i] = (known[i] - cm * self.mass_acceleration[i]) * inv_f;
         }
     }
 }

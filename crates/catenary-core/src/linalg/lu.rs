@@ -14,6 +14,10 @@ pub enum FactorError {
     /// Pivot `index` is zero, not finite, or below `1e-13` of its row's largest entry.
     #[error("matrix is singular or not factorable without pivoting: pivot {index} is {value:e}")]
     SingularPivot { index: usize, value: f64 },
+    /// The 4 x 4 pivot block of `node` (its DOFs 4 node ..= 4 node + 3) is singular: its
+    /// determinant is zero, not finite, or below `1e-13` of the product of its diagonal.
+    #[error("matrix is singular or not factorable without pivoting: the pivot block of node {node} has determinant {determinant:e}")]
+    SingularBlock { node: usize, determinant: f64 },
 }
 
 /// Relative pivot threshold: smaller pivots mean the matrix is (numerically) singular.

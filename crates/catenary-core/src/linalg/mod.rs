@@ -2,6 +2,9 @@
 //! without pivoting ([`lu`]) for the diagonally dominant effective matrices of Newmark's method.
 pub mod banded;
 pub mod beam_products;
+pub mod block;
+pub mod block_lu;
+mod block_simd;
 mod fixed;
 pub mod lu;
 mod simd;
@@ -9,5 +12,44 @@ pub mod wire_band;
 
 pub use banded::BandedMatrix;
 pub use beam_products::BeamProducts;
+pub use block::BlockTridiagonal;
+pub use block_lu::BlockLu;
 pub use lu::{BandedLu, FactorError};
 pub use wire_band::WireBand;
+
+/// A factorisation that solves for a point load locally (the contact influences).
+pub trait LocalSolve {
+    /// Solves `A x = b` for the sparse `b` with entries `coefs` at rows `dofs`; `x` is zero
+    /// outside `previous` on entry and outside the returned window on return.
+    fn solve_sparse_local(
+        &self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize);
+}
+
+impl LocalSolve for BandedLu {
+    fn solve_sparse_local(
+        &self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize) {
+        BandedLu::solve_sparse_local(self, dofs, coefs, x, previous)
+    }
+}
+
+impl LocalSolve for BlockLu {
+    fn solve_sparse_local(
+        &self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize) {
+        BlockLu::solve_sparse_local(self, dofs, coefs, x, previous)
+    }
+}

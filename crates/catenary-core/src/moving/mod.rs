@@ -20,7 +20,7 @@ use crate::element::beam::beam_element;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::{nan_max, AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix, BeamProducts};
+use crate::linalg::{BandedLu, BandedMatrix, BeamProducts, BlockLu, BlockTridiagonal};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::pantograph::contact::Contacts;
 use crate::pantograph::PantographModel;
@@ -53,8 +53,8 @@ pub struct MovingModel {
     /// Time step dt (s).
     pub time_step: f64,
     pub step_count: u64,
-    /// M + gamma dt C + beta dt^2 K without supports.
-    effective_base: BandedMatrix,
+    /// M + gamma dt C + beta dt^2 K without supports, in node blocks ([`BlockLu`]).
+    effective_base: BlockTridiagonal,
     /// The step's M, C, K products (compact where the matrices allow).
     products: BeamProducts,
     /// Displacement vector at the pantograph (contact wire).
@@ -122,6 +122,9 @@ impl MovingModel {
         let (cm, cc, ck) = scheme.effective_coefficients(dt);
         let mut effective_base = mass.clone();
         effective_base.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
+        // Elements join adjacent nodes only: the band is block tridiagonal by construction.
+        let effective_base =
+            BlockTridiagonal::from_banded(&effective_base).expect("catenary matrices are block tridiagonal");
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
@@ -208,7 +211,7 @@ struct Workspace {
     v_pred: Vec<f64>,
     rhs_base: Vec<f64>,
     rhs: Vec<f64>,
-    lu: BandedLu,
+    lu: BlockLu,
     /// Trial slack flag per active dropper, and the set of the last solve (capacity: most
     /// droppers in the domain).
     trial_slack: Vec<bool>,
@@ -281,7 +284,7 @@ impl MovingSimulation {
             v_pred: vec![0.0; n],
             rhs_base: vec![0.0; n],
             rhs: vec![0.0; n],
-            lu: BandedLu::with_shape_of(&model.mass),
+            lu: BlockLu::with_shape_of(&model.effective_base),
             trial_slack: Vec::with_capacity(supports.dropper_capacity()),
             solved_slack: Vec::with_capacity(supports.dropper_capacity()),
             known: vec![0.0; n],

@@ -21,7 +21,7 @@
 use super::{PantographModel, PantographState};
 use crate::element::point::SparseVector;
 use crate::integrate::{nan_max, Newmark};
-use crate::linalg::BandedLu;
+use crate::linalg::LocalSolve;
 use crate::scenario::pantograph::MAX_PANTOGRAPHS;
 
 const N: usize = MAX_PANTOGRAPHS;
@@ -91,8 +91,8 @@ impl Contacts {
 
     /// Recomputes the influences r_j = A_c^-1 g_j for the catenary's factored effective matrix
     /// `lu`, whose `constrained` rows are identity rows with zero right-hand side. Each is a local
-    /// solve ([`BandedLu::solve_sparse_local`]): O(window), not O(n).
-    pub fn update_influence(&mut self, lu: &BandedLu, constrained: &[usize]) {
+    /// solve ([`LocalSolve`]): O(window), not O(n).
+    pub fn update_influence(&mut self, lu: &impl LocalSolve, constrained: &[usize]) {
         for j in 0..self.points.len() {
             let g = &self.points[j];
             let mut dofs = [0usize; 8];
