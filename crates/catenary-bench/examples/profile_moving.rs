@@ -14,6 +14,10 @@ fn main() {
     ];
     let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
     let mut sim = MovingSimulation::from_scenario(&s).unwrap();
+    if std::env::var_os("CATENARY_REFACTOR").is_some() {
+        sim.solver = catenary_core::moving::MovingSolver::Refactor;
+    }
+    eprintln!("local-solve halo: {:?} nodes", sim.low_rank_halo());
     let t0 = std::time::Instant::now();
     let steps: usize = std::env::args().nth(2).map(|s| s.parse().expect("steps")).unwrap_or(40_000);
     for _ in 0..steps {

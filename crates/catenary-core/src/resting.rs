@@ -352,7 +352,7 @@ impl RestingSimulation {
             w.lu.solve_in_place(&mut w.rhs);
             if let Some(c) = &mut self.contacts {
                 // The contact points moved, or the matrix changed: new influences, then the forces.
-                c.update_influence(&w.lu, &m.structure.constrained);
+                c.update_influence(&mut w.lu, &m.structure.constrained);
                 c.solve(s, dt, &w.u_pred, &mut w.rhs);
             }
             // Consistency: e' = g . (u* + beta dt^2 a').

@@ -9,6 +9,7 @@ mod fixed;
 pub mod lu;
 mod simd;
 pub mod wire_band;
+pub mod wire_lu;
 
 pub use banded::BandedMatrix;
 pub use beam_products::BeamProducts;
@@ -16,13 +17,15 @@ pub use block::BlockTridiagonal;
 pub use block_lu::BlockLu;
 pub use lu::{BandedLu, FactorError};
 pub use wire_band::WireBand;
+pub use wire_lu::WireLu;
 
-/// A factorisation that solves for a point load locally (the contact influences).
+/// A factorisation that solves for a point load locally (the contact influences); `&mut` for
+/// the solvers that need scratch space.
 pub trait LocalSolve {
     /// Solves `A x = b` for the sparse `b` with entries `coefs` at rows `dofs`; `x` is zero
     /// outside `previous` on entry and outside the returned window on return.
     fn solve_sparse_local(
-        &self,
+        &mut self,
         dofs: &[usize],
         coefs: &[f64],
         x: &mut [f64],
@@ -32,7 +35,7 @@ pub trait LocalSolve {
 
 impl LocalSolve for BandedLu {
     fn solve_sparse_local(
-        &self,
+        &mut self,
         dofs: &[usize],
         coefs: &[f64],
         x: &mut [f64],
@@ -44,7 +47,7 @@ impl LocalSolve for BandedLu {
 
 impl LocalSolve for BlockLu {
     fn solve_sparse_local(
-        &self,
+        &mut self,
         dofs: &[usize],
         coefs: &[f64],
         x: &mut [f64],

@@ -11,6 +11,7 @@
 //! the couplings of the supports now in the domain, refactored once per step (O(n) for the band)
 //! and again only when a one-sided dropper changes state inside the step's active-set iteration.
 
+pub mod low_rank;
 pub mod periodic;
 pub mod sponge;
 pub mod travelling;
@@ -20,7 +21,7 @@ use crate::element::beam::beam_element;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
 use crate::integrate::{nan_max, AlphaHistory, Newmark};
-use crate::linalg::{BandedLu, BandedMatrix, BeamProducts, BlockLu, BlockTridiagonal};
+use crate::linalg::{BandedLu, BandedMatrix, BeamProducts, BlockLu, BlockTridiagonal, LocalSolve, WireLu};
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::pantograph::contact::Contacts;
 use crate::pantograph::PantographModel;
@@ -29,6 +30,7 @@ use crate::simulation::{
     leading_contact_force, observe_pantographs, ActiveSetStatistics, LinearSystem, ModelDescription, Observation,
     OutputWidths, Simulation,
 };
+use low_rank::LowRank;
 use periodic::PeriodicStatics;
 use sponge::SpongeDamping;
 use travelling::{PatternEntry, SupportKind, Travelling};
@@ -55,6 +57,9 @@ pub struct MovingModel {
     pub step_count: u64,
     /// M + gamma dt C + beta dt^2 K without supports, in node blocks ([`BlockLu`]).
     effective_base: BlockTridiagonal,
+    /// Its constant factorisation, the wires being uncoupled without their supports
+    /// ([`low_rank`]); `None` if they are not.
+    wire_factors: Option<WireLu>,
     /// The step's M, C, K products (compact where the matrices allow).
     products: BeamProducts,
     /// Displacement vector at the pantograph (contact wire).
@@ -125,6 +130,8 @@ impl MovingModel {
         // Elements join adjacent nodes only: the band is block tridiagonal by construction.
         let effective_base =
             BlockTridiagonal::from_banded(&effective_base).expect("catenary matrices are block tridiagonal");
+        let wire_factors = WireLu::factor(&effective_base)
+            .map_err(|source| ModelError::Factor { matrix: "effective matrix without supports", source })?;
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
@@ -143,6 +150,7 @@ impl MovingModel {
             time_step: dt,
             step_count: scenario.step_count(),
             effective_base,
+            wire_factors,
             products,
             contact_point,
         })
@@ -212,6 +220,10 @@ struct Workspace {
     rhs_base: Vec<f64>,
     rhs: Vec<f64>,
     lu: BlockLu,
+    /// The low-rank form of the same solve, when the constant part factors per wire.
+    low_rank: Option<LowRank>,
+    /// This step's supports are in `low_rank` (else the step refactors `lu`).
+    low_rank_ready: bool,
     /// Trial slack flag per active dropper, and the set of the last solve (capacity: most
     /// droppers in the domain).
     trial_slack: Vec<bool>,
@@ -232,7 +244,22 @@ pub struct MovingSimulation {
     pub active_set: ActiveSetStatistics,
     /// The pantograph in contact with the wire (with its state), when the scenario has one.
     pub contacts: Option<Contacts>,
+    /// How the step solves with the travelling supports.
+    pub solver: MovingSolver,
+    /// Steps that [`MovingSolver::LowRank`] handed to the refactorisation (supports beyond its
+    /// capacitance band).
+    pub low_rank_fallbacks: u64,
     work: Workspace,
+}
+
+/// The moving step's linear algebra. Both give the same solution to round-off (tests/moving_solvers.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MovingSolver {
+    /// The supports as a low-rank correction of the constant factorisation ([`low_rank`]); steps
+    /// whose supports do not fit its band fall back to [`MovingSolver::Refactor`].
+    LowRank,
+    /// Block LU of the whole effective matrix, refactored every step ([`BlockLu`]).
+    Refactor,
 }
 
 impl MovingSimulation {
@@ -285,6 +312,11 @@ impl MovingSimulation {
             rhs_base: vec![0.0; n],
             rhs: vec![0.0; n],
             lu: BlockLu::with_shape_of(&model.effective_base),
+            low_rank: model.wire_factors.clone().map(|f| {
+                let capacity = supports.springs.capacity() + supports.masses.capacity() + supports.dropper_capacity();
+                LowRank::new(f, capacity, &supports.pattern, cat.span_length, model.mesh.element_length(0))
+            }),
+            low_rank_ready: false,
             trial_slack: Vec::with_capacity(supports.dropper_capacity()),
             solved_slack: Vec::with_capacity(supports.dropper_capacity()),
             known: vec![0.0; n],
@@ -299,11 +331,25 @@ impl MovingSimulation {
             acceleration: a0,
             contact_force: force,
         };
-        Ok(MovingSimulation { model, state, supports, active_set: ActiveSetStatistics::default(), contacts, work })
+        Ok(MovingSimulation {
+            model,
+            state,
+            supports,
+            active_set: ActiveSetStatistics::default(),
+            contacts,
+            solver: MovingSolver::LowRank,
+            low_rank_fallbacks: 0,
+            work,
+        })
     }
 
     pub fn from_scenario(scenario: &Scenario) -> Result<Self, ModelError> {
         Self::new(MovingModel::build(scenario)?)
+    }
+
+    /// Nodes a support's local solution reaches ([`low_rank`]), when that solver is available.
+    pub fn low_rank_halo(&self) -> Option<crate::linalg::wire_lu::Halo> {
+        self.work.low_rank.as_ref().map(|lr| lr.base().halo())
     }
 
     pub fn finished(&self) -> bool {
@@ -313,6 +359,14 @@ impl MovingSimulation {
     /// Factors the effective matrix for the supports now in the domain and the trial slack set,
     /// solving `A a' = rhs` (in `work.rhs`) in the same sweep.
     fn factor_and_solve(&mut self, step: u64, time: f64) -> Result<(), StepError> {
+        self.active_set.factorizations += 1;
+        if self.work.low_rank_ready {
+            let w = &mut self.work;
+            let lr = w.low_rank.as_mut().expect("ready implies present");
+            lr.factor(&w.trial_slack).map_err(|source| StepError::Factor { step, time, source })?;
+            lr.solve(&mut w.rhs);
+            return Ok(());
+        }
         let m = &self.model;
         let (cm, cc, ck) = m.scheme.effective_coefficients(m.time_step);
         let speed = m.scenario.load.speed;
@@ -342,7 +396,6 @@ impl MovingSimulation {
             &mut w.rhs,
         )
         .map_err(|source| StepError::Factor { step, time, source })?;
-        self.active_set.factorizations += 1;
         Ok(())
     }
 
@@ -352,6 +405,18 @@ impl MovingSimulation {
         let step = self.state.step + 1;
         let t_new = step as f64 * dt;
         self.supports.update(&self.model.mesh, t_new);
+        {
+            let m = &self.model;
+            let coefficients = m.scheme.effective_coefficients(m.time_step);
+            let w = &mut self.work;
+            w.low_rank_ready = self.solver == MovingSolver::LowRank
+                && w.low_rank
+                    .as_mut()
+                    .is_some_and(|lr| lr.set_supports(&self.supports, coefficients, m.scenario.load.speed).is_ok());
+            if self.solver == MovingSolver::LowRank && !w.low_rank_ready {
+                self.low_rank_fallbacks += 1;
+            }
+        }
         {
             let (m, w, st) = (&self.model, &mut self.work, &self.state);
             // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
@@ -398,7 +463,11 @@ impl MovingSimulation {
             let w = &mut self.work;
             if let Some(c) = &mut self.contacts {
                 let m = &self.model;
-                c.update_influence(&w.lu, &m.constrained);
+                let solver: &mut dyn LocalSolve = match (&mut w.low_rank, w.low_rank_ready) {
+                    (Some(lr), true) => lr,
+                    _ => &mut w.lu,
+                };
+                c.update_influence(solver, &m.constrained);
                 c.solve(&m.scheme, dt, &w.u_pred, &mut w.rhs);
             }
             w.solved_slack.clear();

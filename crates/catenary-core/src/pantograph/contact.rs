@@ -92,7 +92,7 @@ impl Contacts {
     /// Recomputes the influences r_j = A_c^-1 g_j for the catenary's factored effective matrix
     /// `lu`, whose `constrained` rows are identity rows with zero right-hand side. Each is a local
     /// solve ([`LocalSolve`]): O(window), not O(n).
-    pub fn update_influence(&mut self, lu: &impl LocalSolve, constrained: &[usize]) {
+    pub fn update_influence<L: LocalSolve + ?Sized>(&mut self, lu: &mut L, constrained: &[usize]) {
         for j in 0..self.points.len() {
             let g = &self.points[j];
             let mut dofs = [0usize; 8];

@@ -1,0 +1,334 @@
+//! A constant factorisation of the two uncoupled wires' effective matrix, and its solves.
+//!
+//! Without its supports (masts, droppers, steady arms, clamp masses) the moving frame's effective
+//! matrix couples each wire to itself only: two 2 x 2-block tridiagonal matrices (w, phi per
+//! node), interleaved in the catenary numbering. Their block LU, computed once,
+//! ```text
+//! D_0 = A_0,  D_{i+1} = A_{i+1} - C_i F_i,  F_i = D_i^-1 B_i,  L_{i+1} = C_i D_i^-1
+//! y_i = b_i - L_i y_{i-1},  w_i = D_i^-1 y_i,  x_i = w_i - F_i x_{i+1}
+//! ```
+//! solves with one 2 x 2 product per wire, node and sweep: the two wires' recurrences are
+//! independent and run side by side (twice the instruction-level parallelism of one chain). The
+//! travelling supports are added as a low-rank correction ([`crate::moving::low_rank`]).
+//!
+//! Point loads have local solutions: beyond the load, `y` shrinks by `L` and `x` by `F` at each
+//! node. [`WireLu::halo`] is the number of nodes, behind and ahead of the load, after which
+//! those products have shrunk every vector below `LOCAL_TOLERANCE`, and [`WireLu::solve_local`]
+//! sweeps only that far. The norms are those of the diagonally scaled matrix `S^-1 A S^-1`,
+//! `S = diag(|A_jj|^1/2)`: w and phi rows differ in scale by about the element length squared,
+//! and an unscaled norm would see growth where there is none.
+
+use super::block::{BlockTridiagonal, BLOCK, DIAGONAL, LOWER, UPPER};
+use super::lu::{FactorError, LOCAL_TOLERANCE};
+
+/// A 2 x 2 block, row-major `[a00, a01, a10, a11]`.
+type Pair = [f64; 4];
+/// A wire's (w, phi) at a node.
+type Dofs = [f64; 2];
+
+/// Relative determinant threshold of a 2 x 2 pivot block, as for the 4 x 4 blocks.
+const DETERMINANT_TOLERANCE: f64 = 1e-13;
+
+#[inline(always)]
+fn apply(a: &Pair, x: &Dofs) -> Dofs {
+    [a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]]
+}
+
+#[inline(always)]
+fn mul(a: &Pair, b: &Pair) -> Pair {
+    [a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3], a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3]]
+}
+
+/// Infinity norm (largest row sum).
+fn norm(a: &Pair) -> f64 {
+    (a[0].abs() + a[1].abs()).max(a[2].abs() + a[3].abs())
+}
+
+/// One node's factors of one wire.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct NodeFactors {
+    /// L_i = C_{i-1} D_{i-1}^-1 (zero at node 0).
+    lower: Pair,
+    /// D_i^-1.
+    inverse: Pair,
+    /// F_i = D_i^-1 B_i (zero at the last node).
+    upper: Pair,
+}
+
+/// The factorisation: per node, both wires' [`NodeFactors`].
+#[derive(Clone, Debug)]
+pub struct WireLu {
+    nodes: Vec<[NodeFactors; 2]>,
+    /// Reach of a local solution (nodes): behind the load (backward sweep), ahead (forward).
+    halo: Halo,
+}
+
+/// Reach of a point load's solution beyond the nodes it loads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Halo {
+    /// Nodes before the first loaded node (lower indices), the backward sweep's decay.
+    pub behind: usize,
+    /// Nodes after the last loaded node, the forward sweep's decay.
+    pub ahead: usize,
+}
+
+impl WireLu {
+    /// Factors `a`, or `Ok(None)` when it couples the wires (an entry between DOF pairs (0, 1)
+    /// and (2, 3) of any node block).
+    pub fn factor(a: &BlockTridiagonal) -> Result<Option<Self>, FactorError> {
+        let n = a.nodes();
+        for i in 0..n {
+            for k in 0..3 {
+                let b = &a.node(i)[k];
+                for r in 0..BLOCK {
+                    for c in 0..BLOCK {
+                        if r / 2 != c / 2 && b[r][c] != 0.0 {
+                            return Ok(None);
+                        }
+                    }
+                }
+            }
+        }
+        let pair = |i: usize, slot: usize, wire: usize| -> Pair {
+            let b = &a.node(i)[slot];
+            let o = 2 * wire;
+            if slot == LOWER {
+                // Stored transposed.
+                [b[o][o], b[o + 1][o], b[o][o + 1], b[o + 1][o + 1]]
+            } else {
+                [b[o][o], b[o][o + 1], b[o + 1][o], b[o + 1][o + 1]]
+            }
+        };
+        let mut nodes = vec![[NodeFactors::default(); 2]; n];
+        for wire in 0..2 {
+            let mut d = pair(0, DIAGONAL, wire);
+            for i in 0..n {
+                let det = d[0] * d[3] - d[1] * d[2];
+                let scale = (d[0] * d[3]).abs();
+                if !det.is_finite() || det == 0.0 || det.abs() <= DETERMINANT_TOLERANCE * scale {
+                    return Err(FactorError::SingularBlock { node: i, determinant: det });
+                }
+                let inverse = [d[3] / det, -d[1] / det, -d[2] / det, d[0] / det];
+                let f = &mut nodes[i][wire];
+                f.inverse = inverse;
+                if i + 1 < n {
+                    f.upper = mul(&inverse, &pair(i, UPPER, wire));
+                    let c = pair(i, LOWER, wire);
+                    nodes[i + 1][wire].lower = mul(&c, &inverse);
+                    let cf = mul(&c, &nodes[i][wire].upper);
+                    let a_next = pair(i + 1, DIAGONAL, wire);
+                    d = [a_next[0] - cf[0], a_next[1] - cf[1], a_next[2] - cf[2], a_next[3] - cf[3]];
+                }
+            }
+        }
+        let scale: Vec<[Dofs; 2]> = (0..n)
+            .map(|i| {
+                let d = &a.node(i)[DIAGONAL];
+                let s = |j: usize| if d[j][j] != 0.0 { d[j][j].abs().sqrt() } else { 1.0 };
+                [[s(0), s(1)], [s(2), s(3)]]
+            })
+            .collect();
+        let halo = Self::decay_length(&nodes, &scale);
+        Ok(Some(WireLu { nodes, halo }))
+    }
+
+    /// Nodes beyond a load after which both sweeps have shrunk any vector below
+    /// `LOCAL_TOLERANCE`: the norm of the product `L_{k+h} ... L_{k+1}` (forward) or
+    /// `F_{k-h} ... F_{k-1}` (backward) of the scaled factors, the largest h over every starting
+    /// node k and wire (the norm of the product, not the product of norms, which for the paper
+    /// case overstates the reach fourfold). A sweep that does not decay runs to the domain's end.
+    fn decay_length(nodes: &[[NodeFactors; 2]], scale: &[[Dofs; 2]]) -> Halo {
+        // S_i^-1 L_i S_{i-1} and S_i F_i S_{i+1}^-1.
+        let scaled_lower = |i: usize, wire: usize| {
+            let (l, r, c) = (&nodes[i][wire].lower, &scale[i][wire], &scale[i - 1][wire]);
+            [l[0] * c[0] / r[0], l[1] * c[1] / r[0], l[2] * c[0] / r[1], l[3] * c[1] / r[1]]
+        };
+        let scaled_upper = |i: usize, wire: usize| {
+            let (f, r, c) = (&nodes[i][wire].upper, &scale[i][wire], &scale[i + 1][wire]);
+            [f[0] * r[0] / c[0], f[1] * r[0] / c[1], f[2] * r[1] / c[0], f[3] * r[1] / c[1]]
+        };
+        let n = nodes.len();
+        let identity = [1.0, 0.0, 0.0, 1.0];
+        let mut halo = Halo { behind: 0, ahead: 0 };
+        for wire in 0..2 {
+            for start in 0..n {
+                let mut product = identity;
+                let mut h = 0;
+                while start + h + 1 < n && norm(&product) > LOCAL_TOLERANCE {
+                    product = mul(&scaled_lower(start + h + 1, wire), &product);
+                    h += 1;
+                }
+                halo.ahead = halo.ahead.max(h);
+                let mut product = identity;
+                let mut h = 0;
+                while start > h && norm(&product) > LOCAL_TOLERANCE {
+                    product = mul(&scaled_upper(start - h - 1, wire), &product);
+                    h += 1;
+                }
+                halo.behind = halo.behind.max(h);
+            }
+        }
+        halo
+    }
+
+    /// Number of node blocks.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Nodes a local solution reaches beyond its load ([`WireLu::solve_local`]).
+    pub fn halo(&self) -> Halo {
+        self.halo
+    }
+
+    /// Solves `A x = b` in place (x holds b on entry).
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        assert_eq!(x.len(), BLOCK * self.nodes.len());
+        self.sweep(x, 0, self.nodes.len(), 0);
+    }
+
+    /// Solves `A x = b` for a `b` that is zero outside nodes `first..=last`, sweeping only the
+    /// nodes its solution reaches: x must hold b on entry and be zero elsewhere; on return x
+    /// holds the solution inside the returned node range and zero outside (the values dropped
+    /// are below `LOCAL_TOLERANCE` of those at the load). O(halo), not O(n).
+    pub fn solve_local(&self, x: &mut [f64], first: usize, last: usize) -> (usize, usize) {
+        let n = self.nodes.len();
+        let start = first.saturating_sub(self.halo.behind);
+        let end = (last + self.halo.ahead + 1).min(n);
+        self.sweep(x, first, end, start);
+        (start, end)
+    }
+
+    /// Forward over nodes `from..to` (zero before `from`), backward from `to - 1` down to `down_to`
+    /// (zero from `to` on).
+    #[inline]
+    fn sweep(&self, x: &mut [f64], from: usize, to: usize, down_to: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if super::simd::avx2_fma() {
+            // SAFETY: the CPU supports the features the kernel is compiled for.
+            return unsafe { sweep_fma(&self.nodes, x, from, to, down_to) };
+        }
+        sweep(&self.nodes, x, from, to, down_to);
+    }
+}
+
+/// [`sweep`] compiled with fused multiply-adds: the recurrences' critical path is two dependent
+/// multiply-adds per node instead of a multiply, an add and a subtract.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sweep_fma(f: &[[NodeFactors; 2]], x: &mut [f64], from: usize, to: usize, down_to: usize) {
+    sweep(f, x, from, to, down_to);
+}
+
+/// `y - a x` with fused multiply-adds (where the target has them).
+#[inline(always)]
+fn sub_apply_fused(y: &Dofs, a: &Pair, x: &Dofs) -> Dofs {
+    [(-a[1]).mul_add(x[1], (-a[0]).mul_add(x[0], y[0])), (-a[3]).mul_add(x[1], (-a[2]).mul_add(x[0], y[1]))]
+}
+
+/// The two sweeps of the module comment over a node range, both wires side by side.
+#[inline(always)]
+fn sweep(f: &[[NodeFactors; 2]], x: &mut [f64], from: usize, to: usize, down_to: usize) {
+    if from >= to {
+        return;
+    }
+    let f = &f[..to];
+    let x = &mut x[..BLOCK * to];
+    let load = |x: &[f64], i: usize| -> [Dofs; 2] {
+        let b: &[f64; 4] = x[BLOCK * i..BLOCK * i + BLOCK].try_into().expect("node in range");
+        [[b[0], b[1]], [b[2], b[3]]]
+    };
+    let put = |x: &mut [f64], i: usize, v: &[Dofs; 2]| {
+        x[BLOCK * i..BLOCK * i + BLOCK].copy_from_slice(&[v[0][0], v[0][1], v[1][0], v[1][1]]);
+    };
+    let mut y = load(x, from);
+    put(x, from, &[apply(&f[from][0].inverse, &y[0]), apply(&f[from][1].inverse, &y[1])]);
+    for i in from + 1..to {
+        let r = load(x, i);
+        let node = &f[i];
+        y = [sub_apply_fused(&r[0], &node[0].lower, &y[0]), sub_apply_fused(&r[1], &node[1].lower, &y[1])];
+        put(x, i, &[apply(&node[0].inverse, &y[0]), apply(&node[1].inverse, &y[1])]);
+    }
+    let mut next = load(x, to - 1);
+    for i in (down_to..to - 1).rev() {
+        let w = load(x, i);
+        let node = &f[i];
+        next = [sub_apply_fused(&w[0], &node[0].upper, &next[0]), sub_apply_fused(&w[1], &node[1].upper, &next[1])];
+        put(x, i, &next);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::{BandedLu, BandedMatrix};
+
+    /// Two uncoupled wires: a mass-dominated operator with a skew (convective) part per wire.
+    fn wires(nodes: usize) -> BandedMatrix {
+        let n = 4 * nodes;
+        let mut a = BandedMatrix::zeros(n, 7, 7);
+        for node in 0..nodes {
+            for wire in 0..2 {
+                let i = 4 * node + 2 * wire;
+                a.set(i, i, 10.0 + wire as f64);
+                a.set(i + 1, i + 1, 0.01 * (3.0 + wire as f64));
+                a.set(i, i + 1, 0.05);
+                a.set(i + 1, i, 0.04);
+                if node + 1 < nodes {
+                    a.set(i, i + 4, -1.5 - 0.2 * wire as f64);
+                    a.set(i + 4, i, -1.1);
+                    a.set(i + 1, i + 5, 0.002);
+                    a.set(i + 5, i + 1, 0.003);
+                    a.set(i, i + 5, 0.07);
+                    a.set(i + 5, i, -0.06);
+                }
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn full_solve_matches_band_elimination() {
+        let band = wires(50);
+        let lu = WireLu::factor(&BlockTridiagonal::from_banded(&band).unwrap()).unwrap().expect("uncoupled");
+        let b: Vec<f64> = (0..band.dim()).map(|i| (0.3 * i as f64).sin()).collect();
+        let mut expected = b.clone();
+        BandedLu::factor(&band).unwrap().solve_in_place(&mut expected);
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x);
+        let peak = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (a, e) in x.iter().zip(&expected) {
+            // Elimination without pivoting in another order: round-off of a condition ~10 matrix.
+            assert!((a - e).abs() <= 1e-14 * peak);
+        }
+    }
+
+    #[test]
+    fn local_solve_matches_the_full_solve_within_its_tolerance() {
+        let band = wires(200);
+        let lu = WireLu::factor(&BlockTridiagonal::from_banded(&band).unwrap()).unwrap().unwrap();
+        let h = lu.halo();
+        assert!(h.behind > 3 && h.behind < 60 && h.ahead > 3 && h.ahead < 60, "halo {h:?}");
+        let mut b = vec![0.0; band.dim()];
+        b[4 * 100] = 1.0;
+        b[4 * 101 + 3] = -0.4;
+        let mut full = b.clone();
+        lu.solve_in_place(&mut full);
+        let mut x = b.clone();
+        let (start, end) = lu.solve_local(&mut x, 100, 101);
+        let peak = full.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for i in 0..band.dim() {
+            assert!((x[i] - full[i]).abs() <= 1e-16 * peak, "row {i}: {} vs {}", x[i], full[i]);
+            if i < 4 * start || i >= 4 * end {
+                assert_eq!(x[i], 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn declines_coupled_wires() {
+        let mut band = wires(5);
+        band.set(4, 6, 0.1);
+        assert!(WireLu::factor(&BlockTridiagonal::from_banded(&band).unwrap()).unwrap().is_none());
+    }
+}

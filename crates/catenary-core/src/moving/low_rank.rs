@@ -1,0 +1,287 @@
+//! The travelling supports as a low-rank correction of a constant factorisation (Woodbury).
+//!
+//! The moving frame's effective matrix is `S = S0 + sum_j s_j u_j v_j^T`: the two uncoupled
+//! wires (constant, factored once: [`WireLu`]) plus one rank-one term per support in the domain:
+//! a mast or steady arm `(ck k) g g^T`, a dropper `(ck k) e e^T` (e its elongation vector; s = 0
+//! while slack), a clamp or arm mass `g (cm m g + cc c g' + ck k g'')^T`. With
+//! `Z = S0^-1 U` and the capacitance matrix `K = I + (V^T Z) diag(s)`,
+//! ```text
+//! S^-1 r = z - Z diag(s) K^-1 V^T z,   z = S0^-1 r
+//! ```
+//! (the form without diag(s)^-1, so a slack dropper is just s = 0). Each column of Z is a point
+//! load's local solution ([`WireLu::solve_local`]), so `V^T Z` is banded in position order and K
+//! is factored as a band. What it buys, against refactoring the whole band every step: the step's
+//! linear algebra is one constant two-wire solve, one local solve per support and a small banded
+//! factorisation, and an active-set iteration of the one-sided droppers only refactors K.
+//! Figures: docs/benchmarks/step-time.md.
+
+use crate::element::point::SparseVector;
+use crate::linalg::{BandedLu, BandedMatrix, FactorError, LocalSolve, WireLu};
+use crate::mesh::DOFS_PER_NODE;
+
+use super::travelling::{PatternEntry, Travelling};
+
+/// One rank-one support term `s u v^T`.
+#[derive(Clone, Copy, Debug)]
+struct Coupling {
+    u: SparseVector,
+    v: SparseVector,
+    /// s of a taut coupling.
+    coefficient: f64,
+    /// Index among the travelling droppers (whose s is zero while slack).
+    dropper: Option<usize>,
+    /// Nodes of the load u.
+    first_node: usize,
+    last_node: usize,
+    /// Node window [start, end) of z = S0^-1 u, stored in the pool.
+    start: usize,
+    end: usize,
+}
+
+/// Why the low-rank form cannot take this step (the caller refactors instead).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BandExceeded;
+
+/// The low-rank solver's workspace: every buffer sized at build.
+#[derive(Clone, Debug)]
+pub struct LowRank {
+    base: WireLu,
+    couplings: Vec<Coupling>,
+    /// Columns of Z, `window` values each.
+    pool: Vec<f64>,
+    window: usize,
+    /// Zero between uses, (n).
+    scratch: Vec<f64>,
+    /// V^T Z, (capacity x capacity) band.
+    interaction: BandedMatrix,
+    capacitance: BandedMatrix,
+    capacitance_lu: BandedLu,
+    /// s of the current set (slack droppers 0), and the small right-hand side, (capacity).
+    scale: Vec<f64>,
+    small: Vec<f64>,
+}
+
+impl LowRank {
+    /// The workspace for the constant matrix `base` (already factored), at most `capacity`
+    /// supports in the domain, and the support `pattern` of a span of `span_length` (m) on a mesh
+    /// of `element_length` (m), from which the capacitance band follows.
+    pub fn new(base: WireLu, capacity: usize, pattern: &[PatternEntry], span_length: f64, element_length: f64) -> Self {
+        let halo = base.halo();
+        let n = DOFS_PER_NODE * base.node_count();
+        let window = DOFS_PER_NODE * (halo.behind + halo.ahead + 2);
+        // Couplings interact when their loads are within the larger reach + 1 nodes: count the
+        // pattern's entries within that distance of each other, over as many spans as it covers.
+        let reach = (halo.behind.max(halo.ahead) as f64 + 2.0) * element_length;
+        let spans = (reach / span_length).ceil() as i64 + 2;
+        let mut positions: Vec<f64> =
+            (0..spans).flat_map(|j| pattern.iter().map(move |p| j as f64 * span_length + p.offset)).collect();
+        positions.sort_by(f64::total_cmp);
+        let mut band = 0;
+        for (a, &p) in positions.iter().enumerate() {
+            let within = positions[a..].iter().take_while(|&&q| q - p <= reach).count();
+            band = band.max(within);
+        }
+        let band = band.min(capacity.saturating_sub(1)).max(1);
+        let size = capacity.max(2);
+        let interaction = BandedMatrix::zeros(size, band, band);
+        LowRank {
+            base,
+            couplings: Vec::with_capacity(capacity),
+            pool: vec![0.0; capacity * window],
+            window,
+            scratch: vec![0.0; n],
+            capacitance_lu: BandedLu::with_shape_of(&interaction),
+            capacitance: interaction.clone(),
+            interaction,
+            scale: vec![0.0; size],
+            small: vec![0.0; size],
+        }
+    }
+
+    /// The constant part's factorisation.
+    pub fn base(&self) -> &WireLu {
+        &self.base
+    }
+
+    /// Takes the supports now in the domain (effective coefficients `cm, cc, ck` of M, C, K, train
+    /// speed v in m/s): their local solutions and mutual interactions. Allocates nothing.
+    pub fn set_supports(
+        &mut self,
+        supports: &Travelling,
+        (cm, cc, ck): (f64, f64, f64),
+        speed: f64,
+    ) -> Result<(), BandExceeded> {
+        self.couplings.clear();
+        let mut push = |u: SparseVector, v: SparseVector, coefficient: f64, dropper: Option<usize>| {
+            let (first, last) = node_range(&u);
+            self.couplings.push(Coupling {
+                u,
+                v,
+                coefficient,
+                dropper,
+                first_node: first,
+                last_node: last,
+                start: 0,
+                end: 0,
+            });
+        };
+        for s in &supports.springs {
+            push(s.g, s.g, ck * s.stiffness, None);
+        }
+        for pm in &supports.masses {
+            let (mass, damping, stiffness) = pm.inertia_terms(speed);
+            let mut v = pm.g;
+            for k in 0..v.len {
+                debug_assert_eq!(pm.slope.dofs[k], v.dofs[k]);
+                v.coef[k] =
+                    cm * mass * pm.g.coef[k] + cc * damping * pm.slope.coef[k] + ck * stiffness * pm.curvature.coef[k];
+            }
+            push(pm.g, v, 1.0, None);
+        }
+        for (index, d) in supports.droppers.iter().enumerate() {
+            let g = d.law.elongation;
+            push(g, g, ck * d.law.stiffness, Some(index));
+        }
+        // Position order, so that V^T Z is banded.
+        self.couplings.sort_unstable_by_key(|c| (c.first_node, c.u.dofs[0], c.dropper.is_some()));
+        let m = self.couplings.len();
+        // Z_j = S0^-1 u_j, each in its window.
+        for j in 0..m {
+            let c = &mut self.couplings[j];
+            c.u.scatter_add(1.0, &mut self.scratch);
+            let (start, end) = self.base.solve_local(&mut self.scratch, c.first_node, c.last_node);
+            c.start = start;
+            c.end = end;
+            let (lo, hi) = (DOFS_PER_NODE * start, DOFS_PER_NODE * end);
+            let slot = &mut self.pool[j * self.window..j * self.window + (hi - lo)];
+            slot.copy_from_slice(&self.scratch[lo..hi]);
+            self.scratch[lo..hi].fill(0.0);
+        }
+        // (V^T Z)_jl = v_j . z_l, nonzero only when v_j's nodes lie in z_l's window (the band
+        // is cleared first: last step's pairs may no longer meet).
+        let band = self.interaction.lower();
+        let size = self.scale.len();
+        for j in 0..size {
+            for l in j.saturating_sub(band)..=(j + band).min(size - 1) {
+                self.interaction.set(j, l, 0.0);
+            }
+        }
+        let reach = self.base.halo().behind.max(self.base.halo().ahead) + 1;
+        for l in 0..m {
+            let cl = self.couplings[l];
+            // Couplings farther apart than the band must be out of reach of each other (then so
+            // are all farther ones: the order is by node).
+            for far in [l.checked_sub(band + 1), Some(l + band + 1).filter(|&j| j < m)].into_iter().flatten() {
+                if self.couplings[far].first_node.abs_diff(cl.first_node) <= reach {
+                    return Err(BandExceeded);
+                }
+            }
+            let z = &self.pool[l * self.window..];
+            let (lo, hi) = (DOFS_PER_NODE * cl.start, DOFS_PER_NODE * cl.end);
+            for j in l.saturating_sub(band)..(l + band + 1).min(m) {
+                let cj = &self.couplings[j];
+                if cj.last_node < cl.start || cj.first_node >= cl.end {
+                    continue;
+                }
+                let mut e = 0.0;
+                for k in 0..cj.v.len {
+                    let d = cj.v.dofs[k];
+                    if d >= lo && d < hi {
+                        e += cj.v.coef[k] * z[d - lo];
+                    }
+                }
+                self.interaction.set(j, l, e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Factors the capacitance matrix for the droppers' `slack` flags (in the travelling order).
+    pub fn factor(&mut self, slack: &[bool]) -> Result<(), FactorError> {
+        let m = self.couplings.len();
+        let size = self.scale.len();
+        for (j, c) in self.couplings.iter().enumerate() {
+            self.scale[j] = match c.dropper {
+                Some(d) if slack[d] => 0.0,
+                _ => c.coefficient,
+            };
+        }
+        self.scale[m..].fill(0.0);
+        // K = I + (V^T Z) diag(s); rows beyond the set are identity rows.
+        let band = self.interaction.lower();
+        for j in 0..size {
+            for l in j.saturating_sub(band)..=(j + band).min(size - 1) {
+                let e = if j < m && l < m { self.interaction.get(j, l) * self.scale[l] } else { 0.0 };
+                self.capacitance.set(j, l, if j == l { 1.0 + e } else { e });
+            }
+        }
+        self.capacitance_lu.refactor(&self.capacitance)
+    }
+
+    /// Solves `S x = rhs` in place with the supports and slack set last factored.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        self.base.solve_in_place(rhs);
+        self.correct(rhs);
+    }
+
+    /// x <- x - Z diag(s) K^-1 V^T x, for x = S0^-1 b; returns the node range the correction
+    /// touched (empty when none).
+    fn correct(&mut self, x: &mut [f64]) -> (usize, usize) {
+        let m = self.couplings.len();
+        for (j, c) in self.couplings.iter().enumerate() {
+            self.small[j] = c.v.dot(x);
+        }
+        self.small[m..].fill(0.0);
+        self.capacitance_lu.solve_in_place(&mut self.small);
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for (l, c) in self.couplings.iter().enumerate() {
+            let a = self.scale[l] * self.small[l];
+            if a == 0.0 {
+                continue;
+            }
+            let (start, end) = (DOFS_PER_NODE * c.start, DOFS_PER_NODE * c.end);
+            let z = &self.pool[l * self.window..l * self.window + (end - start)];
+            for (xi, zi) in x[start..end].iter_mut().zip(z) {
+                *xi -= a * zi;
+            }
+            lo = lo.min(c.start);
+            hi = hi.max(c.end);
+        }
+        if lo > hi {
+            (0, 0)
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
+/// First and last node of a load's DOFs.
+fn node_range(g: &SparseVector) -> (usize, usize) {
+    let first = g.dofs().iter().min().copied().unwrap_or(0) / DOFS_PER_NODE;
+    let last = g.dofs().iter().max().copied().unwrap_or(0) / DOFS_PER_NODE;
+    (first, last)
+}
+
+impl LocalSolve for LowRank {
+    /// `S^-1 b` for a point load b: its local solution with S0, corrected by the supports it
+    /// reaches (and those they reach: the window grows to every support with a non-zero share).
+    fn solve_sparse_local(
+        &mut self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize) {
+        x[previous.0..previous.1].fill(0.0);
+        let (Some(&first), Some(&last)) = (dofs.iter().min(), dofs.iter().max()) else { return (0, 0) };
+        for (&d, &c) in dofs.iter().zip(coefs) {
+            x[d] += c;
+        }
+        let (start, end) = self.base.solve_local(x, first / DOFS_PER_NODE, last / DOFS_PER_NODE);
+        let (lo, hi) = self.correct(x);
+        if lo == hi {
+            return (DOFS_PER_NODE * start, DOFS_PER_NODE * end);
+        }
+        (DOFS_PER_NODE * start.min(lo), DOFS_PER_NODE * end.max(hi))
+    }
+}
