@@ -31,10 +31,7 @@ impl BeamProducts {
         f: &mut [f64],
     ) {
         match &self.compact {
-            Some([_, c, k]) => {
-                c.sub_product(scale, v, f);
-                k.sub_product(scale, u, f);
-            }
+            Some([_, c, k]) => c.sub_pair_product(k, scale, v, u, f),
             None => crate::integrate::newmark::residual_scaled(damping, stiffness, u, v, scale, f),
         }
     }

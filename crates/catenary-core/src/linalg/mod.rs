@@ -9,7 +9,9 @@ mod fixed;
 pub mod lu;
 mod simd;
 pub mod wire_band;
+mod wire_band_simd;
 pub mod wire_lu;
+mod wire_simd;
 
 pub use banded::BandedMatrix;
 pub use beam_products::BeamProducts;

@@ -59,6 +59,9 @@ struct NodeFactors {
 #[derive(Clone, Debug)]
 pub struct WireLu {
     nodes: Vec<[NodeFactors; 2]>,
+    /// The same factors as register images for the AVX2 sweeps ([`super::wire_simd`]).
+    #[cfg(target_arch = "x86_64")]
+    packed: Vec<super::wire_simd::PackedNode>,
     /// Reach of a local solution (nodes): behind the load (backward sweep), ahead (forward).
     halo: Halo,
 }
@@ -129,7 +132,21 @@ impl WireLu {
             })
             .collect();
         let halo = Self::decay_length(&nodes, &scale);
-        Ok(Some(WireLu { nodes, halo }))
+        #[cfg(target_arch = "x86_64")]
+        let packed = nodes
+            .iter()
+            .map(|[a, b]| super::wire_simd::PackedNode {
+                lower: super::wire_simd::pack([a.lower, b.lower]),
+                inverse: super::wire_simd::pack([a.inverse, b.inverse]),
+                upper: super::wire_simd::pack([a.upper, b.upper]),
+            })
+            .collect();
+        Ok(Some(WireLu {
+            nodes,
+            #[cfg(target_arch = "x86_64")]
+            packed,
+            halo,
+        }))
     }
 
     /// Nodes beyond a load after which both sweeps have shrunk any vector below
@@ -204,29 +221,22 @@ impl WireLu {
     #[inline]
     fn sweep(&self, x: &mut [f64], from: usize, to: usize, down_to: usize) {
         #[cfg(target_arch = "x86_64")]
-        if super::simd::avx2_fma() {
-            // SAFETY: the CPU supports the features the kernel is compiled for.
-            return unsafe { sweep_fma(&self.nodes, x, from, to, down_to) };
+        if from < to && super::simd::avx2_fma() {
+            // SAFETY: the CPU supports the features the kernel is compiled for; ranges checked
+            // inside.
+            return unsafe { super::wire_simd::sweep(&self.packed, x, from, to, down_to) };
         }
         sweep(&self.nodes, x, from, to, down_to);
     }
 }
 
-/// [`sweep`] compiled with fused multiply-adds: the recurrences' critical path is two dependent
-/// multiply-adds per node instead of a multiply, an add and a subtract.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn sweep_fma(f: &[[NodeFactors; 2]], x: &mut [f64], from: usize, to: usize, down_to: usize) {
-    sweep(f, x, from, to, down_to);
-}
-
-/// `y - a x` with fused multiply-adds (where the target has them).
 #[inline(always)]
-fn sub_apply_fused(y: &Dofs, a: &Pair, x: &Dofs) -> Dofs {
-    [(-a[1]).mul_add(x[1], (-a[0]).mul_add(x[0], y[0])), (-a[3]).mul_add(x[1], (-a[2]).mul_add(x[0], y[1]))]
+fn sub_apply(y: &Dofs, a: &Pair, x: &Dofs) -> Dofs {
+    [y[0] - (a[0] * x[0] + a[1] * x[1]), y[1] - (a[2] * x[0] + a[3] * x[1])]
 }
 
-/// The two sweeps of the module comment over a node range, both wires side by side.
+/// The two sweeps of the module comment over a node range, both wires side by side (portable:
+/// the reference for [`super::wire_simd`] and the path for CPUs without AVX2).
 #[inline(always)]
 fn sweep(f: &[[NodeFactors; 2]], x: &mut [f64], from: usize, to: usize, down_to: usize) {
     if from >= to {
@@ -246,14 +256,14 @@ fn sweep(f: &[[NodeFactors; 2]], x: &mut [f64], from: usize, to: usize, down_to:
     for i in from + 1..to {
         let r = load(x, i);
         let node = &f[i];
-        y = [sub_apply_fused(&r[0], &node[0].lower, &y[0]), sub_apply_fused(&r[1], &node[1].lower, &y[1])];
+        y = [sub_apply(&r[0], &node[0].lower, &y[0]), sub_apply(&r[1], &node[1].lower, &y[1])];
         put(x, i, &[apply(&node[0].inverse, &y[0]), apply(&node[1].inverse, &y[1])]);
     }
     let mut next = load(x, to - 1);
     for i in (down_to..to - 1).rev() {
         let w = load(x, i);
         let node = &f[i];
-        next = [sub_apply_fused(&w[0], &node[0].upper, &next[0]), sub_apply_fused(&w[1], &node[1].upper, &next[1])];
+        next = [sub_apply(&w[0], &node[0].upper, &next[0]), sub_apply(&w[1], &node[1].upper, &next[1])];
         put(x, i, &next);
     }
 }
@@ -296,10 +306,14 @@ mod tests {
         BandedLu::factor(&band).unwrap().solve_in_place(&mut expected);
         let mut x = b.clone();
         lu.solve_in_place(&mut x);
+        // The portable sweeps too (the dispatched ones are AVX2 where the CPU has it).
+        let mut portable = b.clone();
+        sweep(&lu.nodes, &mut portable, 0, lu.nodes.len(), 0);
         let peak = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        for (a, e) in x.iter().zip(&expected) {
+        for ((a, p), e) in x.iter().zip(&portable).zip(&expected) {
             // Elimination without pivoting in another order: round-off of a condition ~10 matrix.
             assert!((a - e).abs() <= 1e-14 * peak);
+            assert!((p - e).abs() <= 1e-14 * peak);
         }
     }
 

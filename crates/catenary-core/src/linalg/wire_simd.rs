@@ -1,0 +1,65 @@
+//! The two-wire sweeps of [`super::wire_lu`] with AVX2 + FMA: a node's four DOFs
+//! `(w_c, phi_c, w_w, phi_w)` in one register, each wire's 2 x 2 block applied as a diagonal and
+//! an anti-diagonal product, `A y = a_diag * y + a_anti * swap(y)` (swap exchanges w and phi
+//! within each wire: an in-lane permute, cheap where lane-crossing ones are not). One node of both
+//! wires costs two multiply-adds on the critical path instead of eight scalar operations.
+#![cfg(target_arch = "x86_64")]
+
+use std::arch::x86_64::*;
+
+/// A node's factors of both wires as register images: the diagonals and anti-diagonals of
+/// L_i, D_i^-1 and F_i, lanes `(wire 0 row 0, wire 0 row 1, wire 1 row 0, wire 1 row 1)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct PackedNode {
+    pub lower: [[f64; 4]; 2],
+    pub inverse: [[f64; 4]; 2],
+    pub upper: [[f64; 4]; 2],
+}
+
+/// Packs one node's 2 x 2 blocks (row-major `[a00, a01, a10, a11]` per wire).
+pub fn pack(blocks: [[f64; 4]; 2]) -> [[f64; 4]; 2] {
+    let [a, b] = blocks;
+    [[a[0], a[3], b[0], b[3]], [a[1], a[2], b[1], b[2]]]
+}
+
+#[inline(always)]
+unsafe fn load(p: &[f64; 4]) -> __m256d {
+    _mm256_load_pd(p.as_ptr())
+}
+
+/// `a y` for a packed block.
+#[inline(always)]
+unsafe fn apply(a: &[[f64; 4]; 2], y: __m256d) -> __m256d {
+    _mm256_fmadd_pd(load(&a[1]), _mm256_permute_pd::<0b0101>(y), _mm256_mul_pd(load(&a[0]), y))
+}
+
+/// `r - a y` for a packed block: the product of the anti-diagonal in parallel with the first
+/// multiply-add, so the chain from y is one multiply-add and one subtraction.
+#[inline(always)]
+unsafe fn sub_apply(r: __m256d, a: &[[f64; 4]; 2], y: __m256d) -> __m256d {
+    let anti = _mm256_mul_pd(load(&a[1]), _mm256_permute_pd::<0b0101>(y));
+    _mm256_sub_pd(_mm256_fnmadd_pd(load(&a[0]), y, r), anti)
+}
+
+/// Forward over nodes `from..to` (zero before `from`), backward from `to - 1` down to `down_to`.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA; `x` must hold at least `4 to` values and `from < to`.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sweep(f: &[PackedNode], x: &mut [f64], from: usize, to: usize, down_to: usize) {
+    assert!(from < to && to <= f.len() && x.len() >= 4 * to && down_to <= from);
+    let p = x.as_mut_ptr();
+    let mut y = _mm256_loadu_pd(p.add(4 * from));
+    _mm256_storeu_pd(p.add(4 * from), apply(&f[from].inverse, y));
+    for i in from + 1..to {
+        let node = f.get_unchecked(i);
+        y = sub_apply(_mm256_loadu_pd(p.add(4 * i)), &node.lower, y);
+        _mm256_storeu_pd(p.add(4 * i), apply(&node.inverse, y));
+    }
+    let mut next = _mm256_loadu_pd(p.add(4 * (to - 1)));
+    for i in (down_to..to - 1).rev() {
+        next = sub_apply(_mm256_loadu_pd(p.add(4 * i)), &f.get_unchecked(i).upper, next);
+        _mm256_storeu_pd(p.add(4 * i), next);
+    }
+}
