@@ -151,6 +151,18 @@ impl AlphaHistory {
         }
     }
 
+    /// known = -(am M a_n + af f_int,n), the history's part of the step's known forces (zero
+    /// for plain Newmark), overwriting `known`: the external forces are added after.
+    pub fn set_old(&self, scheme: &Newmark, known: &mut [f64]) {
+        if !scheme.uses_history() {
+            known.fill(0.0);
+            return;
+        }
+        for i in 0..known.len() {
+            known[i] = -(scheme.alpha_m * self.mass_acceleration[i] + scheme.alpha_f * self.internal_force[i]);
+        }
+    }
+
     /// known -= am M a_n + af f_int,n. `known` holds `(1-af) F' + af F` on entry.
     pub fn subtract_old(&self, scheme: &Newmark, known: &mut [f64]) {
         if !scheme.uses_history() {

@@ -36,6 +36,28 @@ impl BeamProducts {
         }
     }
 
+    /// out = base - scale (C v + K u): [`BeamProducts::sub_internal_force`] into another vector.
+    #[allow(clippy::too_many_arguments)] // the two matrices' fallbacks, the two vectors, base and out
+    #[inline]
+    pub fn internal_force_from(
+        &self,
+        damping: &BandedMatrix,
+        stiffness: &BandedMatrix,
+        base: &[f64],
+        u: &[f64],
+        v: &[f64],
+        scale: f64,
+        out: &mut [f64],
+    ) {
+        match &self.compact {
+            Some([_, c, k]) => c.pair_product_from(k, base, scale, v, u, out),
+            None => {
+                out.copy_from_slice(base);
+                crate::integrate::newmark::residual_scaled(damping, stiffness, u, v, scale, out)
+            }
+        }
+    }
+
     /// out = M a, with `mass` the matrix this was built from.
     #[inline]
     pub fn mass_product(&self, mass: &BandedMatrix, a: &[f64], out: &mut [f64]) {

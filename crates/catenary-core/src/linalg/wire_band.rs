@@ -23,6 +23,14 @@ pub struct WireBand {
     values: Vec<f64>,
 }
 
+/// What a product starts from: f itself, zero, or another vector.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Start<'a> {
+    Accumulate,
+    Zero,
+    From(&'a [f64]),
+}
+
 /// Storage index of row i's entry `slot` (0..6).
 #[inline(always)]
 fn index(i: usize, slot: usize) -> usize {
@@ -67,22 +75,33 @@ impl WireBand {
 
     /// f -= scale * A x.
     pub fn sub_product(&self, scale: f64, x: &[f64], f: &mut [f64]) {
-        self.sub_products(scale, x, None, f);
+        self.products(Start::Accumulate, scale, x, None, f);
     }
 
     /// f -= scale (A x + B y): two matrices of the same pattern in one pass over f (the
     /// internal force C v + K u).
     pub fn sub_pair_product(&self, other: &WireBand, scale: f64, x: &[f64], y: &[f64], f: &mut [f64]) {
-        assert_eq!(other.n, self.n);
-        self.sub_products(scale, x, Some((other, y)), f);
+        self.products(Start::Accumulate, scale, x, Some((other, y)), f);
     }
 
-    fn sub_products(&self, scale: f64, x: &[f64], second: Option<(&WireBand, &[f64])>, f: &mut [f64]) {
+    /// out = base - scale (A x + B y): [`WireBand::sub_pair_product`] without first copying
+    /// `base` into `out`.
+    pub fn pair_product_from(&self, other: &WireBand, base: &[f64], scale: f64, x: &[f64], y: &[f64], out: &mut [f64]) {
+        self.products(Start::From(base), scale, x, Some((other, y)), out);
+    }
+
+    /// The products, f = start - scale (A x [+ B y]).
+    fn products(&self, start: Start, scale: f64, x: &[f64], second: Option<(&WireBand, &[f64])>, f: &mut [f64]) {
         assert!(x.len() == self.n && f.len() == self.n);
         if let Some((b, y)) = second {
-            assert!(y.len() == b.n);
+            assert!(y.len() == b.n && b.n == self.n);
         }
         for i in (0..DOFS_PER_NODE).chain(self.n - DOFS_PER_NODE..self.n) {
+            match start {
+                Start::Accumulate => {}
+                Start::Zero => f[i] = 0.0,
+                Start::From(base) => f[i] = base[i],
+            }
             self.sub_row(i, scale, x, f);
             if let Some((b, y)) = second {
                 b.sub_row(i, scale, y, f);
@@ -92,9 +111,23 @@ impl WireBand {
         if super::simd::avx2_fma() {
             // SAFETY: the CPU supports the features the kernel is compiled for; lengths checked.
             unsafe {
-                super::wire_band_simd::sub_interior(&self.values, scale, x, second.map(|(b, y)| (&b.values[..], y)), f)
+                super::wire_band_simd::sub_interior(
+                    &self.values,
+                    start,
+                    scale,
+                    x,
+                    second.map(|(b, y)| (&b.values[..], y)),
+                    f,
+                )
             };
             return;
+        }
+        let nodes = self.n / DOFS_PER_NODE;
+        match start {
+            Start::Accumulate => {}
+            Start::Zero => f[DOFS_PER_NODE..DOFS_PER_NODE * (nodes - 1)].fill(0.0),
+            Start::From(base) => f[DOFS_PER_NODE..DOFS_PER_NODE * (nodes - 1)]
+                .copy_from_slice(&base[DOFS_PER_NODE..DOFS_PER_NODE * (nodes - 1)]),
         }
         self.sub_interior(scale, x, f);
         if let Some((b, y)) = second {
@@ -137,8 +170,7 @@ impl WireBand {
 
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
-        self.sub_product(-1.0, x, y);
+        self.products(Start::Zero, -1.0, x, None, y);
     }
 }
 

@@ -7,6 +7,8 @@
 
 use std::arch::x86_64::*;
 
+use super::wire_band::Start;
+
 /// The six products `sum_j values[j] * X_j` of one node's rows with x's three-node window at `p`.
 #[inline(always)]
 unsafe fn node_rows(values: *const f64, p: *const f64) -> __m256d {
@@ -27,20 +29,36 @@ unsafe fn node_rows(values: *const f64, p: *const f64) -> __m256d {
     _mm256_add_pd(_mm256_add_pd(a, b), c)
 }
 
-/// f -= scale (A x [+ B y]) for the interior nodes 1..nodes-1, A and B in the node-column layout.
+/// f = start - scale (A x [+ B y]) for the interior nodes 1..nodes-1, A and B in the node-column
+/// layout.
 ///
 /// # Safety
 /// The CPU must support AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn sub_interior(a: &[f64], scale: f64, x: &[f64], second: Option<(&[f64], &[f64])>, f: &mut [f64]) {
+pub unsafe fn sub_interior(
+    a: &[f64],
+    start: Start,
+    scale: f64,
+    x: &[f64],
+    second: Option<(&[f64], &[f64])>,
+    f: &mut [f64],
+) {
     let n = f.len();
     assert!(x.len() == n && a.len() == 6 * n && n % 4 == 0);
     if let Some((b, y)) = second {
         assert!(b.len() == 6 * n && y.len() == n);
     }
+    if let Start::From(base) = start {
+        assert_eq!(base.len(), n);
+    }
     let nodes = n / 4;
     let s = _mm256_set1_pd(scale);
     let (xp, ap, fp) = (x.as_ptr(), a.as_ptr(), f.as_mut_ptr());
+    let initial = |node: usize| match start {
+        Start::Accumulate => _mm256_loadu_pd(fp.add(4 * node)),
+        Start::Zero => _mm256_setzero_pd(),
+        Start::From(base) => _mm256_loadu_pd(base.as_ptr().add(4 * node)),
+    };
     match second {
         Some((b, y)) => {
             let (yp, bp) = (y.as_ptr(), b.as_ptr());
@@ -48,15 +66,13 @@ pub unsafe fn sub_interior(a: &[f64], scale: f64, x: &[f64], second: Option<(&[f
                 let w = 4 * (node - 1);
                 let sum =
                     _mm256_add_pd(node_rows(ap.add(24 * node), xp.add(w)), node_rows(bp.add(24 * node), yp.add(w)));
-                let out = fp.add(4 * node);
-                _mm256_storeu_pd(out, _mm256_fnmadd_pd(s, sum, _mm256_loadu_pd(out)));
+                _mm256_storeu_pd(fp.add(4 * node), _mm256_fnmadd_pd(s, sum, initial(node)));
             }
         }
         None => {
             for node in 1..nodes - 1 {
                 let sum = node_rows(ap.add(24 * node), xp.add(4 * (node - 1)));
-                let out = fp.add(4 * node);
-                _mm256_storeu_pd(out, _mm256_fnmadd_pd(s, sum, _mm256_loadu_pd(out)));
+                _mm256_storeu_pd(fp.add(4 * node), _mm256_fnmadd_pd(s, sum, initial(node)));
             }
         }
     }

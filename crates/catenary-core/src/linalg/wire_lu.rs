@@ -20,6 +20,7 @@
 
 use super::block::{BlockTridiagonal, BLOCK, DIAGONAL, LOWER, UPPER};
 use super::lu::{FactorError, LOCAL_TOLERANCE};
+use crate::element::point::SparseVector;
 
 /// A 2 x 2 block, row-major `[a00, a01, a10, a11]`.
 type Pair = [f64; 4];
@@ -201,7 +202,7 @@ impl WireLu {
     /// Solves `A x = b` in place (x holds b on entry).
     pub fn solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(x.len(), BLOCK * self.nodes.len());
-        self.sweep(x, 0, self.nodes.len(), 0);
+        self.sweep(0, x, 0, self.nodes.len(), 0);
     }
 
     /// Solves `A x = b` for a `b` that is zero outside nodes `first..=last`, sweeping only the
@@ -209,24 +210,43 @@ impl WireLu {
     /// holds the solution inside the returned node range and zero outside (the values dropped
     /// are below `LOCAL_TOLERANCE` of those at the load). O(halo), not O(n).
     pub fn solve_local(&self, x: &mut [f64], first: usize, last: usize) -> (usize, usize) {
-        let n = self.nodes.len();
-        let start = first.saturating_sub(self.halo.behind);
-        let end = (last + self.halo.ahead + 1).min(n);
-        self.sweep(x, first, end, start);
+        let (start, end) = self.reach(first, last);
+        self.sweep(start, &mut x[BLOCK * start..BLOCK * end], first - start, end - start, 0);
         (start, end)
     }
 
-    /// Forward over nodes `from..to` (zero before `from`), backward from `to - 1` down to `down_to`
-    /// (zero from `to` on).
+    /// The node range [start, end) of a local solution for a load on nodes `first..=last`.
+    pub fn reach(&self, first: usize, last: usize) -> (usize, usize) {
+        (first.saturating_sub(self.halo.behind), (last + self.halo.ahead + 1).min(self.nodes.len()))
+    }
+
+    /// [`WireLu::solve_local`] for the load `b` into a compact buffer: on return `out` holds the
+    /// solution on the returned node range [start, end), node `start + k` at `out[4 k..4 k + 4]`
+    /// (out needs `4 (end - start)` values; nothing else is touched).
+    pub fn solve_local_into(&self, b: &SparseVector, out: &mut [f64]) -> (usize, usize) {
+        let first = b.dofs().iter().min().map_or(0, |d| d / BLOCK);
+        let last = b.dofs().iter().max().map_or(0, |d| d / BLOCK);
+        let (start, end) = self.reach(first, last);
+        let out = &mut out[..BLOCK * (end - start)];
+        out.fill(0.0);
+        for (&d, &c) in b.dofs().iter().zip(b.coefs()) {
+            out[d - BLOCK * start] += c;
+        }
+        self.sweep(start, out, first - start, end - start, 0);
+        (start, end)
+    }
+
+    /// Over the nodes from `offset` on, with `x` holding those nodes: forward over `from..to`
+    /// (zero before `from`), backward from `to - 1` down to `down_to` (zero from `to` on).
     #[inline]
-    fn sweep(&self, x: &mut [f64], from: usize, to: usize, down_to: usize) {
+    fn sweep(&self, offset: usize, x: &mut [f64], from: usize, to: usize, down_to: usize) {
         #[cfg(target_arch = "x86_64")]
         if from < to && super::simd::avx2_fma() {
             // SAFETY: the CPU supports the features the kernel is compiled for; ranges checked
             // inside.
-            return unsafe { super::wire_simd::sweep(&self.packed, x, from, to, down_to) };
+            return unsafe { super::wire_simd::sweep(&self.packed[offset..], x, from, to, down_to) };
         }
-        sweep(&self.nodes, x, from, to, down_to);
+        sweep(&self.nodes[offset..], x, from, to, down_to);
     }
 }
 

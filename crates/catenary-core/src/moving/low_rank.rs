@@ -50,8 +50,6 @@ pub struct LowRank {
     /// Columns of Z, `window` values each.
     pool: Vec<f64>,
     window: usize,
-    /// Zero between uses, (n).
-    scratch: Vec<f64>,
     /// V^T Z, (capacity x capacity) band.
     interaction: BandedMatrix,
     capacitance: BandedMatrix,
@@ -67,7 +65,6 @@ impl LowRank {
     /// of `element_length` (m), from which the capacitance band follows.
     pub fn new(base: WireLu, capacity: usize, pattern: &[PatternEntry], span_length: f64, element_length: f64) -> Self {
         let halo = base.halo();
-        let n = DOFS_PER_NODE * base.node_count();
         let window = DOFS_PER_NODE * (halo.behind + halo.ahead + 2);
         // Couplings interact when their loads are within the larger reach + 1 nodes: count the
         // pattern's entries within that distance of each other, over as many spans as it covers.
@@ -89,7 +86,6 @@ impl LowRank {
             couplings: Vec::with_capacity(capacity),
             pool: vec![0.0; capacity * window],
             window,
-            scratch: vec![0.0; n],
             capacitance_lu: BandedLu::with_shape_of(&interaction),
             capacitance: interaction.clone(),
             interaction,
@@ -112,50 +108,44 @@ impl LowRank {
         speed: f64,
     ) -> Result<(), BandExceeded> {
         self.couplings.clear();
-        let mut push = |u: SparseVector, v: SparseVector, coefficient: f64, dropper: Option<usize>| {
-            let (first, last) = node_range(&u);
-            self.couplings.push(Coupling {
-                u,
-                v,
-                coefficient,
-                dropper,
-                first_node: first,
-                last_node: last,
-                start: 0,
-                end: 0,
-            });
-        };
-        for s in &supports.springs {
-            push(s.g, s.g, ck * s.stiffness, None);
+        // The three lists are each in position order (travelling.rs enumerates span by span,
+        // the pattern sorted): merged by first node, so that V^T Z is banded.
+        let (springs, masses, droppers) = (&supports.springs, &supports.masses, &supports.droppers);
+        let (mut a, mut b, mut c) = (0, 0, 0);
+        let node = |g: &SparseVector| node_range(g).0;
+        while a < springs.len() || b < masses.len() || c < droppers.len() {
+            let na = springs.get(a).map_or(usize::MAX, |s| node(&s.g));
+            let nb = masses.get(b).map_or(usize::MAX, |m| node(&m.g));
+            let nc = droppers.get(c).map_or(usize::MAX, |d| node(&d.law.elongation));
+            let (u, v, coefficient, dropper) = if na <= nb && na <= nc {
+                let s = &springs[a];
+                a += 1;
+                (s.g, s.g, ck * s.stiffness, None)
+            } else if nb <= nc {
+                let pm = &masses[b];
+                b += 1;
+                let (mass, damping, stiffness) = pm.inertia_terms(speed);
+                let mut v = pm.g;
+                for k in 0..v.len {
+                    debug_assert_eq!(pm.slope.dofs[k], v.dofs[k]);
+                    v.coef[k] = cm * mass * pm.g.coef[k]
+                        + cc * damping * pm.slope.coef[k]
+                        + ck * stiffness * pm.curvature.coef[k];
+                }
+                (pm.g, v, 1.0, None)
+            } else {
+                let d = &droppers[c];
+                c += 1;
+                (d.law.elongation, d.law.elongation, ck * d.law.stiffness, Some(c - 1))
+            };
+            let (first_node, last_node) = node_range(&u);
+            self.couplings.push(Coupling { u, v, coefficient, dropper, first_node, last_node, start: 0, end: 0 });
         }
-        for pm in &supports.masses {
-            let (mass, damping, stiffness) = pm.inertia_terms(speed);
-            let mut v = pm.g;
-            for k in 0..v.len {
-                debug_assert_eq!(pm.slope.dofs[k], v.dofs[k]);
-                v.coef[k] =
-                    cm * mass * pm.g.coef[k] + cc * damping * pm.slope.coef[k] + ck * stiffness * pm.curvature.coef[k];
-            }
-            push(pm.g, v, 1.0, None);
-        }
-        for (index, d) in supports.droppers.iter().enumerate() {
-            let g = d.law.elongation;
-            push(g, g, ck * d.law.stiffness, Some(index));
-        }
-        // Position order, so that V^T Z is banded.
-        self.couplings.sort_unstable_by_key(|c| (c.first_node, c.u.dofs[0], c.dropper.is_some()));
         let m = self.couplings.len();
-        // Z_j = S0^-1 u_j, each in its window.
-        for j in 0..m {
-            let c = &mut self.couplings[j];
-            c.u.scatter_add(1.0, &mut self.scratch);
-            let (start, end) = self.base.solve_local(&mut self.scratch, c.first_node, c.last_node);
-            c.start = start;
-            c.end = end;
-            let (lo, hi) = (DOFS_PER_NODE * start, DOFS_PER_NODE * end);
-            let slot = &mut self.pool[j * self.window..j * self.window + (hi - lo)];
-            slot.copy_from_slice(&self.scratch[lo..hi]);
-            self.scratch[lo..hi].fill(0.0);
+        // Z_j = S0^-1 u_j, each solved in its slot of the pool.
+        for (j, c) in self.couplings.iter_mut().enumerate() {
+            let slot = &mut self.pool[j * self.window..(j + 1) * self.window];
+            (c.start, c.end) = self.base.solve_local_into(&c.u, slot);
         }
         // (V^T Z)_jl = v_j . z_l, nonzero only when v_j's nodes lie in z_l's window (the band
         // is cleared first: last step's pairs may no longer meet).

@@ -424,11 +424,17 @@ impl MovingSimulation {
             let s = &m.scheme;
             let weight = s.new_force_weight();
             s.predict(dt, &st.displacement, &st.velocity, &st.acceleration, &mut w.u_pred, &mut w.v_pred);
-            w.known.fill(0.0);
+            w.history.set_old(s, &mut w.known);
             m.contact_point.scatter_add(weight * st.contact_force + s.alpha_f * w.last_force, &mut w.known);
-            w.history.subtract_old(s, &mut w.known);
-            w.rhs_base.copy_from_slice(&w.known);
-            m.products.sub_internal_force(&m.damping, &m.stiffness, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+            m.products.internal_force_from(
+                &m.damping,
+                &m.stiffness,
+                &w.known,
+                &w.u_pred,
+                &w.v_pred,
+                weight,
+                &mut w.rhs_base,
+            );
             for sp in &self.supports.springs {
                 sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
             }
