@@ -97,18 +97,25 @@ impl Newmark {
     pub fn correct(&self, dt: f64, u_pred: &[f64], v_pred: &[f64], a_new: &[f64], u: &mut [f64], v: &mut [f64]) -> f64 {
         let cu = self.beta * dt * dt;
         let cv = self.gamma * dt;
-        // Branch-free: the maximum with `max` (which skips NaN) and a separate NaN sentinel
-        // (u * 0 is NaN exactly when u is NaN or infinite). The per-entry test of `nan_max` cost
-        // a third of the paper case's step outside the solver (a compare-and-branch per DOF).
-        let mut largest = 0.0_f64;
-        let mut poison = 0.0_f64;
-        for i in 0..u.len() {
-            u[i] = u_pred[i] + cu * a_new[i];
+        // Branch-free and in four lanes: the maximum as `if a > b { a } else { b }` (one max
+        // instruction, vectorisable; `f64::max` adds NaN handling per element) and a separate NaN
+        // sentinel (u * 0 is NaN exactly when u is NaN or infinite). The per-entry test of
+        // `nan_max` cost a third of the paper case's step outside the solver.
+        let n = u.len();
+        let (u_pred, v_pred, a_new, v) = (&u_pred[..n], &v_pred[..n], &a_new[..n], &mut v[..n]);
+        let mut largest = [0.0_f64; 4];
+        let mut poison = [0.0_f64; 4];
+        for i in 0..n {
+            let ui = u_pred[i] + cu * a_new[i];
+            u[i] = ui;
             v[i] = v_pred[i] + cv * a_new[i];
-            largest = largest.max(u[i].abs());
-            poison += u[i] * 0.0;
+            let m = ui.abs();
+            let lane = i % 4;
+            largest[lane] = if m > largest[lane] { m } else { largest[lane] };
+            poison[lane] += ui * 0.0;
         }
-        if poison.is_nan() {
+        let largest = largest.iter().fold(0.0_f64, |a, &b| if b > a { b } else { a });
+        if poison.iter().any(|p| p.is_nan()) {
             f64::NAN
         } else {
             largest

@@ -224,16 +224,46 @@ impl WireLu {
     /// solution on the returned node range [start, end), node `start + k` at `out[4 k..4 k + 4]`
     /// (out needs `4 (end - start)` values; nothing else is touched).
     pub fn solve_local_into(&self, b: &SparseVector, out: &mut [f64]) -> (usize, usize) {
+        let (start, end, first) = self.place(b, out);
+        self.sweep(start, &mut out[..BLOCK * (end - start)], first - start, end - start, 0);
+        (start, end)
+    }
+
+    /// Two [`WireLu::solve_local_into`] at once: where both loads have the same shape (every
+    /// support away from the domain ends), their sweeps run interleaved.
+    pub fn solve_local_pair_into(
+        &self,
+        a: &SparseVector,
+        out_a: &mut [f64],
+        b: &SparseVector,
+        out_b: &mut [f64],
+    ) -> ((usize, usize), (usize, usize)) {
+        let (sa, ea, fa) = self.place(a, out_a);
+        let (sb, eb, fb) = self.place(b, out_b);
+        #[cfg(target_arch = "x86_64")]
+        if fa - sa == fb - sb && ea - sa == eb - sb && super::simd::avx2_fma() {
+            // SAFETY: the CPU supports the features the kernel is compiled for; ranges checked
+            // inside.
+            unsafe {
+                super::wire_simd::sweep_pair(&self.packed[sa..], out_a, &self.packed[sb..], out_b, fa - sa, ea - sa)
+            };
+            return ((sa, ea), (sb, eb));
+        }
+        self.sweep(sa, &mut out_a[..BLOCK * (ea - sa)], fa - sa, ea - sa, 0);
+        self.sweep(sb, &mut out_b[..BLOCK * (eb - sb)], fb - sb, eb - sb, 0);
+        ((sa, ea), (sb, eb))
+    }
+
+    /// Zeroes `out` over the reach of load `b` and puts b there: (start, end, first loaded node).
+    fn place(&self, b: &SparseVector, out: &mut [f64]) -> (usize, usize, usize) {
         let first = b.dofs().iter().min().map_or(0, |d| d / BLOCK);
         let last = b.dofs().iter().max().map_or(0, |d| d / BLOCK);
         let (start, end) = self.reach(first, last);
-        let out = &mut out[..BLOCK * (end - start)];
-        out.fill(0.0);
+        out[..BLOCK * (end - start)].fill(0.0);
         for (&d, &c) in b.dofs().iter().zip(b.coefs()) {
             out[d - BLOCK * start] += c;
         }
-        self.sweep(start, out, first - start, end - start, 0);
-        (start, end)
+        (start, end, first)
     }
 
     /// Over the nodes from `offset` on, with `x` holding those nodes: forward over `from..to`
@@ -355,6 +385,28 @@ mod tests {
             assert!((x[i] - full[i]).abs() <= 1e-16 * peak, "row {i}: {} vs {}", x[i], full[i]);
             if i < 4 * start || i >= 4 * end {
                 assert_eq!(x[i], 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn paired_local_solves_equal_single_ones() {
+        let band = wires(120);
+        let lu = WireLu::factor(&BlockTridiagonal::from_banded(&band).unwrap()).unwrap().unwrap();
+        let load = |node: usize, c: f64| {
+            let mut g = SparseVector::EMPTY;
+            g.push4([4 * node, 4 * node + 1, 4 * node + 6, 4 * node + 7], [1.0, 0.2 * c, -0.7, c], 1.0);
+            g
+        };
+        // Interior (same shape: interleaved) and at the domain's end (different shapes).
+        for (na, nb) in [(40, 70), (60, 118), (0, 50)] {
+            let (a, b) = (load(na, 0.3), load(nb, -0.9));
+            let (mut pa, mut pb) = (vec![9.0; 4 * 120], vec![9.0; 4 * 120]);
+            let (ra, rb) = lu.solve_local_pair_into(&a, &mut pa, &b, &mut pb);
+            for (g, out, r) in [(&a, &pa, ra), (&b, &pb, rb)] {
+                let mut single = vec![0.0; 4 * 120];
+                assert_eq!(lu.solve_local_into(g, &mut single), r);
+                assert_eq!(&out[..4 * (r.1 - r.0)], &single[..4 * (r.1 - r.0)], "loads at {na}, {nb}");
             }
         }
     }

@@ -63,3 +63,35 @@ pub unsafe fn sweep(f: &[PackedNode], x: &mut [f64], from: usize, to: usize, dow
         _mm256_storeu_pd(p.add(4 * i), next);
     }
 }
+
+/// Two independent local solves of the same shape in one loop: their recurrences interleave,
+/// so each waits on its own multiply-adds half as often (the sweeps are bound by that latency,
+/// not by arithmetic). `fa`, `fb` are the factors from each solve's first node, `xa`, `xb` its
+/// values from there; forward over `from..to`, backward from `to - 1` down to 0.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sweep_pair(fa: &[PackedNode], xa: &mut [f64], fb: &[PackedNode], xb: &mut [f64], from: usize, to: usize) {
+    assert!(from < to && to <= fa.len() && to <= fb.len() && xa.len() >= 4 * to && xb.len() >= 4 * to);
+    let (pa, pb) = (xa.as_mut_ptr(), xb.as_mut_ptr());
+    let mut ya = _mm256_loadu_pd(pa.add(4 * from));
+    let mut yb = _mm256_loadu_pd(pb.add(4 * from));
+    _mm256_storeu_pd(pa.add(4 * from), apply(&fa[from].inverse, ya));
+    _mm256_storeu_pd(pb.add(4 * from), apply(&fb[from].inverse, yb));
+    for i in from + 1..to {
+        let (na, nb) = (fa.get_unchecked(i), fb.get_unchecked(i));
+        ya = sub_apply(_mm256_loadu_pd(pa.add(4 * i)), &na.lower, ya);
+        yb = sub_apply(_mm256_loadu_pd(pb.add(4 * i)), &nb.lower, yb);
+        _mm256_storeu_pd(pa.add(4 * i), apply(&na.inverse, ya));
+        _mm256_storeu_pd(pb.add(4 * i), apply(&nb.inverse, yb));
+    }
+    let mut na = _mm256_loadu_pd(pa.add(4 * (to - 1)));
+    let mut nb = _mm256_loadu_pd(pb.add(4 * (to - 1)));
+    for i in (0..to - 1).rev() {
+        na = sub_apply(_mm256_loadu_pd(pa.add(4 * i)), &fa.get_unchecked(i).upper, na);
+        nb = sub_apply(_mm256_loadu_pd(pb.add(4 * i)), &fb.get_unchecked(i).upper, nb);
+        _mm256_storeu_pd(pa.add(4 * i), na);
+        _mm256_storeu_pd(pb.add(4 * i), nb);
+    }
+}

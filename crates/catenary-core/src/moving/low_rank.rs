@@ -142,10 +142,17 @@ impl LowRank {
             self.couplings.push(Coupling { u, v, coefficient, dropper, first_node, last_node, start: 0, end: 0 });
         }
         let m = self.couplings.len();
-        // Z_j = S0^-1 u_j, each solved in its slot of the pool.
-        for (j, c) in self.couplings.iter_mut().enumerate() {
-            let slot = &mut self.pool[j * self.window..(j + 1) * self.window];
-            (c.start, c.end) = self.base.solve_local_into(&c.u, slot);
+        // Z_j = S0^-1 u_j, each solved in its slot of the pool, two at a time.
+        let window = self.window;
+        for (pair, slots) in self.couplings.chunks_mut(2).zip(self.pool.chunks_mut(2 * window)) {
+            match pair {
+                [a, b] => {
+                    let (slot_a, slot_b) = slots.split_at_mut(window);
+                    ((a.start, a.end), (b.start, b.end)) = self.base.solve_local_pair_into(&a.u, slot_a, &b.u, slot_b);
+                }
+                [a] => (a.start, a.end) = self.base.solve_local_into(&a.u, slots),
+                [] | [_, _, _, ..] => {} // chunks of two: not reached
+            }
         }
         // (V^T Z)_jl = v_j . z_l, nonzero only when v_j's nodes lie in z_l's window (the band
         // is cleared first: last step's pairs may no longer meet).
