@@ -17,7 +17,14 @@ fn main() {
     if std::env::var_os("CATENARY_REFACTOR").is_some() {
         sim.solver = catenary_core::moving::MovingSolver::Refactor;
     }
-    eprintln!("local-solve halo: {:?} nodes", sim.low_rank_halo());
+    eprintln!(
+        "local-solve halo: {:?} nodes; distinct node blocks of M, C, K: {:?}",
+        sim.low_rank_halo(),
+        sim.model.distinct_product_nodes()
+    );
+    if let Some(f) = sim.model.wire_factors() {
+        eprintln!("distinct wire factor nodes: {} of {}", f.distinct_nodes(), f.node_count());
+    }
     let t0 = std::time::Instant::now();
     let steps: usize = std::env::args().nth(2).map(|s| s.parse().expect("steps")).unwrap_or(40_000);
     for _ in 0..steps {

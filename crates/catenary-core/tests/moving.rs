@@ -30,8 +30,11 @@ fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
         (catenary_core::mesh::Wire::Contact, s.catenary.contact_wire),
     ] {
         let section = spec.beam_section();
+        // The moving frame's mesh is uniform by construction: every element has the nominal
+        // length (node differences at x ~ 600 m carry ~1e-13 relative rounding).
+        let h = (m.mesh.end() - m.mesh.start()) / m.mesh.element_count() as f64;
         for e in 0..m.mesh.element_count() {
-            let el = beam_element(&section, m.mesh.element_length(e), 0.0, &UniformDamping(spec.damping));
+            let el = beam_element(&section, h, 0.0, &UniformDamping(spec.damping));
             let d = m.mesh.element_dofs(e, wire);
             for i in 0..4 {
                 for j in 0..4 {
@@ -170,4 +173,20 @@ fn compact_beam_products_equal_the_band_products() {
     let mut coupled = m.stiffness.clone();
     coupled.add(40, 42, 1.0);
     assert!(WireBand::from_banded(&coupled).is_none());
+}
+
+/// What the step's memory traffic rests on (docs/benchmarks/step-time.md): on the uniform mesh
+/// the beam matrices' node rows and the constant factorisation's nodes repeat bitwise away from
+/// the sponges and ends, so the products and sweeps read a few hundred distinct nodes.
+#[test]
+fn uniform_mesh_rows_and_factors_repeat() {
+    let s = moving(&[("moving_frame.interior_length", "600.0")]);
+    let m = MovingModel::build(&s).unwrap();
+    let nodes = m.mesh.node_count();
+    let [mass, damping, stiffness] = m.distinct_product_nodes().expect("compact products");
+    assert!(mass <= 8 && stiffness <= 8, "M {mass}, K {stiffness} distinct of {nodes}");
+    // C varies node by node across the two sponge layers (24 m each at 0.3 m: 160 nodes).
+    assert!(damping <= 200, "C {damping} of {nodes}");
+    let f = m.wire_factors().expect("uncoupled wires");
+    assert!(f.distinct_nodes() < 300 && nodes > 2000, "{} of {nodes}", f.distinct_nodes());
 }

@@ -67,3 +67,10 @@ impl BeamProducts {
         }
     }
 }
+
+impl BeamProducts {
+    /// Distinct node blocks stored for M, C and K (None: band products).
+    pub fn distinct_nodes(&self) -> Option<[usize; 3]> {
+        self.compact.as_ref().map(|[m, c, k]| [m.distinct_nodes(), c.distinct_nodes(), k.distinct_nodes()])
+    }
+}

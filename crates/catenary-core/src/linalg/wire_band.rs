@@ -13,14 +13,19 @@ use crate::mesh::DOFS_PER_NODE;
 /// Row i's six same-wire entries, for columns `first(i) + [0, 1, 4, 5, 8, 9]`.
 const OFFSETS: [usize; 6] = [0, 1, 4, 5, 8, 9];
 
-/// A catenary beam matrix (n x n, kl = ku = 7) as six entries per row, stored node by node with
-/// the entry index outer: node k's entry j of its four rows r at `24 k + 4 j + r`, so that the
-/// four rows' j-th entries form one 4-wide vector (the AVX2 product, [`super::wire_band_simd`]).
+/// A catenary beam matrix (n x n, kl = ku = 7) as six entries per row, node by node: a node's
+/// 24 entries (entry j of its four rows r at `4 j + r`, so that the four rows' j-th entries form
+/// one 4-wide vector for the AVX2 product, [`super::wire_band_simd`]), each distinct set of 24
+/// stored once. On a uniform mesh every interior node of M and K has the same entries, and of C
+/// every node outside the sponge layers: what the products stream per step drops from 144 bytes
+/// per DOF to the vectors alone (the large cases are bound by memory traffic).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WireBand {
     n: usize,
-    /// Entries, (n x 6), for the columns of [`OFFSETS`] from `first(i)`.
-    values: Vec<f64>,
+    /// The distinct node blocks, 24 entries each, for the columns of [`OFFSETS`] from `first(i)`.
+    patterns: Vec<f64>,
+    /// Each node's block in `patterns`, (n / 4).
+    node_pattern: Vec<u32>,
 }
 
 /// What a product starts from: f itself, zero, or another vector.
@@ -29,12 +34,6 @@ pub(super) enum Start<'a> {
     Accumulate,
     Zero,
     From(&'a [f64]),
-}
-
-/// Storage index of row i's entry `slot` (0..6).
-#[inline(always)]
-fn index(i: usize, slot: usize) -> usize {
-    24 * (i / DOFS_PER_NODE) + 4 * slot + i % DOFS_PER_NODE
 }
 
 /// First same-wire column of row i: node k-1's displacement DOF of i's wire (clamped at 0 and at
@@ -56,21 +55,47 @@ impl WireBand {
         if a.lower() != 7 || a.upper() != 7 || n % DOFS_PER_NODE != 0 || n < 3 * DOFS_PER_NODE {
             return None;
         }
-        let mut values = vec![0.0; 6 * n];
-        for i in 0..n {
-            let f = first(i, n);
-            let mut captured = 0.0_f64;
-            for (slot, &o) in OFFSETS.iter().enumerate() {
-                let v = a.get(i, f + o);
-                values[index(i, slot)] = v;
-                captured += v.abs();
+        let nodes = n / DOFS_PER_NODE;
+        let mut patterns = Vec::new();
+        let mut node_pattern = Vec::with_capacity(nodes);
+        let mut seen = std::collections::HashMap::new();
+        for node in 0..nodes {
+            let mut block = [0.0; 24];
+            for r in 0..DOFS_PER_NODE {
+                let i = DOFS_PER_NODE * node + r;
+                let f = first(i, n);
+                let mut captured = 0.0_f64;
+                for (slot, &o) in OFFSETS.iter().enumerate() {
+                    let v = a.get(i, f + o);
+                    block[4 * slot + r] = v;
+                    captured += v.abs();
+                }
+                let total: f64 = (i.saturating_sub(7)..(i + 8).min(n)).map(|j| a.get(i, j).abs()).sum();
+                if total != captured {
+                    return None;
+                }
             }
-            let total: f64 = (i.saturating_sub(7)..(i + 8).min(n)).map(|j| a.get(i, j).abs()).sum();
-            if total != captured {
-                return None;
-            }
+            // Bitwise equality: blocks are shared only when they are the same numbers.
+            let key = block.map(f64::to_bits);
+            let index = *seen.entry(key).or_insert_with(|| {
+                patterns.extend_from_slice(&block);
+                (patterns.len() / 24 - 1) as u32
+            });
+            node_pattern.push(index);
         }
-        Some(WireBand { n, values })
+        Some(WireBand { n, patterns, node_pattern })
+    }
+
+    /// Number of distinct node blocks stored.
+    pub fn distinct_nodes(&self) -> usize {
+        self.patterns.len() / 24
+    }
+
+    /// Node `node`'s 24 entries.
+    #[inline(always)]
+    fn node_values(&self, node: usize) -> &[f64; 24] {
+        let p = 24 * self.node_pattern[node] as usize;
+        self.patterns[p..p + 24].try_into().expect("a node block")
     }
 
     /// f -= scale * A x.
@@ -112,11 +137,11 @@ impl WireBand {
             // SAFETY: the CPU supports the features the kernel is compiled for; lengths checked.
             unsafe {
                 super::wire_band_simd::sub_interior(
-                    &self.values,
+                    self.blocks(),
                     start,
                     scale,
                     x,
-                    second.map(|(b, y)| (&b.values[..], y)),
+                    second.map(|(b, y)| (b.blocks(), y)),
                     f,
                 )
             };
@@ -146,7 +171,7 @@ impl WireBand {
             let gather =
                 |w: usize| [window[w], window[w + 1], window[w + 4], window[w + 5], window[w + 8], window[w + 9]];
             let (carrier, contact) = (gather(0), gather(2));
-            let v: &[f64; 24] = self.values[24 * node..24 * node + 24].try_into().expect("four rows");
+            let v = self.node_values(node);
             let out: &mut [f64; 4] = (&mut f[4 * node..4 * node + 4]).try_into().expect("four rows");
             for r in 0..4 {
                 let xs = if r < 2 { &carrier } else { &contact };
@@ -162,10 +187,16 @@ impl WireBand {
     #[inline]
     fn sub_row(&self, i: usize, scale: f64, x: &[f64], f: &mut [f64]) {
         let b = first(i, self.n);
-        let v = |slot: usize| self.values[index(i, slot)];
+        let block = self.node_values(i / DOFS_PER_NODE);
+        let v = |slot: usize| block[4 * slot + i % DOFS_PER_NODE];
         let s =
             (v(0) * x[b] + v(1) * x[b + 1]) + (v(2) * x[b + 4] + v(3) * x[b + 5]) + (v(4) * x[b + 8] + v(5) * x[b + 9]);
         f[i] -= scale * s;
+    }
+
+    /// The node blocks as the kernels take them.
+    fn blocks(&self) -> super::wire_band_simd::Blocks<'_> {
+        super::wire_band_simd::Blocks { patterns: &self.patterns, node_pattern: &self.node_pattern }
     }
 
     /// y = A x.

@@ -29,6 +29,26 @@ unsafe fn node_rows(values: *const f64, p: *const f64) -> __m256d {
     _mm256_add_pd(_mm256_add_pd(a, b), c)
 }
 
+/// A [`super::WireBand`]'s distinct node blocks and each node's block.
+#[derive(Clone, Copy, Debug)]
+pub struct Blocks<'a> {
+    pub patterns: &'a [f64],
+    pub node_pattern: &'a [u32],
+}
+
+impl Blocks<'_> {
+    /// Node `node`'s 24 entries (bounds checked once by the kernel's length assertions).
+    #[inline(always)]
+    unsafe fn node(&self, node: usize) -> *const f64 {
+        self.patterns.as_ptr().add(24 * *self.node_pattern.get_unchecked(node) as usize)
+    }
+
+    fn valid_for(&self, n: usize) -> bool {
+        let count = self.patterns.len() / 24;
+        self.node_pattern.len() == n / 4 && self.node_pattern.iter().all(|&p| (p as usize) < count)
+    }
+}
+
 /// f = start - scale (A x [+ B y]) for the interior nodes 1..nodes-1, A and B in the node-column
 /// layout.
 ///
@@ -36,24 +56,27 @@ unsafe fn node_rows(values: *const f64, p: *const f64) -> __m256d {
 /// The CPU must support AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn sub_interior(
-    a: &[f64],
+    a: Blocks,
     start: Start,
     scale: f64,
     x: &[f64],
-    second: Option<(&[f64], &[f64])>,
+    second: Option<(Blocks, &[f64])>,
     f: &mut [f64],
 ) {
     let n = f.len();
-    assert!(x.len() == n && a.len() == 6 * n && n % 4 == 0);
+    // Block indices are in range by construction (WireBand::from_banded builds both).
+    assert!(x.len() == n && n % 4 == 0 && a.node_pattern.len() == n / 4);
+    debug_assert!(a.valid_for(n));
     if let Some((b, y)) = second {
-        assert!(b.len() == 6 * n && y.len() == n);
+        assert!(y.len() == n && b.node_pattern.len() == n / 4);
+        debug_assert!(b.valid_for(n));
     }
     if let Start::From(base) = start {
         assert_eq!(base.len(), n);
     }
     let nodes = n / 4;
     let s = _mm256_set1_pd(scale);
-    let (xp, ap, fp) = (x.as_ptr(), a.as_ptr(), f.as_mut_ptr());
+    let (xp, fp) = (x.as_ptr(), f.as_mut_ptr());
     let initial = |node: usize| match start {
         Start::Accumulate => _mm256_loadu_pd(fp.add(4 * node)),
         Start::Zero => _mm256_setzero_pd(),
@@ -61,17 +84,16 @@ pub unsafe fn sub_interior(
     };
     match second {
         Some((b, y)) => {
-            let (yp, bp) = (y.as_ptr(), b.as_ptr());
+            let yp = y.as_ptr();
             for node in 1..nodes - 1 {
                 let w = 4 * (node - 1);
-                let sum =
-                    _mm256_add_pd(node_rows(ap.add(24 * node), xp.add(w)), node_rows(bp.add(24 * node), yp.add(w)));
+                let sum = _mm256_add_pd(node_rows(a.node(node), xp.add(w)), node_rows(b.node(node), yp.add(w)));
                 _mm256_storeu_pd(fp.add(4 * node), _mm256_fnmadd_pd(s, sum, initial(node)));
             }
         }
         None => {
             for node in 1..nodes - 1 {
-                let sum = node_rows(ap.add(24 * node), xp.add(4 * (node - 1)));
+                let sum = node_rows(a.node(node), xp.add(4 * (node - 1)));
                 _mm256_storeu_pd(fp.add(4 * node), _mm256_fnmadd_pd(s, sum, initial(node)));
             }
         }

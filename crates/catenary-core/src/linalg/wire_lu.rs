@@ -60,9 +60,12 @@ struct NodeFactors {
 #[derive(Clone, Debug)]
 pub struct WireLu {
     nodes: Vec<[NodeFactors; 2]>,
-    /// The same factors as register images for the AVX2 sweeps ([`super::wire_simd`]).
+    /// The same factors as register images for the AVX2 sweeps ([`super::wire_simd`]), each
+    /// distinct node once, and each node's.
     #[cfg(target_arch = "x86_64")]
     packed: Vec<super::wire_simd::PackedNode>,
+    #[cfg(target_arch = "x86_64")]
+    node_packed: Vec<u32>,
     /// Reach of a local solution (nodes): behind the load (backward sweep), ahead (forward).
     halo: Halo,
 }
@@ -134,18 +137,34 @@ impl WireLu {
             .collect();
         let halo = Self::decay_length(&nodes, &scale);
         #[cfg(target_arch = "x86_64")]
-        let packed = nodes
-            .iter()
-            .map(|[a, b]| super::wire_simd::PackedNode {
-                lower: super::wire_simd::pack([a.lower, b.lower]),
-                inverse: super::wire_simd::pack([a.inverse, b.inverse]),
-                upper: super::wire_simd::pack([a.upper, b.upper]),
-            })
-            .collect();
+        let (packed, node_packed) = {
+            let mut packed = Vec::new();
+            let mut seen = std::collections::HashMap::new();
+            let node_packed = nodes
+                .iter()
+                .map(|[a, b]| {
+                    let p = super::wire_simd::PackedNode {
+                        lower: super::wire_simd::pack([a.lower, b.lower]),
+                        inverse: super::wire_simd::pack([a.inverse, b.inverse]),
+                        upper: super::wire_simd::pack([a.upper, b.upper]),
+                    };
+                    // Bitwise equality: nodes share factors only when they are the same numbers.
+                    let key: Vec<u64> =
+                        [p.lower, p.inverse, p.upper].iter().flatten().flatten().map(|v| v.to_bits()).collect();
+                    *seen.entry(key).or_insert_with(|| {
+                        packed.push(p);
+                        (packed.len() - 1) as u32
+                    })
+                })
+                .collect();
+            (packed, node_packed)
+        };
         Ok(Some(WireLu {
             nodes,
             #[cfg(target_arch = "x86_64")]
             packed,
+            #[cfg(target_arch = "x86_64")]
+            node_packed,
             halo,
         }))
     }
@@ -187,6 +206,26 @@ impl WireLu {
             }
         }
         halo
+    }
+
+    /// Number of distinct node factors (bitwise): the fixed point of the recurrence is reached a
+    /// few dozen nodes into a uniform stretch.
+    pub fn distinct_nodes(&self) -> usize {
+        let mut seen = std::collections::HashSet::new();
+        for [a, b] in &self.nodes {
+            let key: Vec<u64> = [a.lower, a.inverse, a.upper, b.lower, b.inverse, b.upper]
+                .iter()
+                .flatten()
+                .map(|v| v.to_bits())
+                .collect();
+            seen.insert(key);
+        }
+        seen.len()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    fn packed_from(&self, offset: usize) -> super::wire_simd::Factors<'_> {
+        super::wire_simd::Factors { patterns: &self.packed, node_pattern: &self.node_packed }.from_node(offset)
     }
 
     /// Number of node blocks.
@@ -245,7 +284,7 @@ impl WireLu {
             // SAFETY: the CPU supports the features the kernel is compiled for; ranges checked
             // inside.
             unsafe {
-                super::wire_simd::sweep_pair(&self.packed[sa..], out_a, &self.packed[sb..], out_b, fa - sa, ea - sa)
+                super::wire_simd::sweep_pair(self.packed_from(sa), out_a, self.packed_from(sb), out_b, fa - sa, ea - sa)
             };
             return ((sa, ea), (sb, eb));
         }
@@ -274,7 +313,7 @@ impl WireLu {
         if from < to && super::simd::avx2_fma() {
             // SAFETY: the CPU supports the features the kernel is compiled for; ranges checked
             // inside.
-            return unsafe { super::wire_simd::sweep(&self.packed[offset..], x, from, to, down_to) };
+            return unsafe { super::wire_simd::sweep(self.packed_from(offset), x, from, to, down_to) };
         }
         sweep(&self.nodes[offset..], x, from, to, down_to);
     }

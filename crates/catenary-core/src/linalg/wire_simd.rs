@@ -42,12 +42,45 @@ unsafe fn sub_apply(r: __m256d, a: &[[f64; 4]; 2], y: __m256d) -> __m256d {
     _mm256_sub_pd(_mm256_fnmadd_pd(load(&a[0]), y, r), anti)
 }
 
+/// The factors of a node range: the distinct [`PackedNode`]s and each node's one. Away from the
+/// sponge layers and the domain ends the factors reach a fixed point (D_{i+1} = D_i to the last
+/// bit), so a long domain has a few hundred distinct nodes, and a sweep streams the vector alone.
+#[derive(Clone, Copy, Debug)]
+pub struct Factors<'a> {
+    pub patterns: &'a [PackedNode],
+    /// Index into `patterns` per node, every one in range (checked where built).
+    pub node_pattern: &'a [u32],
+}
+
+impl<'a> Factors<'a> {
+    /// The nodes from `offset` on.
+    pub fn from_node(self, offset: usize) -> Factors<'a> {
+        Factors { patterns: self.patterns, node_pattern: &self.node_pattern[offset..] }
+    }
+
+    fn len(&self) -> usize {
+        self.node_pattern.len()
+    }
+
+    #[inline(always)]
+    unsafe fn get_unchecked(&self, i: usize) -> &PackedNode {
+        self.patterns.get_unchecked(*self.node_pattern.get_unchecked(i) as usize)
+    }
+}
+
+impl std::ops::Index<usize> for Factors<'_> {
+    type Output = PackedNode;
+    fn index(&self, i: usize) -> &PackedNode {
+        &self.patterns[self.node_pattern[i] as usize]
+    }
+}
+
 /// Forward over nodes `from..to` (zero before `from`), backward from `to - 1` down to `down_to`.
 ///
 /// # Safety
-/// The CPU must support AVX2 and FMA; `x` must hold at least `4 to` values and `from < to`.
+/// The CPU must support AVX2 and FMA; `f`'s indices must be in range.
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn sweep(f: &[PackedNode], x: &mut [f64], from: usize, to: usize, down_to: usize) {
+pub unsafe fn sweep(f: Factors, x: &mut [f64], from: usize, to: usize, down_to: usize) {
     assert!(from < to && to <= f.len() && x.len() >= 4 * to && down_to <= from);
     let p = x.as_mut_ptr();
     let mut y = _mm256_loadu_pd(p.add(4 * from));
@@ -72,7 +105,7 @@ pub unsafe fn sweep(f: &[PackedNode], x: &mut [f64], from: usize, to: usize, dow
 /// # Safety
 /// The CPU must support AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn sweep_pair(fa: &[PackedNode], xa: &mut [f64], fb: &[PackedNode], xb: &mut [f64], from: usize, to: usize) {
+pub unsafe fn sweep_pair(fa: Factors, xa: &mut [f64], fb: Factors, xb: &mut [f64], from: usize, to: usize) {
     assert!(from < to && to <= fa.len() && to <= fb.len() && xa.len() >= 4 * to && xb.len() >= 4 * to);
     let (pa, pb) = (xa.as_mut_ptr(), xb.as_mut_ptr());
     let mut ya = _mm256_loadu_pd(pa.add(4 * from));

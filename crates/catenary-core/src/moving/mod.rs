@@ -69,6 +69,18 @@ pub struct MovingModel {
 }
 
 impl MovingModel {
+    /// Distinct node blocks of the compact M, C, K products (None: band products).
+    pub fn distinct_product_nodes(&self) -> Option<[usize; 3]> {
+        self.products.distinct_nodes()
+    }
+
+    /// The constant two-wire factorisation of the effective matrix without supports.
+    pub fn wire_factors(&self) -> Option<&WireLu> {
+        self.wire_factors.as_ref()
+    }
+}
+
+impl MovingModel {
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
@@ -81,6 +93,7 @@ impl MovingModel {
         let mut mass = BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
         let mut damping = mass.clone();
         let mut stiffness = mass.clone();
+        let element_length = (mesh.end() - mesh.start()) / mesh.element_count() as f64;
         for (wire, w) in [(Wire::Carrier, &cat.carrier_wire), (Wire::Contact, &cat.contact_wire)] {
             for e in 0..mesh.element_count() {
                 let profile = SpongeDamping {
@@ -95,7 +108,10 @@ impl MovingModel {
                     variant: spec.sponge_variant,
                     element_start: mesh.nodes[e],
                 };
-                let el = beam_element(&w.beam_section(), mesh.element_length(e), speed, &profile);
+                // The nominal length, the same for every element of the uniform mesh (node
+                // differences vary in the last bits): equal elements give bitwise-equal rows, which
+                // the compact products store once (linalg/wire_band.rs).
+                let el = beam_element(&w.beam_section(), element_length, speed, &profile);
                 let dofs = mesh.element_dofs(e, wire);
                 for i in 0..4 {
                     for j in 0..4 {
