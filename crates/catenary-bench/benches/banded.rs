@@ -1,6 +1,6 @@
-//! Factor vs solve of the moving frame's effective matrix at the default size (3044 DOF): decides
-//! between refactoring every step and a low-rank (Woodbury) update for the travelling couplings,
-//! which costs one solve per coupling in the domain (~40 for the three-span default) per step.
+//! Factor vs solve of the band LU on the moving frame's effective matrix at the default size
+//! (3044 DOF): the general band kernels (the resting frame's solver). The moving step itself no
+//! longer factors the band (docs/moving-frame.md).
 
 use catenary_core::linalg::{BandedLu, BandedMatrix};
 use catenary_core::moving::MovingModel;

@@ -1,7 +1,9 @@
 //! Time per moving-frame step: the paper case (Table I, one-span interior, 1444 DOF) and the
-//! default three-span interior (3044 DOF), linear and slack droppers.
+//! default three-span interior (3044 DOF), linear and slack droppers, with the default low-rank
+//! solver and, for the paper case, the block refactorisation it replaced (what the low-rank form
+//! buys, docs/benchmarks/step-time.md).
 
-use catenary_core::moving::MovingSimulation;
+use catenary_core::moving::{MovingSimulation, MovingSolver};
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -16,12 +18,14 @@ fn scenario(name: &str, interior: &str) -> Scenario {
 
 fn moving_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("moving_step");
-    for (name, interior, label) in [
-        ("paper-linear", "60.0", "paper_case_1444"),
-        ("paper-linear", "180.0", "default_3044"),
-        ("paper-nonlinear", "180.0", "default_slack_3044"),
+    for (name, interior, label, solver) in [
+        ("paper-linear", "60.0", "paper_case_1444", MovingSolver::LowRank),
+        ("paper-linear", "60.0", "paper_case_1444_refactor", MovingSolver::Refactor),
+        ("paper-linear", "180.0", "default_3044", MovingSolver::LowRank),
+        ("paper-nonlinear", "180.0", "default_slack_3044", MovingSolver::LowRank),
     ] {
         let mut sim = MovingSimulation::from_scenario(&scenario(name, interior)).expect("model");
+        sim.solver = solver;
         for _ in 0..400 {
             sim.step().expect("warm-up");
         }

@@ -48,21 +48,6 @@ proptest! {
     fn catenary_band_lu_matches_dense_lu((a, b) in catenary_band_strategy()) {
         check_against_dense(a, b)?;
     }
-
-    /// The fused factor-and-solve of the moving step against factor-then-solve (itself checked
-    /// against dense LU above): the same operations in a different order, so equal to a few ulps.
-    #[test]
-    fn fused_factor_and_solve_matches_factor_then_solve((a, b) in catenary_band_strategy()) {
-        let mut reference = b.clone();
-        BandedLu::factor(&a).unwrap().solve_in_place(&mut reference);
-        let mut fused = b.clone();
-        let mut lu = BandedLu::with_shape_of(&a);
-        lu.refactor_modified_and_solve(&a, |_| (), &mut fused).unwrap();
-        let tol = 8.0 * a.dim() as f64 * f64::EPSILON * reference.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-        for i in 0..a.dim() {
-            prop_assert!((fused[i] - reference[i]).abs() <= tol, "x[{}] = {} vs {}", i, fused[i], reference[i]);
-        }
-    }
 }
 
 proptest! {

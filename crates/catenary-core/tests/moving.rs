@@ -190,3 +190,21 @@ fn uniform_mesh_rows_and_factors_repeat() {
     let f = m.wire_factors().expect("uncoupled wires");
     assert!(f.distinct_nodes() < 300 && nodes > 2000, "{} of {nodes}", f.distinct_nodes());
 }
+
+/// The clamped domain ends stay clamped while supports enter and leave through them: their DOFs
+/// are exactly zero at every step. (Supports faded in within one element of an end once coupled
+/// into the end's identity rows, and the end crept: 10 m after 1236 s of the paper case.)
+#[test]
+fn clamped_ends_stay_exactly_at_rest_as_supports_pass() {
+    let s = moving(&[("moving_frame.interior_length", "60.0"), ("integrator.duration", "30.0")]);
+    let mut sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
+    let constrained = sim.model.constrained.clone();
+    // 30 s at 60 m/s: 30 spans' masts and 180 droppers cross both ends.
+    while !sim.finished() {
+        sim.step().unwrap();
+        for &d in &constrained {
+            assert_eq!(sim.state.displacement[d], 0.0, "DOF {d} at t = {}", sim.state.time);
+            assert_eq!(sim.state.velocity[d], 0.0, "DOF {d} at t = {}", sim.state.time);
+        }
+    }
+}

@@ -24,14 +24,8 @@ fn seg<const N: usize>(s: &[f64], start: usize) -> &[f64; N] {
 
 /// One elimination step for pivot k with all KL rows below and KU columns right of it inside the
 /// matrix: `A[k+d][k] /= pivot; A[k+d][k+1..=k+KU] -= l A[k][k+1..=k+KU]`.
-/// With `rhs` given, also the forward substitution of that column: `rhs[k+d] -= l rhs[k]`.
 #[inline(always)]
-pub(super) fn eliminate<const KL: usize, const KU: usize, const W: usize>(
-    data: &mut [f64],
-    k: usize,
-    inv_pivot: f64,
-    mut rhs: Option<&mut [f64]>,
-) {
+pub(super) fn eliminate<const KL: usize, const KU: usize, const W: usize>(data: &mut [f64], k: usize, inv_pivot: f64) {
     let (head, tail) = data.split_at_mut((k + 1) * W);
     let pivot_row: [f64; KU] = *seg::<KU>(head, k * W + KL + 1);
     for d in 1..=KL {
@@ -39,9 +33,6 @@ pub(super) fn eliminate<const KL: usize, const KU: usize, const W: usize>(
         let col_k = KL - d;
         let l = row[col_k] * inv_pivot;
         row[col_k] = l;
-        if let Some(b) = rhs.as_deref_mut() {
-            b[k + d] -= l * b[k];
-        }
         if l != 0.0 {
             let target: &mut [f64; KU] = (&mut row[col_k + 1..col_k + 1 + KU]).try_into().expect("segment in range");
             for j in 0..KU {

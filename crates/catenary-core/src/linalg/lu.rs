@@ -74,61 +74,6 @@ impl BandedLu {
         self.factor_in_place()
     }
 
-    /// Like [`BandedLu::refactor_modified`], and solves `A x = rhs` in place in the same sweep:
-    /// the forward substitution rides along with the elimination (one pass over the factors less
-    /// than factor-then-solve), then the back substitution. For a matrix factored once per
-    /// right-hand side, as in the moving frame's step.
-    pub fn refactor_modified_and_solve(
-        &mut self,
-        base: &BandedMatrix,
-        modify: impl FnOnce(&mut BandedMatrix),
-        rhs: &mut [f64],
-    ) -> Result<(), FactorError> {
-        assert_eq!(rhs.len(), base.dim());
-        self.factors.copy_from(base);
-        modify(&mut self.factors);
-        if self.factors.lower() == 7 && self.factors.upper() == 7 && rhs.len() > 16 {
-            #[cfg(target_arch = "x86_64")]
-            if super::simd::avx2_fma() {
-                // SAFETY: the CPU supports the features the function is compiled for.
-                return unsafe { self.factor_and_solve_catenary_avx2(rhs) };
-            }
-            self.factor_and_solve_fixed::<7, 7, 15>(rhs)
-        } else {
-            self.factor_generic(0, self.factors.dim())?;
-            self.solve_generic(rhs);
-            Ok(())
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn factor_and_solve_catenary_avx2(&mut self, rhs: &mut [f64]) -> Result<(), FactorError> {
-        self.factor_and_solve_fixed::<7, 7, 15>(rhs)
-    }
-
-    #[inline(always)]
-    fn factor_and_solve_fixed<const KL: usize, const KU: usize, const W: usize>(
-        &mut self,
-        rhs: &mut [f64],
-    ) -> Result<(), FactorError> {
-        let interior_end = self.factor_fixed_pivots::<KL, KU, W>(Some(rhs))?;
-        let n = self.factors.dim();
-        // The last pivots generically, then their part of the forward substitution.
-        self.factor_generic(interior_end, n)?;
-        for i in interior_end + 1..n {
-            let row = self.factors.row(i);
-            let mut s = rhs[i];
-            for j in interior_end.max(i.saturating_sub(KL))..i {
-                s -= row[j + KL - i] * rhs[j];
-            }
-            rhs[i] = s;
-        }
-        super::fixed::backward_columns::<KL, KU, W>(self.factors.raw(), &self.inv_pivot, rhs);
-        self.backward_head::<KL, KU, W>(rhs);
-        Ok(())
-    }
-
     fn factor_in_place(&mut self) -> Result<(), FactorError> {
         if self.factors.lower() == 7 && self.factors.upper() == 7 {
             #[cfg(target_arch = "x86_64")]
@@ -168,17 +113,14 @@ impl BandedLu {
     /// row (15 comparisons per pivot): the Newmark matrices are dominated by their diagonals.
     #[inline(always)]
     fn factor_fixed<const KL: usize, const KU: usize, const W: usize>(&mut self) -> Result<(), FactorError> {
-        let interior_end = self.factor_fixed_pivots::<KL, KU, W>(None)?;
+        let interior_end = self.factor_fixed_pivots::<KL, KU, W>()?;
         self.factor_generic(interior_end, self.factors.dim())
     }
 
-    /// The interior pivots with the compile-time kernel (and, with `rhs`, its forward
-    /// substitution); returns the first pivot left to the generic code.
+    /// The interior pivots with the compile-time kernel; returns the first pivot left to the
+    /// generic code.
     #[inline(always)]
-    fn factor_fixed_pivots<const KL: usize, const KU: usize, const W: usize>(
-        &mut self,
-        mut rhs: Option<&mut [f64]>,
-    ) -> Result<usize, FactorError> {
+    fn factor_fixed_pivots<const KL: usize, const KU: usize, const W: usize>(&mut self) -> Result<usize, FactorError> {
         let n = self.factors.dim();
         let interior_end = n.saturating_sub(KL.max(KU));
         let scale = (0..n).fold(0.0_f64, |m, k| m.max(self.factors.raw()[k * W + KL].abs()));
@@ -190,7 +132,7 @@ impl BandedLu {
             }
             let inv = 1.0 / pivot;
             self.inv_pivot[k] = inv;
-            super::fixed::eliminate::<KL, KU, W>(self.factors.raw_mut(), k, inv, rhs.as_deref_mut());
+            super::fixed::eliminate::<KL, KU, W>(self.factors.raw_mut(), k, inv);
         }
         Ok(interior_end)
     }

@@ -35,26 +35,14 @@ pub trait LocalSolve {
     ) -> (usize, usize);
 }
 
-impl LocalSolve for BandedLu {
-    fn solve_sparse_local(
-        &mut self,
-        dofs: &[usize],
-        coefs: &[f64],
-        x: &mut [f64],
-        previous: (usize, usize),
-    ) -> (usize, usize) {
-        BandedLu::solve_sparse_local(self, dofs, coefs, x, previous)
-    }
+/// The factorisations whose own `solve_sparse_local` is the trait's.
+macro_rules! local_solve_by_method {
+    ($($t:ty),*) => {$(
+        impl LocalSolve for $t {
+            fn solve_sparse_local(&mut self, dofs: &[usize], coefs: &[f64], x: &mut [f64], previous: (usize, usize)) -> (usize, usize) {
+                <$t>::solve_sparse_local(self, dofs, coefs, x, previous)
+            }
+        }
+    )*};
 }
-
-impl LocalSolve for BlockLu {
-    fn solve_sparse_local(
-        &mut self,
-        dofs: &[usize],
-        coefs: &[f64],
-        x: &mut [f64],
-        previous: (usize, usize),
-    ) -> (usize, usize) {
-        BlockLu::solve_sparse_local(self, dofs, coefs, x, previous)
-    }
-}
+local_solve_by_method!(BandedLu, BlockLu);

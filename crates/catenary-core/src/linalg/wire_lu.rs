@@ -225,7 +225,7 @@ impl WireLu {
 
     #[cfg(target_arch = "x86_64")]
     fn packed_from(&self, offset: usize) -> super::wire_simd::Factors<'_> {
-        super::wire_simd::Factors { patterns: &self.packed, node_pattern: &self.node_packed }.from_node(offset)
+        super::wire_simd::Factors { patterns: &self.packed, node_pattern: &self.node_packed }.starting_at(offset)
     }
 
     /// Number of node blocks.

@@ -54,7 +54,7 @@ pub struct Factors<'a> {
 
 impl<'a> Factors<'a> {
     /// The nodes from `offset` on.
-    pub fn from_node(self, offset: usize) -> Factors<'a> {
+    pub fn starting_at(self, offset: usize) -> Factors<'a> {
         Factors { patterns: self.patterns, node_pattern: &self.node_pattern[offset..] }
     }
 

@@ -7,9 +7,11 @@
 //! on a short domain around the pantograph (fixed at zeta_p): the interior plus a sponge layer on
 //! either side ([`sponge`]), clamped at the outer ends. Masts, steady arms and droppers travel
 //! through it at -v ([`travelling`]); the dynamic part about the periodic static sag
-//! ([`periodic`]) is integrated with Newmark. The effective matrix is the constant beam part plus
-//! the couplings of the supports now in the domain, refactored once per step (O(n) for the band)
-//! and again only when a one-sided dropper changes state inside the step's active-set iteration.
+//! ([`periodic`]) is integrated with Newmark. The effective matrix is the constant beam part,
+//! factored once, plus the couplings of the supports now in the domain as a low-rank correction
+//! ([`low_rank`]: one local solve per support, a small banded capacitance matrix refactored at
+//! each active-set iteration of the one-sided droppers); the block LU of the whole matrix,
+//! refactored per step, is the fallback and cross-check ([`MovingSolver`]).
 
 pub mod low_rank;
 pub mod periodic;
@@ -295,6 +297,7 @@ impl MovingSimulation {
             cat.droppers.kind == DropperKind::OneSided,
         );
         supports.update(&model.mesh, 0.0);
+        supports.exclude(&model.constrained);
         // M a0 = F0: at rest in the static state, only the contact force (and the release loads of
         // statically slack droppers, which carry no static force) act.
         // With a pantograph the contact force is internal to the coupled system: f_int,0 = -g F_u.
@@ -421,6 +424,7 @@ impl MovingSimulation {
         let step = self.state.step + 1;
         let t_new = step as f64 * dt;
         self.supports.update(&self.model.mesh, t_new);
+        self.supports.exclude(&self.model.constrained);
         {
             let m = &self.model;
             let coefficients = m.scheme.effective_coefficients(m.time_step);
@@ -622,6 +626,7 @@ impl Simulation for MovingSimulation {
     fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
         let mut supports = self.supports.clone();
         supports.update(&self.model.mesh, t);
+        supports.exclude(&self.model.constrained);
         let mut out: Vec<(SparseVector, f64)> = supports.springs.iter().map(|s| (s.g, s.stiffness)).collect();
         for d in &supports.droppers {
             if !supports.ring_slack[d.slot] {

@@ -159,6 +159,32 @@ impl Travelling {
         }
     }
 
+    /// Removes the `constrained` DOFs (the clamped domain ends) from every support's vectors.
+    /// Those DOFs are zero: a support's term on them would turn their identity rows into
+    /// coupled ones, and the clamped end would creep (a support faded in within one element of
+    /// the end drove the paper case's end displacement to 10 m after 1236 s). Exact: the
+    /// removed entries multiply values that are zero.
+    pub fn exclude(&mut self, constrained: &[usize]) {
+        let clear = |g: &mut SparseVector| {
+            for k in 0..g.len {
+                if constrained.contains(&g.dofs[k]) {
+                    g.coef[k] = 0.0;
+                }
+            }
+        };
+        for s in &mut self.springs {
+            clear(&mut s.g);
+        }
+        for m in &mut self.masses {
+            clear(&mut m.g);
+            clear(&mut m.slope);
+            clear(&mut m.curvature);
+        }
+        for d in &mut self.droppers {
+            clear(&mut d.law.elongation);
+        }
+    }
+
     /// Most droppers that can be in the domain at once.
     pub fn dropper_capacity(&self) -> usize {
         self.droppers.capacity()
