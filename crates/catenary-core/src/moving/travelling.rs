@@ -16,7 +16,7 @@
 
 use crate::dropper::Dropper;
 use crate::element::point::SparseVector;
-use crate::mesh::{Mesh, Wire};
+use crate::mesh::{Mesh, Wire, DOFS_PER_NODE};
 
 /// One kind of support of the periodic pattern.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -165,10 +165,17 @@ impl Travelling {
     /// the end drove the paper case's end displacement to 10 m after 1236 s). Exact: the
     /// removed entries multiply values that are zero.
     pub fn exclude(&mut self, constrained: &[usize]) {
+        // Constrained DOFs sit at the end nodes: only supports reaching below the first
+        // unconstrained DOF or above the last need the search.
+        let (Some(&low), Some(&high)) = (constrained.iter().min(), constrained.iter().max()) else { return };
+        let (below, above) = (low + DOFS_PER_NODE, high.saturating_sub(DOFS_PER_NODE));
         let clear = |g: &mut SparseVector| {
-            for k in 0..g.len {
-                if constrained.contains(&g.dofs[k]) {
-                    g.coef[k] = 0.0;
+            let touches = g.dofs().iter().any(|&d| d < below || d > above);
+            if touches {
+                for k in 0..g.len {
+                    if constrained.contains(&g.dofs[k]) {
+                        g.coef[k] = 0.0;
+                    }
                 }
             }
         };
