@@ -288,11 +288,7 @@ impl BlockLu {
     ) -> (usize, usize) {
         let f = &self.factors;
         let nodes = f.len();
-        x[previous.0..previous.1].fill(0.0);
-        let (Some(&first), Some(&last)) = (dofs.iter().min(), dofs.iter().max()) else { return (0, 0) };
-        for (&d, &c) in dofs.iter().zip(coefs) {
-            x[d] += c;
-        }
+        let Some((first, last)) = super::place_point_load(dofs, coefs, x, previous) else { return (0, 0) };
         let (first, last) = (first / BLOCK, last / BLOCK);
         // Forward: w is zero above the first loaded block.
         let mut w = apply_t(&f[first][DIAGONAL], &load(x, first));

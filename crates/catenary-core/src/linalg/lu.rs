@@ -243,11 +243,7 @@ impl BandedLu {
     ) -> (usize, usize) {
         let n = self.factors.dim();
         let (kl, ku) = (self.factors.lower(), self.factors.upper());
-        x[previous.0..previous.1].fill(0.0);
-        let (Some(&first), Some(&last)) = (dofs.iter().min(), dofs.iter().max()) else { return (0, 0) };
-        for (&d, &c) in dofs.iter().zip(coefs) {
-            x[d] += c;
-        }
+        let Some((first, last)) = super::place_point_load(dofs, coefs, x, previous) else { return (0, 0) };
         // Forward: y = L^-1 b is zero above `first`.
         let mut peak = x[first..=last].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if peak == 0.0 {

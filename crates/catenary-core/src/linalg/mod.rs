@@ -35,6 +35,22 @@ pub trait LocalSolve {
     ) -> (usize, usize);
 }
 
+/// The common start of a [`LocalSolve`]: clears the previous window of `x`, adds the point load
+/// `coefs` at rows `dofs`, and returns its first and last row (`None` for an empty load).
+pub(crate) fn place_point_load(
+    dofs: &[usize],
+    coefs: &[f64],
+    x: &mut [f64],
+    previous: (usize, usize),
+) -> Option<(usize, usize)> {
+    x[previous.0..previous.1].fill(0.0);
+    let (&first, &last) = (dofs.iter().min()?, dofs.iter().max()?);
+    for (&d, &c) in dofs.iter().zip(coefs) {
+        x[d] += c;
+    }
+    Some((first, last))
+}
+
 /// The factorisations whose own `solve_sparse_local` is the trait's.
 macro_rules! local_solve_by_method {
     ($($t:ty),*) => {$(

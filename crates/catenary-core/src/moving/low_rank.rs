@@ -13,7 +13,8 @@
 //! is factored as a band. What it buys, against refactoring the whole band every step: the step's
 //! linear algebra is one constant two-wire solve, one local solve per support and a small banded
 //! factorisation, and an active-set iteration of the one-sided droppers only refactors K.
-//! Figures: docs/benchmarks/step-time.md.
+//! Paper case: 47 us per step refactoring the block LU, 31 us with this (the same kernels' first
+//! version), 21.5 us with the AVX2 sweeps and products (docs/benchmarks/step-time.md).
 
 use crate::element::point::SparseVector;
 use crate::linalg::{BandedLu, BandedMatrix, FactorError, LocalSolve, WireLu};
@@ -269,11 +270,7 @@ impl LocalSolve for LowRank {
         x: &mut [f64],
         previous: (usize, usize),
     ) -> (usize, usize) {
-        x[previous.0..previous.1].fill(0.0);
-        let (Some(&first), Some(&last)) = (dofs.iter().min(), dofs.iter().max()) else { return (0, 0) };
-        for (&d, &c) in dofs.iter().zip(coefs) {
-            x[d] += c;
-        }
+        let Some((first, last)) = crate::linalg::place_point_load(dofs, coefs, x, previous) else { return (0, 0) };
         let (start, end) = self.base.solve_local(x, first / DOFS_PER_NODE, last / DOFS_PER_NODE);
         let (lo, hi) = self.correct(x);
         if lo == hi {

@@ -656,3 +656,37 @@ impl Simulation for MovingSimulation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A low-rank workspace whose capacitance band is too narrow for the supports (built from an
+    /// empty pattern: band 1) must detect it and hand those steps to the refactorisation, with
+    /// the same results.
+    #[test]
+    fn steps_beyond_the_capacitance_band_fall_back_to_refactoring() {
+        let o = [
+            ("moving_frame.interior_length".to_string(), "60.0".to_string()),
+            ("integrator.duration".to_string(), "0.5".to_string()),
+        ];
+        let s =
+            Scenario::from_toml_with_overrides(crate::scenario::builtin::text("paper-linear").unwrap(), &o).unwrap();
+        let mut narrow = MovingSimulation::from_scenario(&s).unwrap();
+        let capacity =
+            narrow.supports.springs.capacity() + narrow.supports.masses.capacity() + narrow.supports.dropper_capacity();
+        let factors = narrow.model.wire_factors.clone().unwrap();
+        let h = narrow.model.mesh.element_length(0);
+        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], s.catenary.span_length, h));
+        let mut refactor = MovingSimulation::from_scenario(&s).unwrap();
+        refactor.solver = MovingSolver::Refactor;
+        while !narrow.finished() {
+            narrow.step().unwrap();
+            refactor.step().unwrap();
+        }
+        // Neighbouring supports interact at every step of the paper case, so band 1 never fits,
+        // and every step is the refactorisation's: the same numbers to the last bit.
+        assert_eq!(narrow.low_rank_fallbacks, narrow.state.step, "the narrow band must be detected");
+        assert_eq!(narrow.state.displacement, refactor.state.displacement);
+    }
+}
