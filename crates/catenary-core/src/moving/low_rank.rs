@@ -39,7 +39,8 @@ struct Coupling {
     end: usize,
 }
 
-/// Why the low-rank form cannot take this step (the caller refactors instead).
+/// Why the low-rank form cannot take this step (the caller refactors instead): supports that
+/// interact beyond the capacitance band, or more supports than its buffers hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BandExceeded;
 
@@ -143,6 +144,11 @@ impl LowRank {
             self.couplings.push(Coupling { u, v, coefficient, dropper, first_node, last_node, start: 0, end: 0 });
         }
         let m = self.couplings.len();
+        // More supports than the pool holds (not possible with the travelling capacities, but
+        // then the columns would be missing): the refactorisation takes the step.
+        if m > self.scale.len() || m * self.window > self.pool.len() {
+            return Err(BandExceeded);
+        }
         // Z_j = S0^-1 u_j, each solved in its slot of the pool, two at a time.
         let window = self.window;
         for (pair, slots) in self.couplings.chunks_mut(2).zip(self.pool.chunks_mut(2 * window)) {
