@@ -34,6 +34,13 @@ impl SparseVector {
         &self.coef[..self.len]
     }
 
+    /// First and last mesh node of the entries ((0, 0) when empty).
+    #[inline]
+    pub fn node_range(&self) -> (usize, usize) {
+        let nodes = self.dofs().iter().map(|d| d / crate::mesh::DOFS_PER_NODE);
+        (nodes.clone().min().unwrap_or(0), nodes.max().unwrap_or(0))
+    }
+
     /// g . q
     #[inline]
     pub fn dot(&self, q: &[f64]) -> f64 {

@@ -113,15 +113,6 @@ impl BlockTridiagonal {
         }
     }
 
-    /// Adds `coef * u v^T` restricted to the given DOFs: the matrix of a point coupling.
-    pub fn add_outer(&mut self, dofs_u: &[usize], u: &[f64], dofs_v: &[usize], v: &[f64], coef: f64) {
-        for (&i, &ui) in dofs_u.iter().zip(u) {
-            for (&j, &vj) in dofs_v.iter().zip(v) {
-                self.add(i, j, coef * ui * vj);
-            }
-        }
-    }
-
     /// The node's blocks `[A_i, B_i, C_i^T]`.
     #[inline]
     pub(super) fn node(&self, i: usize) -> &[Block; 3] {
@@ -132,11 +123,6 @@ impl BlockTridiagonal {
     #[inline]
     pub(super) fn clear_node(&mut self, i: usize) {
         self.blocks[i] = [[[0.0; BLOCK]; BLOCK]; 3];
-    }
-
-    /// Copies `other` (same shape) into self without allocating.
-    pub fn copy_from(&mut self, other: &Self) {
-        self.blocks.copy_from_slice(&other.blocks);
     }
 }
 

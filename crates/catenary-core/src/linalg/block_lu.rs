@@ -184,11 +184,7 @@ impl Couplings<'_> {
 
     /// Adds `coef * u v^T` restricted to the given DOFs: the matrix of a point coupling.
     pub fn add_outer(&mut self, dofs_u: &[usize], u: &[f64], dofs_v: &[usize], v: &[f64], coef: f64) {
-        for (&i, &ui) in dofs_u.iter().zip(u) {
-            for (&j, &vj) in dofs_v.iter().zip(v) {
-                self.add(i, j, coef * ui * vj);
-            }
-        }
+        super::for_each_outer(dofs_u, u, dofs_v, v, coef, |i, j, value| self.add(i, j, value));
     }
 }
 

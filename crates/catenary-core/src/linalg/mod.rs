@@ -35,6 +35,24 @@ pub trait LocalSolve {
     ) -> (usize, usize);
 }
 
+/// The entries `(i, j, coef u_i v_j)` of a point coupling's matrix `coef u v^T`, u and v given on
+/// the DOFs `dofs_u` and `dofs_v` (what every matrix's `add_outer` adds).
+#[inline]
+pub(crate) fn for_each_outer(
+    dofs_u: &[usize],
+    u: &[f64],
+    dofs_v: &[usize],
+    v: &[f64],
+    coef: f64,
+    mut add: impl FnMut(usize, usize, f64),
+) {
+    for (&i, &ui) in dofs_u.iter().zip(u) {
+        for (&j, &vj) in dofs_v.iter().zip(v) {
+            add(i, j, coef * ui * vj);
+        }
+    }
+}
+
 /// The common start of a [`LocalSolve`]: clears the previous window of `x`, adds the point load
 /// `coefs` at rows `dofs`, and returns its first and last row (`None` for an empty load).
 pub(crate) fn place_point_load(

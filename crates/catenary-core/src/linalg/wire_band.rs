@@ -98,11 +98,6 @@ impl WireBand {
         self.patterns[p..p + 24].try_into().expect("a node block")
     }
 
-    /// f -= scale * A x.
-    pub fn sub_product(&self, scale: f64, x: &[f64], f: &mut [f64]) {
-        self.products(Start::Accumulate, scale, x, None, f);
-    }
-
     /// f -= scale (A x + B y): two matrices of the same pattern in one pass over f (the
     /// internal force C v + K u).
     pub fn sub_pair_product(&self, other: &WireBand, scale: f64, x: &[f64], y: &[f64], f: &mut [f64]) {

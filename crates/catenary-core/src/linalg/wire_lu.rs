@@ -295,8 +295,7 @@ impl WireLu {
 
     /// Zeroes `out` over the reach of load `b` and puts b there: (start, end, first loaded node).
     fn place(&self, b: &SparseVector, out: &mut [f64]) -> (usize, usize, usize) {
-        let first = b.dofs().iter().min().map_or(0, |d| d / BLOCK);
-        let last = b.dofs().iter().max().map_or(0, |d| d / BLOCK);
+        let (first, last) = b.node_range();
         let (start, end) = self.reach(first, last);
         out[..BLOCK * (end - start)].fill(0.0);
         for (&d, &c) in b.dofs().iter().zip(b.coefs()) {

@@ -16,21 +16,15 @@
 //! Paper case: 47 us per step refactoring the block LU, 31 us with this (the same kernels' first
 //! version), 21.5 us with the AVX2 sweeps and products (docs/benchmarks/step-time.md).
 
-use crate::element::point::SparseVector;
 use crate::linalg::{BandedLu, BandedMatrix, FactorError, LocalSolve, WireLu};
 use crate::mesh::DOFS_PER_NODE;
 
-use super::travelling::{PatternEntry, Travelling};
+use super::travelling::{PatternEntry, SupportTerm, Travelling};
 
-/// One rank-one support term `s u v^T`.
+/// One support's rank-one term `s u v^T` and where its column of Z lives.
 #[derive(Clone, Copy, Debug)]
 struct Coupling {
-    u: SparseVector,
-    v: SparseVector,
-    /// s of a taut coupling.
-    coefficient: f64,
-    /// Index among the travelling droppers (whose s is zero while slack).
-    dropper: Option<usize>,
+    term: SupportTerm,
     /// Nodes of the load u.
     first_node: usize,
     last_node: usize,
@@ -101,48 +95,16 @@ impl LowRank {
         &self.base
     }
 
-    /// Takes the supports now in the domain (effective coefficients `cm, cc, ck` of M, C, K, train
-    /// speed v in m/s): their local solutions and mutual interactions. Allocates nothing.
-    pub fn set_supports(
-        &mut self,
-        supports: &Travelling,
-        (cm, cc, ck): (f64, f64, f64),
-        speed: f64,
-    ) -> Result<(), BandExceeded> {
+    /// Takes the supports now in the domain (effective coefficients `cm, cc, ck` of M, C, K):
+    /// their local solutions and mutual interactions. Allocates nothing.
+    pub fn set_supports(&mut self, supports: &Travelling, coefficients: (f64, f64, f64)) -> Result<(), BandExceeded> {
         self.couplings.clear();
-        // The three lists are each in position order (travelling.rs enumerates span by span,
-        // the pattern sorted): merged by first node, so that V^T Z is banded.
-        let (springs, masses, droppers) = (&supports.springs, &supports.masses, &supports.droppers);
-        let (mut a, mut b, mut c) = (0, 0, 0);
-        let node = |g: &SparseVector| node_range(g).0;
-        while a < springs.len() || b < masses.len() || c < droppers.len() {
-            let na = springs.get(a).map_or(usize::MAX, |s| node(&s.g));
-            let nb = masses.get(b).map_or(usize::MAX, |m| node(&m.g));
-            let nc = droppers.get(c).map_or(usize::MAX, |d| node(&d.law.elongation));
-            let (u, v, coefficient, dropper) = if na <= nb && na <= nc {
-                let s = &springs[a];
-                a += 1;
-                (s.g, s.g, ck * s.stiffness, None)
-            } else if nb <= nc {
-                let pm = &masses[b];
-                b += 1;
-                let (mass, damping, stiffness) = pm.inertia_terms(speed);
-                let mut v = pm.g;
-                for k in 0..v.len {
-                    debug_assert_eq!(pm.slope.dofs[k], v.dofs[k]);
-                    v.coef[k] = cm * mass * pm.g.coef[k]
-                        + cc * damping * pm.slope.coef[k]
-                        + ck * stiffness * pm.curvature.coef[k];
-                }
-                (pm.g, v, 1.0, None)
-            } else {
-                let d = &droppers[c];
-                c += 1;
-                (d.law.elongation, d.law.elongation, ck * d.law.stiffness, Some(c - 1))
-            };
-            let (first_node, last_node) = node_range(&u);
-            self.couplings.push(Coupling { u, v, coefficient, dropper, first_node, last_node, start: 0, end: 0 });
-        }
+        // In position order, so that V^T Z is banded.
+        let couplings = &mut self.couplings;
+        supports.for_each_term(coefficients, |t| {
+            let (first_node, last_node) = t.u.node_range();
+            couplings.push(Coupling { term: t, first_node, last_node, start: 0, end: 0 });
+        });
         let m = self.couplings.len();
         // More supports than the pool holds (not possible with the travelling capacities, but
         // then the columns would be missing): the refactorisation takes the step.
@@ -155,9 +117,10 @@ impl LowRank {
             match pair {
                 [a, b] => {
                     let (slot_a, slot_b) = slots.split_at_mut(window);
-                    ((a.start, a.end), (b.start, b.end)) = self.base.solve_local_pair_into(&a.u, slot_a, &b.u, slot_b);
+                    ((a.start, a.end), (b.start, b.end)) =
+                        self.base.solve_local_pair_into(&a.term.u, slot_a, &b.term.u, slot_b);
                 }
-                [a] => (a.start, a.end) = self.base.solve_local_into(&a.u, slots),
+                [a] => (a.start, a.end) = self.base.solve_local_into(&a.term.u, slots),
                 [] | [_, _, _, ..] => {} // chunks of two: not reached
             }
         }
@@ -188,10 +151,10 @@ impl LowRank {
                     continue;
                 }
                 let mut e = 0.0;
-                for k in 0..cj.v.len {
-                    let d = cj.v.dofs[k];
+                for k in 0..cj.term.v.len {
+                    let d = cj.term.v.dofs[k];
                     if d >= lo && d < hi {
-                        e += cj.v.coef[k] * z[d - lo];
+                        e += cj.term.v.coef[k] * z[d - lo];
                     }
                 }
                 self.interaction.set(j, l, e);
@@ -205,9 +168,9 @@ impl LowRank {
         let m = self.couplings.len();
         let size = self.scale.len();
         for (j, c) in self.couplings.iter().enumerate() {
-            self.scale[j] = match c.dropper {
+            self.scale[j] = match c.term.dropper {
                 Some(d) if slack[d] => 0.0,
-                _ => c.coefficient,
+                _ => c.term.coefficient,
             };
         }
         self.scale[m..].fill(0.0);
@@ -233,7 +196,7 @@ impl LowRank {
     fn correct(&mut self, x: &mut [f64]) -> (usize, usize) {
         let m = self.couplings.len();
         for (j, c) in self.couplings.iter().enumerate() {
-            self.small[j] = c.v.dot(x);
+            self.small[j] = c.term.v.dot(x);
         }
         self.small[m..].fill(0.0);
         self.capacitance_lu.solve_in_place(&mut self.small);
@@ -257,13 +220,6 @@ impl LowRank {
             (lo, hi)
         }
     }
-}
-
-/// First and last node of a load's DOFs.
-fn node_range(g: &SparseVector) -> (usize, usize) {
-    let first = g.dofs().iter().min().copied().unwrap_or(0) / DOFS_PER_NODE;
-    let last = g.dofs().iter().max().copied().unwrap_or(0) / DOFS_PER_NODE;
-    (first, last)
 }
 
 impl LocalSolve for LowRank {

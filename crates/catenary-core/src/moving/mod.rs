@@ -295,9 +295,9 @@ impl MovingSimulation {
             model.statics.slack.clone(),
             cat.droppers.stiffness,
             cat.droppers.kind == DropperKind::OneSided,
+            model.constrained.clone(),
         );
         supports.update(&model.mesh, 0.0);
-        supports.exclude(&model.constrained);
         // M a0 = F0: at rest in the static state, only the contact force (and the release loads of
         // statically slack droppers, which carry no static force) act.
         // With a pantograph the contact force is internal to the coupled system: f_int,0 = -g F_u.
@@ -387,30 +387,18 @@ impl MovingSimulation {
             return Ok(());
         }
         let m = &self.model;
-        let (cm, cc, ck) = m.scheme.effective_coefficients(m.time_step);
-        let speed = m.scenario.load.speed;
+        let coefficients = m.scheme.effective_coefficients(m.time_step);
         let supports = &self.supports;
         let w = &mut self.work;
         let trial = &w.trial_slack;
         w.lu.refactor_modified_and_solve(
             &m.effective_base,
             |k| {
-                for s in &supports.springs {
-                    k.add_outer(s.g.dofs(), s.g.coefs(), s.g.dofs(), s.g.coefs(), ck * s.stiffness);
-                }
-                for pm in &supports.masses {
-                    let (mass, damping, stiffness) = pm.inertia_terms(speed);
-                    let g = &pm.g;
-                    k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), cm * mass);
-                    k.add_outer(g.dofs(), g.coefs(), pm.slope.dofs(), pm.slope.coefs(), cc * damping);
-                    k.add_outer(g.dofs(), g.coefs(), pm.curvature.dofs(), pm.curvature.coefs(), ck * stiffness);
-                }
-                for (d, &slack) in supports.droppers.iter().zip(trial) {
-                    if !slack {
-                        let g = &d.law.elongation;
-                        k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.law.stiffness);
+                supports.for_each_term(coefficients, |t| {
+                    if !t.dropper.is_some_and(|d| trial[d]) {
+                        k.add_outer(t.u.dofs(), t.u.coefs(), t.v.dofs(), t.v.coefs(), t.coefficient);
                     }
-                }
+                })
             },
             &mut w.rhs,
         )
@@ -424,15 +412,12 @@ impl MovingSimulation {
         let step = self.state.step + 1;
         let t_new = step as f64 * dt;
         self.supports.update(&self.model.mesh, t_new);
-        self.supports.exclude(&self.model.constrained);
         {
             let m = &self.model;
             let coefficients = m.scheme.effective_coefficients(m.time_step);
             let w = &mut self.work;
             w.low_rank_ready = self.solver == MovingSolver::LowRank
-                && w.low_rank
-                    .as_mut()
-                    .is_some_and(|lr| lr.set_supports(&self.supports, coefficients, m.scenario.load.speed).is_ok());
+                && w.low_rank.as_mut().is_some_and(|lr| lr.set_supports(&self.supports, coefficients).is_ok());
             if self.solver == MovingSolver::LowRank && !w.low_rank_ready {
                 self.low_rank_fallbacks += 1;
             }
@@ -626,7 +611,6 @@ impl Simulation for MovingSimulation {
     fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
         let mut supports = self.supports.clone();
         supports.update(&self.model.mesh, t);
-        supports.exclude(&self.model.constrained);
         let mut out: Vec<(SparseVector, f64)> = supports.springs.iter().map(|s| (s.g, s.stiffness)).collect();
         for d in &supports.droppers {
             if !supports.ring_slack[d.slot] {

@@ -66,6 +66,17 @@ impl MassCoupling {
     }
 }
 
+/// One support's rank-one term `coefficient * u v^T` of the effective matrix
+/// ([`Travelling::for_each_term`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SupportTerm {
+    pub u: SparseVector,
+    pub v: SparseVector,
+    pub coefficient: f64,
+    /// Index among the travelling droppers, for a dropper (its term vanishes while slack).
+    pub dropper: Option<usize>,
+}
+
 /// A dropper currently in the domain.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ActiveDropper {
@@ -108,6 +119,8 @@ pub struct Travelling {
     pub static_slack: Vec<bool>,
     pub dropper_stiffness: f64,
     pub one_sided: bool,
+    /// The domain's constrained DOFs (the clamped ends), removed from every support ([`Travelling::update`]).
+    constrained: Vec<usize>,
     /// Supports in the domain now (capacity fixed at build).
     pub springs: Vec<SpringCoupling>,
     pub droppers: Vec<ActiveDropper>,
@@ -132,6 +145,7 @@ impl Travelling {
         static_slack: Vec<bool>,
         dropper_stiffness: f64,
         one_sided: bool,
+        constrained: Vec<usize>,
     ) -> Self {
         let droppers_per_span = linear_force.len();
         let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
@@ -150,6 +164,7 @@ impl Travelling {
             static_slack,
             dropper_stiffness,
             one_sided,
+            constrained,
             springs: Vec::with_capacity(spans_in_domain * springs_per_span),
             masses: Vec::with_capacity(spans_in_domain * masses_per_span),
             droppers: Vec::with_capacity(max_droppers),
@@ -159,12 +174,13 @@ impl Travelling {
         }
     }
 
-    /// Removes the `constrained` DOFs (the clamped domain ends) from every support's vectors.
+    /// Removes the constrained DOFs (the clamped domain ends) from every support's vectors.
     /// Those DOFs are zero: a support's term on them would turn their identity rows into
     /// coupled ones, and the clamped end would creep (a support faded in within one element of
     /// the end drove the paper case's end displacement to 10 m after 1236 s). Exact: the
     /// removed entries multiply values that are zero.
-    pub fn exclude(&mut self, constrained: &[usize]) {
+    fn exclude(&mut self) {
+        let constrained = &self.constrained;
         // Constrained DOFs sit at the end nodes: only supports reaching below the first
         // unconstrained DOF or above the last need the search.
         let (Some(&low), Some(&high)) = (constrained.iter().min(), constrained.iter().max()) else { return };
@@ -192,13 +208,60 @@ impl Travelling {
         }
     }
 
+    /// Every support's term `s u v^T` of the effective matrix `cm M + cc C + ck K`, in position
+    /// order (the three lists, each enumerated in order, merged by first node): a mast or steady
+    /// arm `(ck k) g g^T`, a mass `g (cm m g + cc c g' + ck k g'')^T` (its [`MassCoupling::
+    /// inertia_terms`]), a dropper `(ck k) e e^T` whatever its state (the caller skips or zeroes
+    /// slack ones by `dropper`, the index among [`Travelling::droppers`]).
+    pub fn for_each_term(&self, (cm, cc, ck): (f64, f64, f64), mut visit: impl FnMut(SupportTerm)) {
+        let (springs, masses, droppers) = (&self.springs, &self.masses, &self.droppers);
+        let first = |g: Option<&SparseVector>| g.map_or(usize::MAX, |g| g.node_range().0);
+        let spring_node = |a: usize| first(springs.get(a).map(|s| &s.g));
+        let mass_node = |b: usize| first(masses.get(b).map(|m| &m.g));
+        let dropper_node = |c: usize| first(droppers.get(c).map(|d| &d.law.elongation));
+        let (mut a, mut b, mut c) = (0, 0, 0);
+        let (mut na, mut nb, mut nc) = (spring_node(0), mass_node(0), dropper_node(0));
+        while a < springs.len() || b < masses.len() || c < droppers.len() {
+            let term = if na <= nb && na <= nc {
+                let s = &springs[a];
+                a += 1;
+                na = spring_node(a);
+                SupportTerm { u: s.g, v: s.g, coefficient: ck * s.stiffness, dropper: None }
+            } else if nb <= nc {
+                let pm = &masses[b];
+                b += 1;
+                nb = mass_node(b);
+                let (mass, damping, stiffness) = pm.inertia_terms(self.speed);
+                // g, g' and g'' share the element's DOFs (mesh.rs).
+                let mut v = pm.g;
+                for k in 0..v.len {
+                    v.coef[k] = cm * mass * pm.g.coef[k]
+                        + cc * damping * pm.slope.coef[k]
+                        + ck * stiffness * pm.curvature.coef[k];
+                }
+                SupportTerm { u: pm.g, v, coefficient: 1.0, dropper: None }
+            } else {
+                let d = &droppers[c];
+                c += 1;
+                nc = dropper_node(c);
+                SupportTerm {
+                    u: d.law.elongation,
+                    v: d.law.elongation,
+                    coefficient: ck * d.law.stiffness,
+                    dropper: Some(c - 1),
+                }
+            };
+            visit(term);
+        }
+    }
+
     /// Most droppers that can be in the domain at once.
     pub fn dropper_capacity(&self) -> usize {
         self.droppers.capacity()
     }
 
-    /// Enumerates the supports inside the domain at time t. Droppers entering get their static
-    /// state. Allocates nothing.
+    /// Enumerates the supports inside the domain at time t, without the constrained DOFs.
+    /// Droppers entering get their static state. Allocates nothing.
     pub fn update(&mut self, mesh: &Mesh, t: f64) {
         self.springs.clear();
         self.droppers.clear();
@@ -251,5 +314,6 @@ impl Travelling {
                 }
             }
         }
+        self.exclude();
     }
 }
