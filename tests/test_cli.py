@@ -5,7 +5,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -84,17 +83,15 @@ def test_blow_up_exits_1_and_keeps_results(tmp_path):
 
 
 def test_interrupt_saves_results_so_far(tmp_path):
-    path = tmp_path / "interrupted.h5"
-    proc = subprocess.Popen(
-        ["catenary-rt", "simulate", "paper-linear-resting", "-o", str(path), "--quiet"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    time.sleep(3.0)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    """SIGINT mid-run: partial results saved, status interrupted, exit 130. No timing: the signal
+    is sent once the run's own progress line says it is a tenth through, and the run is far too
+    long to finish before the signal lands."""
+    from test_hostile import interrupt_mid_run
+
+    path, proc, err = interrupt_mid_run(tmp_path, signal.SIGINT)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     import catenary_rt as crt
 
     saved = crt.Result.load(path)
-    assert saved.status == "interrupted" and 1 < saved.time.size < 4801
+    assert saved.status == "interrupted" and 1 < saved.time.size < saved.statistics["planned_steps"]

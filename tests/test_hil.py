@@ -4,6 +4,7 @@ Behaviour and statistics only; latency figures are a benchmark (docs/hil-protoco
 
 import json
 import re
+import signal
 import subprocess
 
 import pytest
@@ -21,9 +22,11 @@ def monolithic():
 
 
 def closed_loop(*rig_args):
+    # The server's duration counts from its start: a margin for the rig's start-up, then the rig
+    # being done, the session is ended by SIGINT.
     server = subprocess.Popen(
         ["catenary-rt", "serve", "en50318-2002-moving", "--bind", "127.0.0.1:0", "--rate", str(RATE),
-         "--duration", str(DURATION), "--json"],
+         "--duration", str(DURATION + 30), "--json"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     try:
@@ -35,6 +38,7 @@ def closed_loop(*rig_args):
             capture_output=True, text=True, timeout=120,
         )
         assert rig.returncode == 0, rig.stderr
+        server.send_signal(signal.SIGINT)
         out, err = server.communicate(timeout=60)
     finally:
         server.kill()
@@ -50,7 +54,7 @@ def test_closed_loop_agrees_with_the_monolithic_simulation(monolithic):
     assert got["mean_contact_force_N"] == pytest.approx(monolithic["mean_contact_force_N"], rel=0.02)
     assert got["standard_deviation_N"] == pytest.approx(monolithic["standard_deviation_N"], rel=0.10)
     assert got["loss_of_contact_percent"] == 0.0
-    assert server["stopped_by"] == "duration" and server["model_steps"] == int(RATE * DURATION)
+    assert server["stopped_by"] == "signal" and server["model_steps"] >= int(RATE * DURATION)
     assert server["frames"]["used"] > 0.9 * RATE * DURATION
     assert sum(server["frames"]["rejected"].values()) == 0 and server["divergences"] == 0
 

@@ -9,7 +9,15 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from .contact import ContactStatistics, contact_statistics
-from .errors import CatenaryError, CatenaryWarning, ModelError, ScenarioError, StepError
+from .errors import (
+    CatenaryError,
+    CatenaryWarning,
+    InsufficientMemoryError,
+    ModelError,
+    ResultFormatError,
+    ScenarioError,
+    StepError,
+)
 from .result import Result
 from .scenario import Scenario, builtin_scenarios
 from .simulate import simulate
@@ -25,7 +33,9 @@ __all__ = [
     "CatenaryWarning",
     "ContactStatistics",
     "ContactPoint",
+    "InsufficientMemoryError",
     "ModelError",
+    "ResultFormatError",
     "Result",
     "Scenario",
     "ScenarioError",

@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 from . import _core
+from ._memory import available_bytes
 from .contact import force_figures
 from .scenario import Scenario
 
@@ -50,8 +51,14 @@ def serve(
     cpu: int | None = None,
     log_path: str | None = None,
     ready: Callable[[str], None] | None = None,
+    peer: str | None = None,
+    max_contact_force_n: float | None = None,
+    key_file: str | None = None,
+    busy_poll: bool = False,
 ) -> dict:
-    """Runs the server until ``duration_s`` of model time or SIGINT/SIGTERM; returns its statistics."""
+    """Runs the server for ``duration_s`` (s, from its start) or until SIGINT/SIGTERM; returns its
+    statistics. The session locks to ``peer`` (HOST:PORT) or the first valid frame's source; see
+    docs/hil-protocol.md for the session and threat model."""
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     with _signals_to_rust():
@@ -59,8 +66,20 @@ def serve(
             scenario.text, list(scenario.overrides), bind, float(rate_hz), duration_s,
             watchdog_periods=watchdog_periods, safe_ramp_s=safe_ramp_s, compensate_delay_s=compensate_delay_s,
             fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu, log_path=log_path, ready=ready,
+            peer=peer, max_contact_force_n=max_contact_force_n, key_file=key_file, busy_poll=busy_poll,
+            memory_limit_bytes=available_bytes(),
         )
     return json.loads(text)
+
+
+def save_record(record: dict[str, np.ndarray], path) -> None:
+    """Writes a rig record as .npz under a temporary name, renamed over ``path`` when complete."""
+    from pathlib import Path
+
+    path = Path(path)
+    partial = path.with_name(path.name + ".partial.npz")
+    np.savez(partial, **record)
+    partial.replace(path)
 
 
 @dataclass
@@ -96,8 +115,15 @@ def rig(
     fifo_priority: int | None = None,
     lock_memory: bool = False,
     cpu: int | None = None,
+    key_file: str | None = None,
+    connect_timeout_s: float = 10.0,
+    answer_timeout_s: float = 1.0,
+    bind: str | None = None,
 ) -> RigResult:
-    """Runs the virtual rig (the scenario's [pantograph]) against a server at ``connect``."""
+    """Runs the virtual rig (the scenario's [pantograph]) against a server at ``connect``. It stops
+    after ``duration_s`` of record, when the server says it stopped, when the server has not
+    answered within ``connect_timeout_s`` of the start or goes silent for ``answer_timeout_s``
+    (``statistics["stopped_by"]`` says which)."""
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     with _signals_to_rust():
@@ -105,7 +131,9 @@ def rig(
             scenario.text, list(scenario.overrides), connect, float(rate_hz), float(duration_s),
             actuator_delay_s=actuator_delay_s, actuator_lag_s=actuator_lag_s, compensate=compensate,
             sensor_noise_n=sensor_noise_n,
-            seed=seed, fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu,
+            seed=seed, fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu, key_file=key_file,
+            connect_timeout_s=connect_timeout_s, answer_timeout_s=answer_timeout_s, memory_limit_bytes=available_bytes(),
+            bind=bind,
         )
     return RigResult(json.loads(text), dict(record))
 

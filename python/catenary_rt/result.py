@@ -59,7 +59,7 @@ class Result:
             v = np.asarray(values, dtype=float)
             finite = v[np.isfinite(v)]
             per_signal[name] = {
-                "unit": SIGNALS[name][0],
+                "unit": SIGNALS.get(name, ("", ""))[0],
                 "min": float(finite.min()) if finite.size else None,
                 "max": float(finite.max()) if finite.size else None,
                 "mean": float(finite.mean()) if finite.size else None,
@@ -110,7 +110,7 @@ class Result:
             g = f.create_group("signals")
             for name, values in self.signals.items():
                 d = g.create_dataset(name, data=values, compression="gzip", compression_opts=4)
-                d.attrs["unit"], d.attrs["description"] = SIGNALS[name]
+                d.attrs["unit"], d.attrs["description"] = SIGNALS.get(name, ("", ""))
             m = f.create_group("model")
             for name, values in self.model.items():
                 if isinstance(values, np.ndarray):
@@ -126,21 +126,46 @@ class Result:
 
     @classmethod
     def load(cls, path: str | Path) -> Result:
+        """Reads a file written by :meth:`save` (this format version or an older one). A file that
+        is not one, of a newer format version, or with a part missing raises ``ResultFormatError``
+        naming what it cannot read."""
         import h5py
 
-        with h5py.File(path, "r") as f:
+        from .errors import ResultFormatError
+
+        path = Path(path)
+        try:
+            f = h5py.File(path, "r")
+        except OSError as err:
+            raise ResultFormatError(f"{path}: not a readable HDF5 results file ({err})") from None
+        with f:
+            version = f.attrs.get("format_version")
+            if version is None:
+                raise ResultFormatError(f"{path}: no format_version attribute: not a catenary-rt results file")
+            if int(version) > FORMAT_VERSION:
+                raise ResultFormatError(
+                    f"{path}: results format version {int(version)}, newer than this catenary-rt reads "
+                    f"(up to {FORMAT_VERSION}): upgrade catenary-rt to read it"
+                )
+            for part in ("scenario_toml", "time", "signals", "model", "statistics"):
+                if part not in f:
+                    raise ResultFormatError(f"{path}: the results file has no /{part}")
+            for attribute in ("scenario_name", "frame", "status"):
+                if attribute not in f.attrs:
+                    raise ResultFormatError(f"{path}: the results file has no {attribute!r} attribute")
             model = {name: f["model"][name][()] for name in f["model"]}
             model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
+            toml = f["scenario_toml"][()]
             return cls(
                 scenario_name=str(f.attrs["scenario_name"]),
                 frame=str(f.attrs["frame"]),
-                scenario_toml=f["scenario_toml"][()].decode(),
+                scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
                 time=f["time"][()],
                 signals={name: f["signals"][name][()] for name in f["signals"]},
                 model=model,
                 statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
                 status=str(f.attrs["status"]),
-                failure=str(f.attrs["failure"]) or None,
+                failure=str(f.attrs.get("failure", "")) or None,
             )
 
     def plot(self, path: str | Path | None = None):

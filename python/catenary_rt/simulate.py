@@ -7,6 +7,7 @@ import warnings
 from collections.abc import Callable
 
 from . import _core
+from ._memory import available_bytes
 from .errors import CatenaryWarning, StepError
 from .result import Result
 from .scenario import Scenario
@@ -41,16 +42,19 @@ def simulate(scenario: Scenario | str, *, progress: ProgressCallback | None = No
     With ``check=True`` a numerical blow-up raises ``StepError`` whose ``.result`` holds everything
     recorded up to the failing step, and Ctrl-C propagates as ``KeyboardInterrupt`` with the partial
     result in its ``.result``. With ``check=False`` both return the partial result instead, with
-    ``status`` ``"diverged"`` or ``"interrupted"``.
+    ``status`` ``"diverged"`` or ``"interrupted"``. A run estimated to need more memory than the
+    machine has available raises ``InsufficientMemoryError`` before anything large is allocated.
     """
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
-    run = _core.Run(scenario.text, list(scenario.overrides))
+    run = _core.Run(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
     for message in run.warnings:
         warnings.warn(message, CatenaryWarning, stacklevel=2)
     planned = run.statistics()["planned_steps"]
     chunk = 16
     try:
+        if progress is not None:
+            progress(0, planned)
         while run.remaining > 0:
             started = time.perf_counter()
             run.advance(chunk)

@@ -3,11 +3,13 @@ read the contact point. The same Rust stepping code serves the batch ``simulate`
 
 from __future__ import annotations
 
+import threading
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _core
+from ._memory import available_bytes
 from .scenario import Scenario
 
 
@@ -25,13 +27,17 @@ class Simulation:
     >>> sim = Simulation("paper-linear")
     >>> sim.step(contact_force=112.0)      # one step of sim.time_step seconds
     ContactPoint(displacement=..., velocity=..., acceleration=...)
+
+    A simulation may be used from any thread; calls from several threads at once are taken one
+    after the other. Ctrl-C interrupts a long ``step`` within 0.1 s, keeping the steps done.
     """
 
     def __init__(self, scenario: Scenario | str) -> None:
         if not isinstance(scenario, Scenario):
             scenario = Scenario.resolve(scenario)
         self.scenario = scenario
-        self._stepper = _core.Stepper(scenario.text, list(scenario.overrides))
+        self._lock = threading.RLock()
+        self._stepper = _core.Stepper(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
 
     @property
     def time(self) -> float:
@@ -64,26 +70,33 @@ class Simulation:
 
     @contact_force.setter
     def contact_force(self, value: float) -> None:
+        value = float(value)
         if self.has_pantograph:
             raise ValueError(
                 f"{self.scenario.name} has a [pantograph]: its contact force follows from the contact and "
                 "cannot be prescribed; remove [pantograph] and give load.force to drive the wire with a force"
             )
-        self._stepper.contact_force = float(value)
+        with self._lock:
+            self._stepper.contact_force = value
 
     def step(self, contact_force: float | None = None, steps: int = 1) -> ContactPoint:
         """Advances ``steps`` steps (natively, GIL released) with the given or current contact force."""
-        if contact_force is not None:
-            self.contact_force = contact_force
-        self._stepper.advance(int(steps))
-        return self.contact_point()
+        if isinstance(steps, bool) or int(steps) != steps or steps < 0:
+            raise ValueError(f"steps = {steps!r}: must be a whole number >= 0")
+        with self._lock:
+            if contact_force is not None:
+                self.contact_force = contact_force
+            self._stepper.advance(int(steps))
+            return self.contact_point()
 
     def contact_point(self) -> ContactPoint:
-        return ContactPoint(*self._stepper.contact_point())
+        with self._lock:
+            return ContactPoint(*self._stepper.contact_point())
 
     def observe(self) -> dict[str, float | np.ndarray]:
         """Every output signal now (units as in ``catenary_rt.signals.SIGNALS``)."""
-        return self._stepper.observe()
+        with self._lock:
+            return self._stepper.observe()
 
     @property
     def dropper_switches(self) -> tuple[int, int]:

@@ -81,3 +81,12 @@ pub fn update_slack<'a>(
     }
     changed
 }
+
+/// Largest |tension| (N) of `(dropper, slack)` pairs at displacement `u` (NaN if one is NaN): the
+/// force half of the physical divergence check ([`crate::divergence`]).
+#[inline]
+pub fn largest_tension<'a>(droppers: impl Iterator<Item = (&'a Dropper, bool)>, u: &[f64]) -> f64 {
+    droppers.fold(0.0, |largest, (d, slack)| {
+        crate::integrate::nan_max(largest, d.tension(d.elongation.dot(u), slack).abs())
+    })
+}

@@ -49,6 +49,9 @@ pub enum ModelError {
     /// A system matrix could not be factored.
     #[error("{matrix}: {source}")]
     Factor { matrix: &'static str, source: crate::linalg::FactorError },
+    /// The run needs more memory than is available.
+    #[error("the run needs about {:.3} GB of memory, more than the {:.3} GB available: {advice}", needed_bytes * 1e-9, *available_bytes as f64 * 1e-9)]
+    Memory { needed_bytes: f64, available_bytes: u64, advice: String },
 }
 
 /// A time step that failed.
@@ -63,20 +66,4 @@ pub enum StepError {
     /// The scenario's duration has been simulated.
     #[error("the run is complete at step {step} (t = {time:.6} s)")]
     Finished { step: u64, time: f64 },
-}
-
-impl StepError {
-    /// `Diverged` when the largest displacement magnitude of the new state (m) is NaN or beyond
-    /// `limit` (m); the message says which. Formats only on failure (no allocation otherwise).
-    pub fn check_divergence(largest: f64, limit: f64, step: u64, time: f64) -> Result<(), StepError> {
-        if largest.is_nan() || largest > limit {
-            let reason = if largest.is_finite() {
-                format!("displacement {largest:.3e} m exceeds integrator.divergence_limit = {limit} m")
-            } else {
-                "the state is not finite".to_string()
-            };
-            return Err(StepError::Diverged { step, time, reason });
-        }
-        Ok(())
-    }
 }

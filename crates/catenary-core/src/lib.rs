@@ -6,14 +6,17 @@
 //! scenario ([`scenario`], TOML schema) -> mesh ([`mesh`]) -> elements ([`element`]) ->
 //! assembly ([`assemble`]) -> statics ([`statics`]) -> dynamics in the resting frame
 //! ([`resting`], with [`dropper`] laws and [`integrate`] Newmark on [`linalg`] banded LU) ->
-//! recording ([`record`]) -> run driver with timing ([`run`]).
+//! recording ([`record`]) -> run driver with timing ([`run`]). Every step is checked against
+//! physical bounds ([`divergence`]); a run's memory is estimated before it is built ([`memory`]).
 
 pub mod assemble;
+pub mod divergence;
 pub mod dropper;
 pub mod element;
 pub mod error;
 pub mod integrate;
 pub mod linalg;
+pub mod memory;
 pub mod mesh;
 pub mod moving;
 pub mod pantograph;

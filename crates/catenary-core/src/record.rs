@@ -1,7 +1,7 @@
 //! Recording of output signals into buffers allocated before the run.
 
 use crate::scenario::{Outputs, Signal};
-use crate::simulation::{Observation, Simulation};
+use crate::simulation::{Observation, OutputWidths, Simulation};
 
 /// One recorded signal: `samples x width` values, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,21 +27,38 @@ pub struct Recorder {
 }
 
 impl Recorder {
+    /// Steps between samples and samples kept for a run of `planned_steps` of `time_step` (s).
+    pub fn layout(outputs: &Outputs, time_step: f64, planned_steps: u64) -> (u64, usize) {
+        let every = outputs.sample_interval.map(|s| (s / time_step).round() as u64).unwrap_or(1).max(1);
+        (every, (planned_steps / every) as usize + 1)
+    }
+
+    /// Values per sample of `signal`.
+    pub fn width(signal: Signal, widths: OutputWidths) -> usize {
+        match signal {
+            Signal::SupportUplift => widths.supports,
+            Signal::DropperForce | Signal::DropperSlack | Signal::DropperPosition => widths.droppers,
+            Signal::ContactForce | Signal::PantographHeadDisplacement => widths.pantographs,
+            _ => 1,
+        }
+    }
+
+    /// Bytes the recorder of such a run reserves: the sample times and every channel.
+    pub fn bytes(outputs: &Outputs, time_step: f64, planned_steps: u64, widths: OutputWidths) -> f64 {
+        let (_, capacity) = Self::layout(outputs, time_step, planned_steps);
+        let per_sample: usize = 1 + outputs.signals().into_iter().map(|s| Self::width(s, widths)).sum::<usize>();
+        capacity as f64 * per_sample as f64 * std::mem::size_of::<f64>() as f64
+    }
+
     /// Sizes buffers for the planned run of `sim`.
     pub fn new(sim: &dyn Simulation, outputs: &Outputs) -> Recorder {
-        let every = outputs.sample_interval.map(|s| (s / sim.time_step()).round() as u64).unwrap_or(1).max(1);
-        let capacity = (sim.planned_steps() / every) as usize + 1;
+        let (every, capacity) = Self::layout(outputs, sim.time_step(), sim.planned_steps());
         let widths = sim.output_widths();
         let channels = outputs
             .signals()
             .into_iter()
             .map(|signal| {
-                let width = match signal {
-                    Signal::SupportUplift => widths.supports,
-                    Signal::DropperForce | Signal::DropperSlack | Signal::DropperPosition => widths.droppers,
-                    Signal::ContactForce | Signal::PantographHeadDisplacement => widths.pantographs,
-                    _ => 1,
-                };
+                let width = Self::width(signal, widths);
                 Channel { signal, width, values: Vec::with_capacity(capacity * width) }
             })
             .collect();

@@ -10,6 +10,8 @@
 //! the slack set differs from the one it was factored for.
 
 use crate::assemble::Structure;
+use crate::divergence::{PhysicalBounds, StepExtremes};
+use crate::dropper::largest_tension;
 use crate::dropper::{update_slack, Dropper};
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
@@ -43,6 +45,8 @@ pub struct RestingModel {
     pub pantograph: Option<PantographModel>,
     /// The step's M, C, K products (compact where the matrices allow).
     products: BeamProducts,
+    /// What a physically sound step stays within.
+    pub bounds: PhysicalBounds,
 }
 
 /// The evolving state.
@@ -95,14 +99,20 @@ pub struct RestingSimulation {
 }
 
 impl RestingModel {
-    /// Builds mesh, matrices and the static equilibrium from a validated scenario.
-    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+    /// The section's mesh: nodes at every mast and dropper, elements near the target length.
+    pub fn mesh_for(scenario: &Scenario) -> Mesh {
         let cat = &scenario.catenary;
         let mut required: Vec<f64> = (0..=cat.section_spans()).map(|k| k as f64 * cat.span_length).collect();
         for k in 0..cat.section_spans() {
             required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
         }
-        let mesh = Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length);
+        Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length)
+    }
+
+    /// Builds mesh, matrices and the static equilibrium from a validated scenario.
+    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+        let cat = &scenario.catenary;
+        let mesh = Self::mesh_for(scenario);
         let structure = Structure::assemble(cat, mesh, scenario.load.gravity);
         let lengths = dropper_lengths(&structure, cat)?;
         let statics = solve_statics(&structure, cat, &lengths)?;
@@ -134,7 +144,9 @@ impl RestingModel {
         }
         let pantograph = PantographModel::for_scenario(scenario)?;
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
+        let largest_static = statics.dropper_force.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         Ok(RestingModel {
+            bounds: PhysicalBounds::new(scenario, largest_static),
             products,
             pantograph,
             scenario: scenario.clone(),
@@ -386,7 +398,12 @@ impl RestingSimulation {
         }
         st.step = step;
         st.time = t_new;
-        StepError::check_divergence(largest, m.scenario.integrator.divergence_limit, step, t_new)
+        let extremes = StepExtremes {
+            displacement_m: largest,
+            dropper_force_n: largest_tension(m.droppers.iter().zip(st.dropper_slack.iter().copied()), &st.displacement),
+            contact_force_n: self.contacts.as_ref().map_or(0.0, |c| c.largest_contact_force()),
+        };
+        m.bounds.check(&extremes, step, t_new)
     }
 }
 

@@ -4,6 +4,7 @@
 use std::time::{Duration, Instant};
 
 use crate::error::{ModelError, StepError};
+use crate::memory::MemoryEstimate;
 use crate::record::Recorder;
 use crate::scenario::Scenario;
 use crate::simulation::{build, ActiveSetStatistics, Simulation};
@@ -46,6 +47,15 @@ pub struct Run {
 
 impl Run {
     pub fn new(scenario: &Scenario) -> Result<Run, ModelError> {
+        Self::with_memory_limit(scenario, None)
+    }
+
+    /// As [`Run::new`], refusing with `ModelError::Memory` a run estimated to need more than
+    /// `available_bytes` ([`MemoryEstimate`]) before allocating it.
+    pub fn with_memory_limit(scenario: &Scenario, available_bytes: Option<u64>) -> Result<Run, ModelError> {
+        if let Some(limit) = available_bytes {
+            MemoryEstimate::for_scenario(scenario).check(limit, true)?;
+        }
         let simulation = build(scenario)?;
         let mut recorder = Recorder::new(simulation.as_ref(), &scenario.outputs);
         recorder.observe(simulation.as_ref());

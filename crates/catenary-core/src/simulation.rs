@@ -151,7 +151,7 @@ pub struct LinearSystem {
 }
 
 /// A catenary simulation advanced step by step.
-pub trait Simulation: Send {
+pub trait Simulation: Send + Sync {
     fn frame(&self) -> Frame;
     fn dof_count(&self) -> usize;
     /// Time step dt (s).

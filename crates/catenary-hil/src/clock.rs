@@ -24,3 +24,11 @@ pub fn sleep_until(deadline_ns: u64) {
         }
     }
 }
+
+/// Spins on the monotonic clock until it reads `deadline_ns`: no scheduler wake-up in the
+/// latency, at the price of a whole core (busy-poll mode, for a dedicated, isolated CPU).
+pub fn spin_until(deadline_ns: u64) {
+    while now_ns() < deadline_ns {
+        std::hint::spin_loop();
+    }
+}

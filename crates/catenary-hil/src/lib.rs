@@ -3,10 +3,13 @@
 //! [`server`]: a fixed-rate UDP loop (absolute deadlines, no allocation, no Python) that answers a
 //! pantograph test rig's measured contact force with the contact-wire motion, every period.
 //! [`protocol`]: the versioned binary frames (docs/hil-protocol.md). [`rig`]: a virtual rig for
-//! development and CI. [`realtime`]: optional SCHED_FIFO, mlockall and CPU pinning.
+//! development and CI. [`realtime`]: optional SCHED_FIFO, mlockall and CPU pinning. [`auth`]:
+//! the optional shared-key frame tags. [`log`]: the server's per-period CSV log.
 
+pub mod auth;
 pub mod clock;
 pub mod histogram;
+pub mod log;
 pub mod protocol;
 pub mod realtime;
 pub mod rig;
@@ -23,6 +26,9 @@ pub enum HilError {
     Config(String),
     #[error("{0}")]
     Io(String),
+    /// The run would need more memory than the machine has.
+    #[error("{0}")]
+    Memory(String),
 }
 
 /// Checks a loop rate (Hz): 1 ..= 100 000.
@@ -31,5 +37,22 @@ pub fn check_rate(rate_hz: f64) -> Result<(), HilError> {
         Ok(())
     } else {
         Err(HilError::Config(format!("rate = {rate_hz} Hz is out of range: allowed 1 ..= 100000 Hz")))
+    }
+}
+
+/// Most periods one run may last: 2^40 (over three years at 10 kHz); beyond it counters and
+/// sizes would lose meaning.
+pub const MAX_PERIODS: f64 = (1u64 << 40) as f64;
+
+/// Checks that `seconds` at `rate_hz` is a number of periods the runtime can count.
+pub fn check_period_count(key: &str, seconds: f64, rate_hz: f64) -> Result<(), HilError> {
+    let periods = seconds * rate_hz;
+    if seconds.is_finite() && seconds >= 0.0 && periods <= MAX_PERIODS {
+        Ok(())
+    } else {
+        Err(HilError::Config(format!(
+            "{key} = {seconds} s is out of range: allowed 0 ..= {:.4e} s at {rate_hz} Hz",
+            MAX_PERIODS / rate_hz
+        )))
     }
 }

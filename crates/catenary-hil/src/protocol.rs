@@ -16,6 +16,8 @@ pub const OUTPUT_SIZE: usize = 72;
 
 /// Input command flag: re-initialise the model to its static state.
 pub const COMMAND_RESET: u16 = 1 << 0;
+/// Every command bit this version defines; a frame with any other bit set is rejected.
+pub const COMMANDS_DEFINED: u16 = COMMAND_RESET;
 
 /// Output status flags.
 pub mod status {
@@ -27,6 +29,10 @@ pub mod status {
     pub const OVERRUN: u16 = 1 << 2;
     /// Outputs are predicted over the configured loop delay.
     pub const COMPENSATED: u16 = 1 << 3;
+    /// The server has stopped (duration reached, signal): the last frame it sends this peer.
+    pub const STOPPED: u16 = 1 << 4;
+    /// Every status bit this version defines; a frame with any other bit set is rejected.
+    pub const DEFINED: u16 = WATCHDOG | DIVERGED | OVERRUN | COMPENSATED | STOPPED;
 }
 
 /// Why a datagram was not used.
@@ -45,10 +51,21 @@ pub enum Reject {
     Duplicate,
     /// Older than the newest frame used.
     OutOfOrder,
+    /// A reserved word, or a command / status bit this version does not define, is not zero.
+    ReservedBits,
+    /// The session authenticates frames and this one carries no tag (a plain-size frame).
+    Unauthenticated,
+    /// The authentication tag does not match (wrong key, or the frame was altered).
+    BadTag,
+    /// A contact force beyond the server's plausibility bound (`max_contact_force_n`).
+    ImplausibleForce,
 }
 
+/// Number of [`Reject`] reasons (the size of the counter arrays).
+pub const REJECT_REASONS: usize = 12;
+
 impl Reject {
-    pub const ALL: [Reject; 8] = [
+    pub const ALL: [Reject; REJECT_REASONS] = [
         Reject::Truncated,
         Reject::Oversized,
         Reject::WrongMagic,
@@ -57,6 +74,10 @@ impl Reject {
         Reject::NonFinite,
         Reject::Duplicate,
         Reject::OutOfOrder,
+        Reject::ReservedBits,
+        Reject::Unauthenticated,
+        Reject::BadTag,
+        Reject::ImplausibleForce,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -68,6 +89,10 @@ impl Reject {
             Reject::NonFinite => "non_finite",
             Reject::Duplicate => "duplicate",
             Reject::OutOfOrder => "out_of_order",
+            Reject::ReservedBits => "reserved_bits",
+            Reject::Unauthenticated => "unauthenticated",
+            Reject::BadTag => "bad_tag",
+            Reject::ImplausibleForce => "implausible_force",
         }
     }
     pub fn index(self) -> usize {
@@ -75,7 +100,7 @@ impl Reject {
     }
 
     /// Counters indexed by [`Reject::index`] as a name -> count map (for the statistics; allocates).
-    pub fn named_counts(counts: &[u64; 8]) -> std::collections::BTreeMap<&'static str, u64> {
+    pub fn named_counts(counts: &[u64; REJECT_REASONS]) -> std::collections::BTreeMap<&'static str, u64> {
         Reject::ALL.iter().map(|r| (r.name(), counts[r.index()])).collect()
     }
 }
@@ -158,6 +183,9 @@ fn seal(out: &mut [u8], size: usize) {
 impl InputFrame {
     pub fn decode(bytes: &[u8]) -> Result<InputFrame, Reject> {
         check(bytes, INPUT_SIZE, INPUT_MAGIC)?;
+        if u16_at(bytes, 6) & !COMMANDS_DEFINED != 0 || u32_at(bytes, 12) != 0 || u32_at(bytes, 48) != 0 {
+            return Err(Reject::ReservedBits);
+        }
         let frame = InputFrame {
             flags: u16_at(bytes, 6),
             sequence: u32_at(bytes, 8),
@@ -189,6 +217,9 @@ impl InputFrame {
 impl OutputFrame {
     pub fn decode(bytes: &[u8]) -> Result<OutputFrame, Reject> {
         check(bytes, OUTPUT_SIZE, OUTPUT_MAGIC)?;
+        if u16_at(bytes, 6) & !status::DEFINED != 0 || u32_at(bytes, 64) != 0 {
+            return Err(Reject::ReservedBits);
+        }
         let frame = OutputFrame {
             status: u16_at(bytes, 6),
             sequence: u32_at(bytes, 8),

@@ -14,7 +14,42 @@ pub struct RealtimeOptions {
     pub cpu: Option<usize>,
 }
 
-/// Applies the measures to the calling thread; returns one warning per measure refused.
+impl RealtimeOptions {
+    /// Checks the values before anything is applied: a priority SCHED_FIFO has, a CPU this
+    /// machine has (CPU_SET would write outside its set for a larger number).
+    pub fn check(&self) -> Result<(), crate::HilError> {
+        if let Some(p) = self.fifo_priority {
+            if !(1..=99).contains(&p) {
+                return Err(crate::HilError::Config(format!("fifo_priority = {p} is out of range: allowed 1 ..= 99")));
+            }
+        }
+        if let Some(cpu) = self.cpu {
+            // SAFETY: sysconf takes a constant name and returns a count (or -1).
+            let configured = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_CONF) }.max(1) as usize;
+            let limit = configured.min(libc::CPU_SETSIZE as usize);
+            if cpu >= limit {
+                return Err(crate::HilError::Config(format!(
+                    "cpu = {cpu} is out of range: allowed 0 ..= {} (this machine's CPUs)",
+                    limit - 1
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Page faults of the calling thread so far: (minor, major).
+pub fn page_faults() -> (u64, u64) {
+    // SAFETY: a zeroed rusage is valid to write to; RUSAGE_THREAD is the calling thread.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut usage) } != 0 {
+        return (0, 0);
+    }
+    (usage.ru_minflt as u64, usage.ru_majflt as u64)
+}
+
+/// Applies the measures to the calling thread; returns one warning per measure refused. The
+/// options must have passed [`RealtimeOptions::check`].
 pub fn apply(options: &RealtimeOptions) -> Vec<String> {
     let mut warnings = Vec::new();
     let errno = || std::io::Error::last_os_error();

@@ -15,16 +15,24 @@ use catenary_core::pantograph::{PantographModel, PantographState};
 use catenary_core::scenario::PantographSpec;
 use serde::Serialize;
 
+use crate::auth::{Authenticator, TAG_SIZE};
 use crate::clock::{now_ns, sleep_until};
 use crate::histogram::{Histogram, Percentiles};
-use crate::protocol::{sequence_distance, status, InputFrame, OutputFrame, Reject, INPUT_SIZE};
+use crate::protocol::{
+    sequence_distance, status, InputFrame, OutputFrame, Reject, INPUT_SIZE, OUTPUT_SIZE, REJECT_REASONS,
+};
 use crate::realtime::{apply, RealtimeOptions};
 use crate::HilError;
 
+/// Signals recorded per period (the fields of [`RigRecord`]).
+const RECORDED_SIGNALS: usize = 6;
+
 /// Rig settings.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct RigConfig {
     pub connect: SocketAddr,
+    /// Local address to send from (a fixed port for a server's `--peer`); None: an ephemeral port.
+    pub local: Option<SocketAddr>,
     pub rate_hz: f64,
     /// Recorded run length after the first answer (s).
     pub duration_s: f64,
@@ -44,6 +52,21 @@ pub struct RigConfig {
     pub sensor_noise_n: f64,
     pub seed: u64,
     pub realtime: RealtimeOptions,
+    /// Frame authentication (the server's shared key), or none.
+    pub auth: Authenticator,
+    /// Give up when the server has not answered this long (s) after the start ...
+    pub connect_timeout_s: f64,
+    /// ... or stops answering for this long (s) after its first answer.
+    pub answer_timeout_s: f64,
+    /// Refuse a record larger than this (bytes; None: no limit but the address space).
+    pub memory_limit_bytes: Option<u64>,
+}
+
+impl RigConfig {
+    /// The record's size for the configured duration (bytes).
+    pub fn record_bytes(&self) -> f64 {
+        ((self.duration_s * self.rate_hz).ceil() + 1.0) * (RECORDED_SIGNALS * std::mem::size_of::<f64>()) as f64
+    }
 }
 
 /// What the rig recorded, one entry per period after the first answer.
@@ -78,6 +101,9 @@ pub struct RigStatistics {
     pub answers_diverged: u64,
     pub compensated: bool,
     pub warnings: Vec<String>,
+    /// Why the rig stopped: "duration", "signal", "server_stopped" (its last frame said so),
+    /// "server_silent" (no answer for `answer_timeout_s`) or "no_server" (no answer within
+    /// `connect_timeout_s` of the start).
     pub stopped_by: &'static str,
 }
 
@@ -90,20 +116,45 @@ pub struct Rig {
 impl Rig {
     pub fn new(config: RigConfig) -> Result<Self, HilError> {
         crate::check_rate(config.rate_hz)?;
-        for (key, value) in [
-            ("duration", config.duration_s),
-            ("delay", config.actuator_delay_s),
-            ("lag", config.actuator_lag_s),
-            ("noise", config.sensor_noise_n),
+        for (key, value, unit) in [
+            ("duration", config.duration_s, "s"),
+            ("delay", config.actuator_delay_s, "s"),
+            ("lag", config.actuator_lag_s, "s"),
+            ("noise", config.sensor_noise_n, "N"),
+            ("connect_timeout", config.connect_timeout_s, "s"),
+            ("answer_timeout", config.answer_timeout_s, "s"),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0")));
+                return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0 {unit}")));
             }
         }
+        crate::check_period_count("duration", config.duration_s, config.rate_hz)?;
+        crate::check_period_count("delay", config.actuator_delay_s, config.rate_hz)?;
+        if let Some(limit) = config.memory_limit_bytes {
+            let needed = config.record_bytes();
+            if needed > limit as f64 {
+                return Err(HilError::Memory(format!(
+                    "duration = {} s at {} Hz needs {:.3} GB for the rig's record, more than the {:.3} GB available",
+                    config.duration_s,
+                    config.rate_hz,
+                    needed * 1e-9,
+                    limit as f64 * 1e-9
+                )));
+            }
+        }
+        config.realtime.check()?;
         let dt = 1.0 / config.rate_hz;
         let model = PantographModel::build(&config.pantograph, &config.scheme, dt, config.speed)
             .map_err(|e| HilError::Config(format!("pantograph: {e}")))?;
-        let socket = UdpSocket::bind("0.0.0.0:0").map_err(|e| HilError::Io(e.to_string()))?;
+        // The local address of the server's family and scope; a connected socket only receives
+        // the server's datagrams.
+        let local: SocketAddr = config.local.unwrap_or(match config.connect {
+            SocketAddr::V4(a) if a.ip().is_loopback() => "127.0.0.1:0".parse().expect("literal"),
+            SocketAddr::V4(_) => "0.0.0.0:0".parse().expect("literal"),
+            SocketAddr::V6(a) if a.ip().is_loopback() => "[::1]:0".parse().expect("literal"),
+            SocketAddr::V6(_) => "[::]:0".parse().expect("literal"),
+        });
+        let socket = UdpSocket::bind(local).map_err(|e| HilError::Io(format!("bind {local}: {e}")))?;
         socket.connect(config.connect).map_err(|e| HilError::Io(format!("connect {}: {e}", config.connect)))?;
         socket.set_nonblocking(true).map_err(|e| HilError::Io(e.to_string()))?;
         Ok(Rig { config, socket, model })
@@ -125,7 +176,7 @@ impl Rig {
             head_displacement: Vec::with_capacity(capacity),
         };
         let mut stats = RigStatistics { rate_hz: c.rate_hz, warnings: apply(&c.realtime), ..Default::default() };
-        let mut rejected = [0u64; 8];
+        let mut rejected = [0u64; REJECT_REASONS];
         let delay_periods = (c.actuator_delay_s * c.rate_hz).round() as usize;
         let mut delay_line = vec![0.0; delay_periods + 1];
         let lag = if c.actuator_lag_s > 0.0 { 1.0 - (-dt / c.actuator_lag_s).exp() } else { 1.0 };
@@ -138,12 +189,27 @@ impl Rig {
         let mut sequence = 0u32;
         let mut step = 0usize;
         let mut buffer = [0u8; 2048];
-        let mut out = [0u8; INPUT_SIZE];
+        let mut out = [0u8; INPUT_SIZE + TAG_SIZE];
         let mut deadline = now_ns() + period_ns;
+        let mut last_answer_period = 0u64;
+        let connect_periods = (c.connect_timeout_s * c.rate_hz).ceil() as u64;
+        let answer_periods = (c.answer_timeout_s * c.rate_hz).ceil() as u64;
         stats.stopped_by = "signal";
         while !stop.load(Ordering::Relaxed) {
             if record.time.len() >= capacity {
                 stats.stopped_by = "duration";
+                break;
+            }
+            if newest.is_some_and(|n| n.status & status::STOPPED != 0) {
+                stats.stopped_by = "server_stopped";
+                break;
+            }
+            if newest.is_none() && stats.periods >= connect_periods {
+                stats.stopped_by = "no_server";
+                break;
+            }
+            if newest.is_some() && stats.periods - last_answer_period > answer_periods {
+                stats.stopped_by = "server_silent";
                 break;
             }
             sleep_until(deadline);
@@ -152,7 +218,7 @@ impl Rig {
             stats.periods += 1;
             let mut fresh = false;
             while let Ok(len) = self.socket.recv(&mut buffer) {
-                match OutputFrame::decode(&buffer[..len]) {
+                match c.auth.open(&buffer[..len], OUTPUT_SIZE).and_then(OutputFrame::decode) {
                     Ok(f) => {
                         if newest.is_some_and(|n| sequence_distance(f.sequence, n.sequence) <= 0) {
                             rejected[Reject::OutOfOrder.index()] += 1;
@@ -165,6 +231,7 @@ impl Rig {
                         stats.compensated |= f.status & status::COMPENSATED != 0;
                         newest = Some(f);
                         fresh = true;
+                        last_answer_period = stats.periods;
                     }
                     Err(reason) => rejected[reason.index()] += 1,
                 }
@@ -219,6 +286,7 @@ impl Rig {
             };
             sequence = sequence.wrapping_add(1);
             let head_velocity = state.as_ref().map_or(0.0, |p| p.velocity[0]);
+            let mut frame = [0u8; INPUT_SIZE];
             InputFrame {
                 flags: 0,
                 sequence,
@@ -227,8 +295,10 @@ impl Rig {
                 head_position: head,
                 head_velocity,
             }
-            .encode(&mut out);
-            let _ = self.socket.send(&out); // a refused send (server not up yet) is retried next period
+            .encode(&mut frame);
+            out[..INPUT_SIZE].copy_from_slice(&frame);
+            let len = c.auth.seal(&mut out, INPUT_SIZE);
+            let _ = self.socket.send(&out[..len]); // a refused send (server not up yet) is retried next period
             deadline += period_ns;
             let done = now_ns();
             if done > deadline {

@@ -1,5 +1,6 @@
 //! The server's period allocates nothing: a counting allocator (per thread) around a thousand
-//! periods of the loop with a client streaming valid and invalid frames from another thread.
+//! periods of the loop with a client streaming valid and invalid frames from another thread, and a
+//! stranger's frames from a second socket.
 
 use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -31,6 +32,9 @@ fn server_period_does_not_allocate() {
         let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
         socket.connect(address).unwrap();
         socket.set_nonblocking(true).unwrap();
+        // A stranger on another socket: valid frames the session must drop (counted as foreign).
+        let stranger = UdpSocket::bind("127.0.0.1:0").unwrap();
+        stranger.connect(address).unwrap();
         let mut sequence = 0u32;
         let mut buf = [0u8; 256];
         while !client_done.load(Ordering::Relaxed) {
@@ -52,6 +56,19 @@ fn server_period_does_not_allocate() {
                 b[20] ^= 1;
             }
             let _ = socket.send(&b);
+            if sequence > 10 && sequence % 3 == 0 {
+                let mut foreign = [0u8; INPUT_SIZE];
+                InputFrame {
+                    flags: 1,
+                    sequence: sequence + 1_000_000,
+                    send_time_ns: 0,
+                    contact_force: 1e5,
+                    head_position: 0.0,
+                    head_velocity: 0.0,
+                }
+                .encode(&mut foreign);
+                let _ = stranger.send(&foreign);
+            }
             while socket.recv(&mut buf).is_ok() {}
             let pause = if sequence % 500 == 0 { 40 } else { 1 };
             std::thread::sleep(Duration::from_millis(pause));
@@ -72,5 +89,6 @@ fn server_period_does_not_allocate() {
     let _ = std::fs::remove_file(dir);
     assert!(stats.model_steps > 1000 && stats.frames.used > 500, "{stats:?}");
     assert!(stats.frames.rejected["bad_crc"] > 10 && stats.watchdog_engagements >= 1, "{stats:?}");
+    assert!(stats.frames.foreign > 100 && stats.resets == 0, "{stats:?}");
     assert_eq!(during, 0, "{during} allocations in 1500 periods");
 }

@@ -1,6 +1,6 @@
 //! Fault injection over loopback: a client sends every kind of bad frame; the server keeps its
 //! rate, counts each rejection under its reason, never crashes; the watchdog engages and recovers;
-//! a diverging model is reported and recovers on a reset command. Behaviour and counters only: no
+//! a diverging model is reported, answers its static state and recovers on a reset command. Behaviour and counters only: no
 //! latency bound is asserted (shared CI machine).
 
 use std::net::UdpSocket;
@@ -68,6 +68,8 @@ fn every_fault_is_counted_and_none_is_fatal() {
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), rate);
     config.duration_s = Some(duration);
     config.watchdog_periods = 50;
+    // No plausibility bound: this test drives the model into divergence with an absurd force.
+    config.max_contact_force_n = Some(f64::MAX);
     let mut server = Server::new(config, &scenario()).unwrap();
     let address = server.local_addr();
     let started = Instant::now();
@@ -151,7 +153,11 @@ fn every_fault_is_counted_and_none_is_fatal() {
     assert!(diverged_seen && answers_while_diverged >= 10 && healthy_again);
     assert!(stats.divergences >= 1 && stats.resets == 1);
     assert_eq!(stats.stopped_by, "duration");
-    assert_eq!(stats.model_steps, (duration * rate) as u64);
+    // The duration counts from the start (periods executed or missed), the model's steps only
+    // while it ran: not while waiting for the first frame, nor while diverged.
+    assert_eq!(stats.periods + stats.missed_periods, (duration * rate) as u64);
+    assert!(stats.model_steps < stats.periods, "{} steps of {} periods", stats.model_steps, stats.periods);
+    assert!(stats.divergence.as_deref().is_some_and(|d| d.contains("blow-up at step")), "{:?}", stats.divergence);
     // The rate was kept: with absolute deadlines every deadline of the loop's life is either
     // executed or counted missed, so (periods + missed) / wall time is the rate (a count, not a
     // latency bound); and the server lived about as long as the test (no stall).

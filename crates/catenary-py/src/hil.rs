@@ -3,11 +3,12 @@
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
+use catenary_hil::auth::Authenticator;
 use catenary_hil::realtime::RealtimeOptions;
 use catenary_hil::rig::{Rig, RigConfig};
 use catenary_hil::server::{Server, ServerConfig};
 use catenary_hil::HilError;
-use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -19,12 +20,18 @@ fn hil_error(py: Python<'_>, e: &HilError) -> PyErr {
         HilError::Model(m) => model_error(py, m),
         HilError::Config(m) => PyValueError::new_err(m.clone()),
         HilError::Io(m) => PyOSError::new_err(m.clone()),
+        HilError::Memory(m) => PyMemoryError::new_err(m.clone()),
     }
 }
 
-fn address(text: &str) -> PyResult<std::net::SocketAddr> {
-    text.parse()
-        .map_err(|_| PyValueError::new_err(format!("address = {text:?}: expected HOST:PORT, e.g. 127.0.0.1:50000")))
+/// `HOST:PORT` (a name resolves to its first address).
+fn address(key: &str, text: &str) -> PyResult<std::net::SocketAddr> {
+    use std::net::ToSocketAddrs;
+    let bad = || PyValueError::new_err(format!("{key} = {text:?}: expected HOST:PORT, e.g. 127.0.0.1:50000"));
+    if let Ok(a) = text.parse() {
+        return Ok(a);
+    }
+    text.to_socket_addrs().map_err(|_| bad())?.next().ok_or_else(bad)
 }
 
 /// Runs `f` with SIGINT and SIGTERM setting a stop flag instead of killing the process.
@@ -50,11 +57,19 @@ fn realtime(fifo_priority: Option<i32>, lock_memory: bool, cpu: Option<usize>) -
     RealtimeOptions { fifo_priority, lock_memory, cpu }
 }
 
+fn authenticator(py: Python<'_>, key_file: Option<std::path::PathBuf>) -> PyResult<Authenticator> {
+    match key_file {
+        Some(path) => Authenticator::from_key_file(&path).map_err(|e| hil_error(py, &e)),
+        None => Ok(Authenticator::none()),
+    }
+}
+
 /// Runs the HiL server; returns its statistics as JSON. `ready` (optional) is called with the bound
 /// address before the loop starts.
 #[pyfunction]
 #[pyo3(signature = (text, overrides, bind, rate_hz, duration_s=None, watchdog_periods=50, safe_ramp_s=0.5,
-    compensate_delay_s=0.0, fifo_priority=None, lock_memory=false, cpu=None, log_path=None, ready=None))]
+    compensate_delay_s=0.0, fifo_priority=None, lock_memory=false, cpu=None, log_path=None, ready=None, peer=None,
+    max_contact_force_n=None, key_file=None, busy_poll=false, memory_limit_bytes=None))]
 #[allow(clippy::too_many_arguments)] // the command line's options, one each
 pub fn serve(
     py: Python<'_>,
@@ -71,22 +86,25 @@ pub fn serve(
     cpu: Option<usize>,
     log_path: Option<std::path::PathBuf>,
     ready: Option<Bound<'_, PyAny>>,
+    peer: Option<&str>,
+    max_contact_force_n: Option<f64>,
+    key_file: Option<std::path::PathBuf>,
+    busy_poll: bool,
+    memory_limit_bytes: Option<u64>,
 ) -> PyResult<String> {
     let scenario = parse(py, text, overrides)?;
-    let mut config = ServerConfig::new(address(bind)?, rate_hz);
+    let mut config = ServerConfig::new(address("bind", bind)?, rate_hz);
     config.duration_s = duration_s;
     config.watchdog_periods = watchdog_periods;
     config.safe_ramp_s = safe_ramp_s;
     config.compensate_delay_s = compensate_delay_s;
     config.realtime = realtime(fifo_priority, lock_memory, cpu);
     config.log_path = log_path;
-    for (key, value) in
-        [("duration", duration_s.unwrap_or(1.0)), ("safe_ramp", safe_ramp_s), ("compensate", compensate_delay_s)]
-    {
-        if !(value.is_finite() && value >= 0.0) {
-            return Err(PyValueError::new_err(format!("{key} = {value} is out of range: allowed >= 0 s")));
-        }
-    }
+    config.peer = peer.map(|p| address("peer", p)).transpose()?;
+    config.max_contact_force_n = max_contact_force_n;
+    config.auth = authenticator(py, key_file)?;
+    config.busy_poll = busy_poll;
+    config.memory_limit_bytes = memory_limit_bytes;
     let mut server = py.detach(|| Server::new(config, &scenario)).map_err(|e| hil_error(py, &e))?;
     if let Some(callback) = ready {
         callback.call1((server.local_addr().to_string(),))?;
@@ -98,7 +116,8 @@ pub fn serve(
 /// Runs the virtual rig against a server; returns (statistics JSON, record arrays).
 #[pyfunction]
 #[pyo3(signature = (text, overrides, connect, rate_hz, duration_s, actuator_delay_s=0.0, actuator_lag_s=0.0,
-    compensate=false, sensor_noise_n=0.0, seed=1, fifo_priority=None, lock_memory=false, cpu=None))]
+    compensate=false, sensor_noise_n=0.0, seed=1, fifo_priority=None, lock_memory=false, cpu=None, key_file=None,
+    connect_timeout_s=10.0, answer_timeout_s=1.0, memory_limit_bytes=None, bind=None))]
 #[allow(clippy::too_many_arguments)] // the command line's options, one each
 pub fn rig<'py>(
     py: Python<'py>,
@@ -115,13 +134,19 @@ pub fn rig<'py>(
     fifo_priority: Option<i32>,
     lock_memory: bool,
     cpu: Option<usize>,
+    key_file: Option<std::path::PathBuf>,
+    connect_timeout_s: f64,
+    answer_timeout_s: f64,
+    memory_limit_bytes: Option<u64>,
+    bind: Option<&str>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
     let scenario = parse(py, text, overrides)?;
     let pantograph = scenario.pantograph.clone().ok_or_else(|| {
         PyValueError::new_err("the rig's scenario needs a [pantograph] table (the pantograph on the rig)")
     })?;
     let config = RigConfig {
-        connect: address(connect)?,
+        connect: address("connect", connect)?,
+        local: bind.map(|b| address("bind", b)).transpose()?,
         rate_hz,
         duration_s,
         pantograph,
@@ -133,6 +158,10 @@ pub fn rig<'py>(
         sensor_noise_n,
         seed,
         realtime: realtime(fifo_priority, lock_memory, cpu),
+        auth: authenticator(py, key_file)?,
+        connect_timeout_s,
+        answer_timeout_s,
+        memory_limit_bytes,
     };
     let mut rig = Rig::new(config).map_err(|e| hil_error(py, &e))?;
     let (stats, record) = with_stop_signals(py, |stop| rig.run(stop))?;

@@ -3,6 +3,7 @@
 
 mod hil;
 
+use catenary_core::memory::MemoryEstimate;
 use catenary_core::run::Run;
 use catenary_core::scenario::{builtin, Frame, Signal};
 use catenary_core::simulation::{build, Observation, Simulation};
@@ -28,6 +29,12 @@ create_exception!(
 );
 create_exception!(
     _core,
+    CatenaryMemoryError,
+    CatenaryModelError,
+    "A run that needs more memory than the machine has; the message says what to reduce."
+);
+create_exception!(
+    _core,
     CatenaryStepError,
     CatenaryError,
     "A time step failed (numerical blow-up); `.step` and `.time` say where."
@@ -42,8 +49,46 @@ fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
 fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
     match e {
         ModelError::Scenario(s) => scenario_error(py, s),
+        ModelError::Memory { .. } => CatenaryMemoryError::new_err(e.to_string()),
         other => CatenaryModelError::new_err(other.to_string()),
     }
+}
+
+/// Longest stretch (s) a native stepping call runs before it looks for a pending signal
+/// (Ctrl-C, SIGTERM): the call then returns the interrupt with the steps done kept.
+const SIGNAL_CHECK_SECONDS: f64 = 0.1;
+
+/// Runs `step` up to `steps` times with the GIL released, returning to Python every
+/// [`SIGNAL_CHECK_SECONDS`] to honour signals. Returns the steps taken.
+fn step_interruptibly(
+    py: Python<'_>,
+    steps: u64,
+    mut step: impl FnMut(u64) -> Result<u64, StepError> + Send,
+) -> PyResult<u64> {
+    let mut done = 0;
+    while done < steps {
+        let todo = steps - done;
+        let taken = py
+            .detach(|| {
+                let started = std::time::Instant::now();
+                let mut taken = 0;
+                while taken < todo && started.elapsed().as_secs_f64() < SIGNAL_CHECK_SECONDS {
+                    let n = step((todo - taken).min(64))?;
+                    if n == 0 {
+                        break;
+                    }
+                    taken += n;
+                }
+                Ok(taken)
+            })
+            .map_err(|e| step_error(py, &e))?;
+        done += taken;
+        if taken == 0 {
+            break;
+        }
+        py.check_signals()?;
+    }
+    Ok(done)
 }
 
 fn step_error(py: Python<'_>, e: &StepError) -> PyErr {
@@ -111,7 +156,7 @@ fn signal_info() -> Vec<(&'static str, &'static str, &'static str)> {
 }
 
 /// A batch run of a scenario, advanced in chunks.
-#[pyclass(name = "Run", module = "catenary_rt._core", unsendable)]
+#[pyclass(name = "Run", module = "catenary_rt._core")]
 struct PyRun {
     run: Run,
     warnings: Vec<String>,
@@ -131,18 +176,20 @@ fn set_arrays(py: Python<'_>, d: &Bound<'_, PyDict>, arrays: &[(&str, &Vec<f64>)
 
 #[pymethods]
 impl PyRun {
+    /// `memory_limit`: refuse a run estimated to need more bytes than this.
     #[new]
-    #[pyo3(signature = (text, overrides=Vec::new()))]
-    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Self> {
+    #[pyo3(signature = (text, overrides=Vec::new(), memory_limit=None))]
+    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>, memory_limit: Option<u64>) -> PyResult<Self> {
         let scenario = parse(py, text, overrides)?;
-        let run = py.detach(|| Run::new(&scenario)).map_err(|e| model_error(py, &e))?;
+        let run = py.detach(|| Run::with_memory_limit(&scenario, memory_limit)).map_err(|e| model_error(py, &e))?;
         Ok(PyRun { run, warnings: scenario.warnings() })
     }
 
-    /// Advances up to `max_steps` steps with the GIL released; returns the steps taken.
+    /// Advances up to `max_steps` steps with the GIL released; returns the steps taken. A signal
+    /// (Ctrl-C) raises its exception within 0.1 s, the steps done kept.
     fn advance(&mut self, py: Python<'_>, max_steps: u64) -> PyResult<u64> {
         let run = &mut self.run;
-        py.detach(|| run.advance(max_steps)).map_err(|e| step_error(py, &e))
+        step_interruptibly(py, max_steps.min(run.remaining()), |n| run.advance(n))
     }
 
     #[getter]
@@ -235,7 +282,7 @@ fn describe<'py>(py: Python<'py>, sim: &dyn Simulation) -> PyResult<Bound<'py, P
 }
 
 /// Step-wise simulation for co-simulation: set the contact force, advance, read the contact point.
-#[pyclass(name = "Stepper", module = "catenary_rt._core", unsendable)]
+#[pyclass(name = "Stepper", module = "catenary_rt._core")]
 struct PyStepper {
     sim: Box<dyn Simulation>,
     observation: Observation,
@@ -243,20 +290,25 @@ struct PyStepper {
 
 #[pymethods]
 impl PyStepper {
+    /// `memory_limit`: refuse a model estimated to need more bytes than this.
     #[new]
-    #[pyo3(signature = (text, overrides=Vec::new()))]
-    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>) -> PyResult<Self> {
+    #[pyo3(signature = (text, overrides=Vec::new(), memory_limit=None))]
+    fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>, memory_limit: Option<u64>) -> PyResult<Self> {
         let scenario = parse(py, text, overrides)?;
+        if let Some(limit) = memory_limit {
+            MemoryEstimate::for_scenario(&scenario).check(limit, false).map_err(|e| model_error(py, &e))?;
+        }
         let sim = py.detach(|| build(&scenario)).map_err(|e| model_error(py, &e))?;
         let observation = Observation::with_widths(sim.output_widths());
         Ok(PyStepper { sim, observation })
     }
 
-    /// Advances `steps` steps natively (GIL released) with the current contact force.
+    /// Advances `steps` steps natively (GIL released) with the current contact force. A signal
+    /// (Ctrl-C) raises its exception within 0.1 s, the steps done kept.
     #[pyo3(signature = (steps=1))]
-    fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+    fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<u64> {
         let sim = &mut self.sim;
-        py.detach(|| (0..steps).try_for_each(|_| sim.step())).map_err(|e| step_error(py, &e))
+        step_interruptibly(py, steps, |n| (0..n).try_for_each(|_| sim.step()).map(|_| n))
     }
 
     #[getter]
@@ -392,6 +444,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CatenaryError", m.py().get_type::<CatenaryError>())?;
     m.add("ScenarioError", m.py().get_type::<CatenaryScenarioError>())?;
     m.add("ModelError", m.py().get_type::<CatenaryModelError>())?;
+    m.add("MemoryError", m.py().get_type::<CatenaryMemoryError>())?;
     m.add("StepError", m.py().get_type::<CatenaryStepError>())?;
     Ok(())
 }

@@ -18,7 +18,8 @@ pub mod periodic;
 pub mod sponge;
 pub mod travelling;
 
-use crate::dropper::update_slack;
+use crate::divergence::{PhysicalBounds, StepExtremes};
+use crate::dropper::{largest_tension, update_slack};
 use crate::element::beam::beam_element;
 use crate::element::point::SparseVector;
 use crate::error::{ModelError, StepError};
@@ -68,6 +69,8 @@ pub struct MovingModel {
     contact_point: SparseVector,
     /// The pantograph design, when the scenario has one (else `load.force` is prescribed).
     pub pantograph_model: Option<PantographModel>,
+    /// What a physically sound step stays within.
+    pub bounds: PhysicalBounds,
 }
 
 impl MovingModel {
@@ -83,13 +86,20 @@ impl MovingModel {
 }
 
 impl MovingModel {
+    /// The domain's uniform mesh, centred on the pantograph.
+    pub fn mesh_for(scenario: &Scenario) -> Mesh {
+        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let half = 0.5 * spec.domain_length();
+        let elements = ((spec.domain_length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
+        let pantograph = scenario.load.start_position;
+        Mesh::uniform(pantograph - half, pantograph + half, elements)
+    }
+
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
-        let half = 0.5 * spec.domain_length();
-        let elements = ((spec.domain_length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
-        let mesh = Mesh::uniform(pantograph - half, pantograph + half, elements);
+        let mesh = Self::mesh_for(scenario);
         let n = mesh.dof_count();
         let speed = scenario.load.speed;
         let mut mass = BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
@@ -153,7 +163,9 @@ impl MovingModel {
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
+        let largest_static = statics.force.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         Ok(MovingModel {
+            bounds: PhysicalBounds::new(scenario, largest_static),
             pantograph_model,
             scenario: scenario.clone(),
             spec,
@@ -525,7 +537,14 @@ impl MovingSimulation {
         }
         st.step = step;
         st.time = t_new;
-        StepError::check_divergence(largest, m.scenario.integrator.divergence_limit, step, t_new)
+        let supports = &self.supports;
+        let droppers = supports.droppers.iter().map(|d| (&d.law, supports.ring_slack[d.slot]));
+        let extremes = StepExtremes {
+            displacement_m: largest,
+            dropper_force_n: largest_tension(droppers, &st.displacement),
+            contact_force_n: self.contacts.as_ref().map_or(0.0, |c| c.largest_contact_force()),
+        };
+        m.bounds.check(&extremes, step, t_new)
     }
 }
 

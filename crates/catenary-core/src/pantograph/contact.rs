@@ -48,6 +48,12 @@ pub struct Contacts {
 }
 
 impl Contacts {
+    /// Largest |contact force| of the pantographs now (N; NaN if one is NaN).
+    #[inline]
+    pub fn largest_contact_force(&self) -> f64 {
+        self.pantographs.iter().fold(0.0, |a, p| crate::integrate::nan_max(a, p.contact_force.abs()))
+    }
+
     /// `count` pantographs at rest pressing on static wire heights `wire_heights` (m), coupled to a
     /// catenary with `dofs` unknowns.
     pub fn new(model: PantographModel, wire_heights: &[f64], dofs: usize) -> Self {

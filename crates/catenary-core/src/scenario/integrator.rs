@@ -42,6 +42,11 @@ pub struct Integrator {
     /// A displacement beyond this magnitude (m) is reported as numerical blow-up.
     #[serde(default = "default_divergence_limit")]
     pub divergence_limit: f64,
+    /// A dropper tension or contact force beyond this multiple of the reference force (the larger
+    /// of the largest static dropper tension and the static contact force, N) is reported as
+    /// blow-up (dimensionless; the built-in scenarios peak below 2.6).
+    #[serde(default = "default_divergence_force_factor")]
+    pub divergence_force_factor: f64,
     /// Most active-set iterations per step for one-sided droppers before the step is accepted with
     /// the last set (counted in the run statistics).
     #[serde(default = "default_active_set_iterations")]
@@ -52,6 +57,9 @@ fn default_scheme() -> Scheme {
     Scheme::AverageAcceleration
 }
 fn default_divergence_limit() -> f64 {
+    10.0
+}
+fn default_divergence_force_factor() -> f64 {
     10.0
 }
 fn default_active_set_iterations() -> u32 {

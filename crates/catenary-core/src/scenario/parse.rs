@@ -41,8 +41,20 @@ fn set_dotted(table: &mut toml::Table, key: &str, value: &str) -> Result<(), Sce
         current.remove(parts[parts.len() - 1]);
         return Ok(());
     }
+    if value.contains(['\n', '\r']) {
+        return Err(ScenarioError::Invalid {
+            key: key.into(),
+            message: format!("the value {value:?} spans several lines: an override is one TOML value on one line"),
+        });
+    }
     let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
-        Ok(mut t) => t.remove("v").expect("just parsed"),
+        Ok(mut t) if t.len() == 1 => t.remove("v").expect("just parsed"),
+        Ok(_) => {
+            return Err(ScenarioError::Invalid {
+                key: key.into(),
+                message: format!("the value {value:?} is more than one TOML value"),
+            })
+        }
         Err(_) => toml::Value::String(value.to_string()),
     };
     if parts.iter().any(|p| p.is_empty()) {

@@ -7,11 +7,21 @@ use crate::ScenarioError;
 
 type Check = Result<(), ScenarioError>;
 
+/// A number as a reader writes it: plain in the usual range, with an exponent outside it
+/// (1e30, not thirty-one digits).
+fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 fn positive(key: &str, value: f64, unit: &str) -> Check {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::out_of_range(key, value, format!("> 0 {unit}")))
+        Err(ScenarioError::out_of_range(key, number(value), format!("> 0 {unit}")))
     }
 }
 
@@ -19,7 +29,7 @@ fn non_negative(key: &str, value: f64, unit: &str) -> Check {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::out_of_range(key, value, format!(">= 0 {unit}")))
+        Err(ScenarioError::out_of_range(key, number(value), format!(">= 0 {unit}")))
     }
 }
 
@@ -27,7 +37,16 @@ fn within(key: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Check {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
-        Err(ScenarioError::out_of_range(key, value, format!("{lo} ..= {hi} {unit}")))
+        Err(ScenarioError::out_of_range(key, number(value), format!("{} ..= {} {unit}", number(lo), number(hi))))
+    }
+}
+
+/// Positive and at most `hi`.
+fn positive_at_most(key: &str, value: f64, hi: f64, unit: &str) -> Check {
+    if value.is_finite() && value > 0.0 && value <= hi {
+        Ok(())
+    } else {
+        Err(ScenarioError::out_of_range(key, number(value), format!("> 0 and <= {} {unit}", number(hi))))
     }
 }
 
@@ -40,19 +59,47 @@ fn wire(prefix: &str, w: &WireSpec) -> Check {
 }
 
 /// Checks every range and cross-setting constraint.
+/// Largest support stiffness accepted (N/m).
+const MAX_SUPPORT_STIFFNESS: f64 = 1.0e10;
+
+/// The name goes into file attributes and messages: printable text of a sensible length.
+fn name(s: &Scenario) -> Check {
+    for (key, text, limit) in [("name", &s.name, 200), ("description", &s.description, 2000)] {
+        if let Some(c) = text.chars().find(|c| c.is_control()) {
+            return Err(ScenarioError::out_of_range(
+                key,
+                format!("{text:?}"),
+                format!("text without control characters (found {:?})", c),
+            ));
+        }
+        if text.chars().count() > limit {
+            return Err(ScenarioError::out_of_range(
+                key,
+                format!("{} characters", text.chars().count()),
+                format!("at most {limit} characters"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub fn validate(s: &Scenario) -> Check {
     let c = &s.catenary;
     within("catenary.span_length", c.span_length, 1.0, 1000.0, "m")?;
     within("catenary.encumbrance", c.encumbrance, 0.05, 10.0, "m")?;
     wire("catenary.carrier_wire", &c.carrier_wire)?;
     wire("catenary.contact_wire", &c.contact_wire)?;
-    positive("catenary.masts.stiffness", c.masts.stiffness, "N/m")?;
+    name(s)?;
+    // Support stiffnesses: positive, and at most 1e10 N/m, four orders above the stiffest support
+    // of the built-in lines; near 1e12 N/m the effective matrix loses the wires' ~1e4 N/m to
+    // round-off and can no longer be factored.
+    positive_at_most("catenary.masts.stiffness", c.masts.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
     droppers(s)?;
     frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
         // Zero is allowed: a hinged steady arm registers the wire laterally and adds its mass only.
-        non_negative("catenary.steady_arm.stiffness", arm.stiffness, "N/m")?;
+        within("catenary.steady_arm.stiffness", arm.stiffness, 0.0, MAX_SUPPORT_STIFFNESS, "N/m")?;
     }
     mesh(s)?;
     load(s)?;
@@ -172,7 +219,7 @@ fn droppers(s: &Scenario) -> Check {
             ));
         }
     }
-    positive("catenary.droppers.stiffness", d.stiffness, "N/m")?;
+    positive_at_most("catenary.droppers.stiffness", d.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
     non_negative("catenary.droppers.clamp_mass_carrier", d.clamp_mass_carrier, "kg")?;
     non_negative("catenary.droppers.clamp_mass_contact", d.clamp_mass_contact, "kg")?;
     match (&d.unstretched_lengths, d.pre_sag) {
@@ -284,7 +331,7 @@ fn pantograph(s: &Scenario) -> Check {
     }
     for (i, stage) in p.stages.iter().enumerate() {
         positive(&format!("pantograph.stages[{i}].mass"), stage.mass, "kg")?;
-        non_negative(&format!("pantograph.stages[{i}].stiffness"), stage.stiffness, "N/m")?;
+        within(&format!("pantograph.stages[{i}].stiffness"), stage.stiffness, 0.0, 1.0e9, "N/m")?;
         non_negative(&format!("pantograph.stages[{i}].damping"), stage.damping, "N s/m")?;
     }
     within("pantograph.static_uplift_force", p.static_uplift_force, 0.0, 1.0e4, "N")?;
@@ -345,6 +392,7 @@ fn integrator(s: &Scenario) -> Check {
         ));
     }
     positive("integrator.divergence_limit", i.divergence_limit, "m")?;
+    within("integrator.divergence_force_factor", i.divergence_force_factor, 2.0, 1e6, "")?;
     if i.max_active_set_iterations == 0 || i.max_active_set_iterations > 1000 {
         return Err(ScenarioError::out_of_range(
             "integrator.max_active_set_iterations",

@@ -1,0 +1,62 @@
+"""Output paths checked before a run starts, so that a long computation is never lost to a path
+that cannot be written, and nothing is silently replaced.
+
+The rule (docs/cli.md): an output path must be a new file, or with ``force`` an existing regular
+file; never a directory, a symbolic link, a device or other special file, nor any of the run's
+input files; its folder must exist or be creatable and writable. Files are written under a
+temporary name beside the target and renamed over it only when complete.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+
+class OutputPathError(ValueError):
+    """An output path that cannot or must not be written; the message says why and what to do."""
+
+
+def check_output_path(path: Path | str, *, force: bool = False, inputs: Iterable[Path | str] = (), option: str = "-o") -> Path:
+    """Checks that ``path`` may be written (see the module's rule); returns it. Creates its folder."""
+    path = Path(path)
+    if not str(path) or "\0" in str(path):
+        raise OutputPathError(f"{option} {str(path)!r}: not a file name")
+    try:
+        info = path.lstat()
+    except FileNotFoundError:
+        info = None
+    except OSError as err:
+        raise OutputPathError(f"{option} {path}: cannot be examined ({err.strerror})") from None
+    if info is not None:
+        if stat.S_ISLNK(info.st_mode):
+            raise OutputPathError(f"{option} {path}: is a symbolic link; name the file it points to, or another path")
+        if stat.S_ISDIR(info.st_mode):
+            raise OutputPathError(f"{option} {path}: is a directory; name a file in it, e.g. {path / 'run.h5'}")
+        if not stat.S_ISREG(info.st_mode):
+            raise OutputPathError(f"{option} {path}: is not a regular file (a device, pipe or socket); name a file")
+        for source in inputs:
+            try:
+                if os.path.samefile(path, source):
+                    raise OutputPathError(f"{option} {path}: is the input file {source}; results would replace it")
+            except OSError:
+                continue
+        if not force:
+            raise OutputPathError(f"{option} {path}: exists; pass --force to replace it, or choose another path")
+    folder = path.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputPathError(f"{option} {path}: its folder {folder} cannot be created ({err.strerror})") from None
+    if not folder.is_dir():
+        raise OutputPathError(f"{option} {path}: {folder} is not a folder")
+    try:
+        # Proof by doing: a file can be created beside the target (what the final rename needs).
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=f".{path.name}.", suffix=".check"):
+            pass
+    except OSError as err:
+        raise OutputPathError(f"{option} {path}: its folder {folder} is not writable ({err.strerror})") from None
+    return path
