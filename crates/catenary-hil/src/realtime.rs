@@ -38,14 +38,50 @@ impl RealtimeOptions {
     }
 }
 
-/// Page faults of the calling thread so far: (minor, major).
-pub fn page_faults() -> (u64, u64) {
-    // SAFETY: a zeroed rusage is valid to write to; RUSAGE_THREAD is the calling thread.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    if unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut usage) } != 0 {
-        return (0, 0);
+/// What the kernel counted for the calling thread so far: what can stretch a period besides
+/// the work itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ThreadUsage {
+    /// Page faults served without I/O, and with I/O.
+    pub minor_faults: u64,
+    pub major_faults: u64,
+    /// Context switches: the thread waited (sleep, I/O), or was preempted.
+    pub voluntary_switches: u64,
+    pub involuntary_switches: u64,
+}
+
+impl ThreadUsage {
+    /// The calling thread's counters (zeros where the kernel refuses).
+    pub fn now() -> ThreadUsage {
+        // SAFETY: a zeroed rusage is valid to write to; RUSAGE_THREAD is the calling thread.
+        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+        if unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut usage) } != 0 {
+            return ThreadUsage::default();
+        }
+        ThreadUsage {
+            minor_faults: usage.ru_minflt as u64,
+            major_faults: usage.ru_majflt as u64,
+            voluntary_switches: usage.ru_nvcsw as u64,
+            involuntary_switches: usage.ru_nivcsw as u64,
+        }
     }
-    (usage.ru_minflt as u64, usage.ru_majflt as u64)
+
+    /// Counts since `earlier`.
+    pub fn since(&self, earlier: &ThreadUsage) -> ThreadUsage {
+        ThreadUsage {
+            minor_faults: self.minor_faults.saturating_sub(earlier.minor_faults),
+            major_faults: self.major_faults.saturating_sub(earlier.major_faults),
+            voluntary_switches: self.voluntary_switches.saturating_sub(earlier.voluntary_switches),
+            involuntary_switches: self.involuntary_switches.saturating_sub(earlier.involuntary_switches),
+        }
+    }
+}
+
+/// Whether the kernel throttles real-time threads (`kernel.sched_rt_runtime_us` not -1): a
+/// SCHED_FIFO thread that never sleeps is then stopped for the rest of each throttling period.
+pub fn rt_throttling() -> Option<i64> {
+    let text = std::fs::read_to_string("/proc/sys/kernel/sched_rt_runtime_us").ok()?;
+    text.trim().parse::<i64>().ok().filter(|&v| v >= 0)
 }
 
 /// Applies the measures to the calling thread; returns one warning per measure refused. The

@@ -30,7 +30,7 @@ use crate::log::{LogRecord, LogWriter};
 use crate::protocol::{
     sequence_distance, status, InputFrame, OutputFrame, Reject, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE, REJECT_REASONS,
 };
-use crate::realtime::{apply, page_faults, RealtimeOptions};
+use crate::realtime::{apply, rt_throttling, RealtimeOptions, ThreadUsage};
 use crate::HilError;
 
 /// The default plausibility bound on the input force is this many times the scenario's static
@@ -175,6 +175,9 @@ pub struct ServerStatistics {
     /// Page faults of the loop thread during the run (minor: no disk; major: from disk).
     pub minor_page_faults: u64,
     pub major_page_faults: u64,
+    /// Context switches of the loop thread during the run: waits (sleeps) and preemptions.
+    pub voluntary_context_switches: u64,
+    pub involuntary_context_switches: u64,
     pub log_records_dropped: u64,
     /// Why the log could not be written completely, if it could not.
     pub log_error: Option<String>,
@@ -297,6 +300,15 @@ impl Server {
         let period_ns = (1e9 / self.config.rate_hz).round() as u64;
         let mut warnings = std::mem::take(&mut self.warnings);
         warnings.extend(apply(&self.config.realtime));
+        if self.config.busy_poll && self.config.realtime.fifo_priority.is_some() {
+            if let Some(runtime) = rt_throttling() {
+                warnings.push(format!(
+                    "busy-poll under SCHED_FIFO with real-time throttling on (kernel.sched_rt_runtime_us = {runtime}): \
+                     the loop will be stopped for the rest of every throttling period (50 ms a second by default); \
+                     set kernel.sched_rt_runtime_us = -1 on a dedicated core, or busy-poll without --realtime"
+                ));
+            }
+        }
         let (log_tx, log_thread) = match self.log.take() {
             Some(writer) => {
                 let (tx, rx) = sync_channel::<LogRecord>(65_536);
@@ -335,7 +347,7 @@ impl Server {
             min_delay_ns: i128::MAX,
             output_sequence: 0,
             frozen: (0.0, 0.0, 0.0),
-            faults_at_start: page_faults(),
+            usage_at_start: ThreadUsage::now(),
             started_ns: now,
             deadline: now + period_ns,
             period: 0,
@@ -563,10 +575,12 @@ impl Server {
                 Err(_) => Some("the log writer stopped unexpectedly".to_string()),
             };
         }
-        let (minor, major) = page_faults();
+        let usage = ThreadUsage::now().since(&s.usage_at_start);
         let mut stats = s.stats;
-        stats.minor_page_faults = minor.saturating_sub(s.faults_at_start.0);
-        stats.major_page_faults = major.saturating_sub(s.faults_at_start.1);
+        stats.minor_page_faults = usage.minor_faults;
+        stats.major_page_faults = usage.major_faults;
+        stats.voluntary_context_switches = usage.voluntary_switches;
+        stats.involuntary_context_switches = usage.involuntary_switches;
         stats.peer = s.peer.map(|p| p.to_string());
         stats.wall_time_s = now_ns().saturating_sub(s.started_ns) as f64 * 1e-9;
         stats.periods = s.period;
@@ -600,7 +614,7 @@ pub struct Session {
     min_delay_ns: i128,
     output_sequence: u32,
     frozen: (f64, f64, f64),
-    faults_at_start: (u64, u64),
+    usage_at_start: ThreadUsage,
     started_ns: u64,
     deadline: u64,
     period: u64,
