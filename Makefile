@@ -3,7 +3,7 @@ PYTHON ?= python3
 PIP := PIP_ROOT_USER_ACTION=ignore $(PYTHON) -m pip
 CARGO ?= cargo
 
-.PHONY: install demo test test-rust test-python bench lint clean
+.PHONY: install demo test test-rust test-python bench bench-hil lint clean
 
 # Pinned Python dependencies, then the package itself (maturin builds the Rust extension in release).
 install:
@@ -26,6 +26,11 @@ test-python:
 bench: install
 	$(CARGO) bench --locked -p catenary-bench
 	$(PYTHON) -m catenary_rt.bench.report
+
+# The HiL latency study (about 12 minutes): 1, 5, 10 kHz, sleeping vs busy-polling, 60 s each;
+# regenerates docs/benchmarks/hil-latency.md. Root switches real-time throttling off per case.
+bench-hil: install
+	$(PYTHON) tools/hil_latency.py --seconds 60 --out docs/benchmarks/hil-latency.md
 
 lint:
 	$(CARGO) fmt --all --check
