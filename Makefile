@@ -1,36 +1,64 @@
-# catenary-rt: the single entry point. `make demo` and `make test` work on a fresh machine.
+# catenary-rt: the single entry point. `make demo` and `make test` work on a fresh machine with
+# Rust (cargo) and Python 3.11+ (with its venv module): they create the project's own virtual
+# environment (.venv), install the hashed lock into it, build the Rust extension, and then only
+# redo what changed. The system Python is never written to (PEP 668 distributions refuse that).
 PYTHON ?= python3
-PIP := PIP_ROOT_USER_ACTION=ignore $(PYTHON) -m pip
 CARGO ?= cargo
+VENV := .venv
+VPYTHON := $(VENV)/bin/python
+PIP := PIP_DISABLE_PIP_VERSION_CHECK=1 $(VPYTHON) -m pip
 
-.PHONY: install demo test test-rust test-python bench bench-hil lint clean
+# What the extension is built from: a change to any of these rebuilds it.
+RUST_SOURCES := $(shell find crates -type f \( -name '*.rs' -o -name 'Cargo.toml' -o -name '*.toml' \) -not -path '*/target/*') Cargo.lock pyproject.toml
 
-# Pinned Python dependencies, then the package itself (maturin builds the Rust extension in release).
-install:
-	$(PIP) install --quiet -r requirements.lock
+.PHONY: install demo test test-rust test-python bench bench-hil lint wheel lock clean
+
+install: $(VENV)/.built
+
+$(VPYTHON):
+	$(PYTHON) -m venv $(VENV)
+
+# The pinned, hashed dependencies (runtime, build and test): a resolver wrote the lock.
+$(VENV)/.dependencies: requirements.lock | $(VPYTHON)
+	$(PIP) install --quiet --require-hashes --no-deps -r requirements.lock
+	touch $@
+
+# The package itself, editable: Python changes need no rebuild; maturin builds the extension.
+$(VENV)/.built: $(VENV)/.dependencies $(RUST_SOURCES)
 	$(PIP) install --quiet --no-build-isolation --no-deps -e .
+	touch $@
 
 demo: install
-	$(PYTHON) -m catenary_rt.demo
+	$(VPYTHON) -m catenary_rt.demo
 
 test: install test-rust test-python
 
 test-rust:
 	$(CARGO) test --locked -p catenary-core -p catenary-hil
 
-test-python:
-	$(PYTHON) -m pytest -q
+test-python: install
+	$(VPYTHON) -m pytest -q
 
 # Criterion micro-benchmarks, then the step-time study (production vs scipy, ~500 to ~1e5 DOF)
 # that regenerates docs/benchmarks/step-time-study.md and step_time_vs_dof.png.
 bench: install
 	$(CARGO) bench --locked -p catenary-bench
-	$(PYTHON) -m catenary_rt.bench.report
+	$(VPYTHON) -m catenary_rt.bench.report
 
 # The HiL latency study (about 12 minutes): 1, 5, 10 kHz, sleeping vs busy-polling, 60 s each;
 # regenerates docs/benchmarks/hil-latency.md. Root switches real-time throttling off per case.
 bench-hil: install
-	$(PYTHON) tools/hil_latency.py --seconds 60 --out docs/benchmarks/hil-latency.md
+	$(VPYTHON) tools/hil_latency.py --seconds 60 --out docs/benchmarks/hil-latency.md
+
+# An abi3 wheel (CPython 3.11+) in dist/: installs with pip where no Rust toolchain is.
+wheel: $(VENV)/.dependencies
+	$(VPYTHON) -m maturin build --release --locked --out dist
+
+# Re-resolve the lock after changing pyproject.toml or requirements.in (needs uv in the venv).
+lock: | $(VPYTHON)
+	$(PIP) install --quiet uv
+	$(VENV)/bin/uv pip compile pyproject.toml requirements.in --extra test --generate-hashes --universal \
+		--python-version 3.11 -o requirements.lock
 
 lint:
 	$(CARGO) fmt --all --check
@@ -38,4 +66,4 @@ lint:
 
 clean:
 	$(CARGO) clean
-	rm -rf out .pytest_cache python/catenary_rt/*.so
+	rm -rf out .pytest_cache python/catenary_rt/*.so $(VENV) dist

@@ -23,9 +23,9 @@ from catenary_rt.bench.runner import run
 FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
 
 
-def main(quick: bool = False) -> dict:
+def main(quick: bool = False, figure_dir: Path = FIGURES) -> dict:
     result = run(quick=quick)
-    plot(result, FIGURES / "runtime_vs_dof.png")
+    plot(result, Path(figure_dir) / "runtime_vs_dof.png")
     out = {"cases": result["cases"], "exponent": {}}
     for solver in ("production", "dense", "scipy"):
         rows = sorted((c for c in result["cases"] if c["solver"] == solver), key=lambda c: c["dof"])
@@ -45,4 +45,6 @@ def main(quick: bool = False) -> dict:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
-    main(quick=parser.parse_args().quick)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="folder for the figure (default: docs/figures)")
+    args = parser.parse_args()
+    main(quick=args.quick, figure_dir=args.figures)

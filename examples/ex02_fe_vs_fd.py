@@ -114,7 +114,7 @@ def condition(m: np.ndarray, k: np.ndarray) -> tuple[float, float]:
     return float(np.linalg.cond(effective, 1)), float(np.linalg.cond(k, 1))
 
 
-def main(quick: bool = False, plot: bool = True) -> dict:
+def main(quick: bool = False, plot: bool = True, figure_dir: Path = FIGURES) -> dict:
     fine = np.linspace(0.0, LENGTH, 2601)
     w_ref = reference(fine)
     rows = {}
@@ -153,8 +153,8 @@ def main(quick: bool = False, plot: bool = True) -> dict:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        FIGURES.mkdir(parents=True, exist_ok=True)
-        fig.savefig(FIGURES / "fe_vs_fd.png", dpi=120)
+        Path(figure_dir).mkdir(parents=True, exist_ok=True)
+        fig.savefig(Path(figure_dir) / "fe_vs_fd.png", dpi=120)
         plt.close(fig)
     return rows
 
@@ -162,4 +162,6 @@ def main(quick: bool = False, plot: bool = True) -> dict:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the same study (it takes seconds)")
-    main(quick=parser.parse_args().quick)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="folder for the figure (default: docs/figures)")
+    args = parser.parse_args()
+    main(quick=args.quick, figure_dir=args.figures)

@@ -32,7 +32,7 @@ def moving(kind: str, interior: float) -> crt.Result:
     return crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({"moving_frame.interior_length": interior, **SIGNAL}))
 
 
-def main(quick: bool = False) -> dict:
+def main(quick: bool = False, figure_dir: Path = FIGURES) -> dict:
     interiors = [180.0] if quick else [60.0, 120.0, 180.0]
     rows = []
     figures = {}
@@ -65,11 +65,11 @@ def main(quick: bool = False) -> dict:
             print(f"{key}: {100 * value:.3f} %")
         elif key.endswith("_lag"):
             print(f"{key}: {value} steps")
-    plot(results, interiors[-1])
+    plot(results, interiors[-1], figure_dir=figure_dir)
     return figures
 
 
-def plot(results: dict, interior: float) -> None:
+def plot(results: dict, interior: float, figure_dir: Path = FIGURES) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -87,11 +87,13 @@ def plot(results: dict, interior: float) -> None:
         ax.legend(loc="lower right")
     axes[-1].set_xlabel("time (s)")
     fig.tight_layout()
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURES / "moving_vs_resting.png", dpi=120)
+    Path(figure_dir).mkdir(parents=True, exist_ok=True)
+    fig.savefig(Path(figure_dir) / "moving_vs_resting.png", dpi=120)
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
-    main(parser.parse_args().quick)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="folder for the figure (default: docs/figures)")
+    args = parser.parse_args()
+    main(args.quick, figure_dir=args.figures)

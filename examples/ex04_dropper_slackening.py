@@ -44,7 +44,7 @@ CASES = {
 }
 
 
-def main(quick: bool = False) -> dict:
+def main(quick: bool = False, figure_dir: Path = FIGURES) -> dict:
     duration = 4.0 if quick else 12.0
     out = {}
     results = {}
@@ -68,11 +68,11 @@ def main(quick: bool = False) -> dict:
         out[label] = row
         results[label] = r
         print(f"| {label} | {r.status} | {row['switches_per_s']:.0f} | {row['reversals_per_passage']:.2f} | {1e3 * row['max_uplift_m']:.0f} |")
-    plot(results)
+    plot(results, figure_dir=figure_dir)
     return out
 
 
-def plot(results: dict) -> None:
+def plot(results: dict, figure_dir: Path = FIGURES) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -92,11 +92,13 @@ def plot(results: dict) -> None:
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURES / "dropper_slack_map.png", dpi=120)
+    Path(figure_dir).mkdir(parents=True, exist_ok=True)
+    fig.savefig(Path(figure_dir) / "dropper_slack_map.png", dpi=120)
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
-    main(parser.parse_args().quick)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="folder for the figure (default: docs/figures)")
+    args = parser.parse_args()
+    main(args.quick, figure_dir=args.figures)

@@ -32,7 +32,7 @@ ALTERNATIVES = [
 TABLE_FREQUENCIES = [1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0]
 
 
-def main(quick: bool = False) -> dict:
+def main(quick: bool = False, figure_dir: Path = FIGURES) -> dict:
     sponges = [DEFAULT] if quick else [DEFAULT, *ALTERNATIVES]
     freq, spectra = reflection_spectrum(sponges)
     band = (freq >= 2.0) & (freq <= 20.0)
@@ -45,11 +45,11 @@ def main(quick: bool = False) -> dict:
         worst = float(r[band].max())
         summary[s.label] = {"max_2_20_Hz": worst, "at": dict(zip(TABLE_FREQUENCIES, map(float, at)))}
         print(f"| {s.label} | " + " | ".join(f"{100 * x:.2f} %" for x in at) + f" | {100 * worst:.2f} % at {freq[band][np.argmax(r[band])]:.2f} Hz |")
-    plot(freq, spectra, sponges)
+    plot(freq, spectra, sponges, figure_dir=figure_dir)
     return summary
 
 
-def plot(freq, spectra, sponges) -> None:
+def plot(freq, spectra, sponges, figure_dir: Path = FIGURES) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -68,11 +68,13 @@ def plot(freq, spectra, sponges) -> None:
     ax.legend(fontsize=7, loc="upper right")
     ax.set_title("Sponge layers, Table I contact wire at 60 m/s")
     fig.tight_layout()
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURES / "sponge_reflection.png", dpi=120)
+    Path(figure_dir).mkdir(parents=True, exist_ok=True)
+    fig.savefig(Path(figure_dir) / "sponge_reflection.png", dpi=120)
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
-    main(parser.parse_args().quick)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="folder for the figure (default: docs/figures)")
+    args = parser.parse_args()
+    main(args.quick, figure_dir=args.figures)

@@ -18,15 +18,18 @@ def load(name: str):
     return module
 
 
-def test_ex03_moving_vs_resting():
-    figures = load("ex03_moving_vs_resting").main(quick=True)
+# Figures go to the test's own folder: the tracked ones in docs/figures are the full runs'.
+
+
+def test_ex03_moving_vs_resting(tmp_path):
+    figures = load("ex03_moving_vs_resting").main(quick=True, figure_dir=tmp_path)
     # docs/moving-frame.md: 0.82 % (linear) and 0.97 % (slack) with the three-span interior.
     assert figures["linear_180m"] == pytest.approx(0.0082, abs=0.0005)
     assert figures["nonlinear_180m"] == pytest.approx(0.0097, abs=0.0005)
 
 
-def test_ex04_dropper_slackening():
-    rows = load("ex04_dropper_slackening").main(quick=True)
+def test_ex04_dropper_slackening(tmp_path):
+    rows = load("ex04_dropper_slackening").main(quick=True, figure_dir=tmp_path)
     calm = rows["moving frame, generalized-alpha 0.7 (default)"]
     chattering = rows["moving frame, average acceleration"]
     resting = rows["resting frame, average acceleration (reference)"]
@@ -36,22 +39,22 @@ def test_ex04_dropper_slackening():
     assert chattering["switches_per_s"] > 10 * calm["switches_per_s"]
 
 
-def test_ex05_sponge_reflection():
-    summary = load("ex05_sponge_reflection").main(quick=True)
+def test_ex05_sponge_reflection(tmp_path):
+    summary = load("ex05_sponge_reflection").main(quick=True, figure_dir=tmp_path)
     default = summary["L=24 m, beta_max=40, n=1.5 + leading beta_max=90, n=3.5, frame"]
     # docs/moving-frame.md: at most 0.79 % over 2-20 Hz (the issue's bar: 1 %).
     assert default["max_2_20_Hz"] == pytest.approx(0.0079, abs=0.0005)
     assert default["max_2_20_Hz"] < 0.01
 
 
-def test_ex01_runtime_scaling():
+def test_ex01_runtime_scaling(tmp_path):
     # Timings are never asserted (benchmarks, not tests): the study runs, covers the paper case and
     # every solver, and writes its figure. The dense variant's equality with production is tested
     # in test_bench.py.
-    out = load("ex01_runtime_scaling").main(quick=True)
+    out = load("ex01_runtime_scaling").main(quick=True, figure_dir=tmp_path)
     assert {c["solver"] for c in out["cases"]} == {"production", "dense", "scipy"}
     assert 1444 in {c["dof"] for c in out["cases"] if c["solver"] == "dense"}
-    assert (EXAMPLES.parent / "docs" / "figures" / "runtime_vs_dof.png").exists()
+    assert (tmp_path / "runtime_vs_dof.png").exists()
 
 
 def test_ex02_fe_vs_fd():

@@ -22,6 +22,9 @@ import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
+# The command line beside this interpreter (the project's virtual environment), activated or not.
+os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
+
 SCENARIO = ["paper-linear", "--set", "moving_frame.interior_length=60"]  # the paper case, 1444 DOF
 
 

@@ -25,6 +25,23 @@ from .simulate import simulate as run_simulation
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="Real-time finite-element railway catenary model.")
 
+
+def _print_version(value: bool) -> None:
+    if value:
+        from . import __version__
+
+        typer.echo(f"catenary-rt {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_print_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """Real-time finite-element railway catenary model."""
+
 EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130

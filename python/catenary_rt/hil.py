@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import _core
+from ._native import core
 from ._memory import available_bytes
 from .contact import force_figures
 from .scenario import Scenario
@@ -62,7 +62,7 @@ def serve(
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     with _signals_to_rust():
-        text = _core.serve(
+        text = core().serve(
             scenario.text, list(scenario.overrides), bind, float(rate_hz), duration_s,
             watchdog_periods=watchdog_periods, safe_ramp_s=safe_ramp_s, compensate_delay_s=compensate_delay_s,
             fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu, log_path=log_path, ready=ready,
@@ -127,7 +127,7 @@ def rig(
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     with _signals_to_rust():
-        text, record = _core.rig(
+        text, record = core().rig(
             scenario.text, list(scenario.overrides), connect, float(rate_hz), float(duration_s),
             actuator_delay_s=actuator_delay_s, actuator_lag_s=actuator_lag_s, compensate=compensate,
             sensor_noise_n=sensor_noise_n,

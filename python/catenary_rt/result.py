@@ -8,10 +8,18 @@ from typing import Any
 
 import numpy as np
 
-from .signals import MODEL_UNITS, SIGNALS
+from .signals import MODEL_UNITS, signal_table
 
 #: File format version of the HDF5 results layout.
 FORMAT_VERSION = 1
+
+
+def _signal_info(name: str) -> tuple[str, str]:
+    """(unit, description) of a signal from the core's table; ("", "") without the core or the name."""
+    try:
+        return signal_table().get(name, ("", ""))
+    except ImportError:
+        return ("", "")
 
 
 @dataclass
@@ -32,12 +40,18 @@ class Result:
     statistics: dict[str, Any] = field(default_factory=dict)
     status: str = "complete"
     failure: str | None = None
+    #: Units read from a file (signal -> unit); the core's table is used where absent.
+    units: dict[str, str] = field(default_factory=dict, repr=False)
 
     def __getattr__(self, name: str) -> np.ndarray:
         signals = self.__dict__.get("signals", {})
         if name in signals:
             return signals[name]
         raise AttributeError(name)
+
+    def signal_unit(self, name: str) -> str:
+        """Unit of a signal: as the file stored it, else as the core defines it ("" if unknown)."""
+        return self.units.get(name) or _signal_info(name)[0]
 
     def scenario_data(self) -> dict[str, Any]:
         """The normalised scenario as a dict (every default filled in)."""
@@ -59,7 +73,7 @@ class Result:
             v = np.asarray(values, dtype=float)
             finite = v[np.isfinite(v)]
             per_signal[name] = {
-                "unit": SIGNALS.get(name, ("", ""))[0],
+                "unit": self.signal_unit(name),
                 "min": float(finite.min()) if finite.size else None,
                 "max": float(finite.max()) if finite.size else None,
                 "mean": float(finite.mean()) if finite.size else None,
@@ -110,7 +124,7 @@ class Result:
             g = f.create_group("signals")
             for name, values in self.signals.items():
                 d = g.create_dataset(name, data=values, compression="gzip", compression_opts=4)
-                d.attrs["unit"], d.attrs["description"] = SIGNALS.get(name, ("", ""))
+                d.attrs["unit"], d.attrs["description"] = _signal_info(name)
             m = f.create_group("model")
             for name, values in self.model.items():
                 if isinstance(values, np.ndarray):
@@ -162,6 +176,7 @@ class Result:
                 scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
                 time=f["time"][()],
                 signals={name: f["signals"][name][()] for name in f["signals"]},
+                units={name: str(f["signals"][name].attrs.get("unit", "")) for name in f["signals"]},
                 model=model,
                 statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
                 status=str(f.attrs["status"]),

@@ -7,12 +7,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import _core
+from ._native import core
 
 
 def builtin_scenarios() -> dict[str, str]:
     """Built-in scenario names with their one-line descriptions."""
-    return {name: Scenario.builtin(name).description for name in _core.builtin_names()}
+    return {name: Scenario.builtin(name).description for name in core().builtin_names()}
 
 
 def _toml_value(value: Any) -> str:
@@ -31,13 +31,13 @@ class Scenario:
     data: dict = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        normalized, as_json = _core.normalize_scenario(self.text, list(self.overrides))
+        normalized, as_json = core().normalize_scenario(self.text, list(self.overrides))
         object.__setattr__(self, "toml", normalized)
         object.__setattr__(self, "data", json.loads(as_json))
 
     @classmethod
     def builtin(cls, name: str) -> Scenario:
-        return cls(_core.builtin_text(name), source=f"builtin:{name}")
+        return cls(core().builtin_text(name), source=f"builtin:{name}")
 
     @classmethod
     def load(cls, path: str | Path) -> Scenario:

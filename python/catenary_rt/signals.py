@@ -2,10 +2,23 @@
 
 from __future__ import annotations
 
-from . import _core
+from functools import lru_cache
 
-#: name -> (unit, description)
-SIGNALS: dict[str, tuple[str, str]] = {name: (unit, text) for name, unit, text in _core.signal_info()}
+from ._native import core
+
+
+@lru_cache(maxsize=1)
+def signal_table() -> dict[str, tuple[str, str]]:
+    """name -> (unit, description), from the core (imported on first use)."""
+    return {name: (unit, text) for name, unit, text in core().signal_info()}
+
+
+def __getattr__(name: str):
+    # SIGNALS: name -> (unit, description), computed when first read (PEP 562).
+    if name == "SIGNALS":
+        return signal_table()
+    raise AttributeError(name)
+
 
 #: Units of the model description arrays stored with every result.
 MODEL_UNITS: dict[str, tuple[str, str]] = {

@@ -6,7 +6,7 @@ import time
 import warnings
 from collections.abc import Callable
 
-from . import _core
+from ._native import core
 from ._memory import available_bytes
 from .errors import CatenaryWarning, StepError
 from .result import Result
@@ -19,7 +19,7 @@ CHUNK_SECONDS = 0.2
 ProgressCallback = Callable[[int, int], None]
 
 
-def _collect(run: _core.Run, scenario: Scenario, status: str, failure: str | None) -> Result:
+def _collect(run, scenario: Scenario, status: str, failure: str | None) -> Result:
     recorded = run.recorded()
     t = recorded.pop("time")
     info = run.model_info()
@@ -47,7 +47,7 @@ def simulate(scenario: Scenario | str, *, progress: ProgressCallback | None = No
     """
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
-    run = _core.Run(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
+    run = core().Run(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
     for message in run.warnings:
         warnings.warn(message, CatenaryWarning, stacklevel=2)
     planned = run.statistics()["planned_steps"]

@@ -8,7 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _core
+from ._native import core
 from ._memory import available_bytes
 from .scenario import Scenario
 
@@ -37,7 +37,7 @@ class Simulation:
             scenario = Scenario.resolve(scenario)
         self.scenario = scenario
         self._lock = threading.RLock()
-        self._stepper = _core.Stepper(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
+        self._stepper = core().Stepper(scenario.text, list(scenario.overrides), memory_limit=available_bytes())
 
     @property
     def time(self) -> float:

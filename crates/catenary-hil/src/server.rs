@@ -133,6 +133,8 @@ pub struct FrameCounts {
     pub foreign: u64,
     /// Valid frames whose force drove a period.
     pub used: u64,
+    /// The peer's datagrams still waiting when the loop stopped (read, not decoded).
+    pub unread_at_stop: u64,
     /// Valid frames replaced by a newer one within the same period.
     pub superseded: u64,
     /// Valid frames counted late (used if newest).
@@ -564,6 +566,16 @@ impl Server {
     /// Ends a session: tells the peer (a last frame flagged STOPPED), joins the log writer and
     /// returns the statistics.
     pub fn finish(&mut self, mut s: Session) -> ServerStatistics {
+        // What arrived after the last period: counted, so that every datagram sent before the stop
+        // is in the statistics.
+        while let Ok((_, from)) = self.socket.recv_from(&mut s.buffer) {
+            s.stats.frames.received += 1;
+            if s.peer.is_some_and(|p| p != from) {
+                s.stats.frames.foreign += 1;
+            } else {
+                s.stats.frames.unread_at_stop += 1;
+            }
+        }
         if let Some(input) = s.newest {
             self.answer(&mut s, &input, status::STOPPED);
         }

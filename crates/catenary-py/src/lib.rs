@@ -9,39 +9,28 @@ use catenary_core::scenario::{builtin, Frame, Signal};
 use catenary_core::simulation::{build, Observation, Simulation};
 use catenary_core::{ModelError, Scenario, ScenarioError, StepError};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
+use pyo3::types::PyType;
 
-create_exception!(_core, CatenaryError, PyException, "Base of every catenary-rt error.");
-create_exception!(
-    _core,
-    CatenaryScenarioError,
-    CatenaryError,
-    "A scenario that cannot be used; `.key` names the setting."
-);
-create_exception!(
-    _core,
-    CatenaryModelError,
-    CatenaryError,
-    "A valid scenario describing a model that cannot be built."
-);
-create_exception!(
-    _core,
-    CatenaryMemoryError,
-    CatenaryModelError,
-    "A run that needs more memory than the machine has; the message says what to reduce."
-);
-create_exception!(
-    _core,
-    CatenaryStepError,
-    CatenaryError,
-    "A time step failed (numerical blow-up); `.step` and `.time` say where."
-);
+/// The exception classes of `catenary_rt.errors` (defined in Python, so that they exist without
+/// this module), looked up once.
+fn error_type<'py>(py: Python<'py>, cell: &'static PyOnceLock<Py<PyType>>, name: &str) -> Bound<'py, PyType> {
+    match cell.import(py, "catenary_rt.errors", name) {
+        Ok(t) => t.clone(),
+        Err(_) => py.get_type::<PyRuntimeError>(),
+    }
+}
+
+static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static MODEL_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static MEMORY_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static STEP_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
-    let err = CatenaryScenarioError::new_err(e.to_string());
+    let err = PyErr::from_type(error_type(py, &SCENARIO_ERROR, "ScenarioError"), e.to_string());
     let _ = err.value(py).setattr("key", e.key());
     err
 }
@@ -49,8 +38,10 @@ fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
 fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
     match e {
         ModelError::Scenario(s) => scenario_error(py, s),
-        ModelError::Memory { .. } => CatenaryMemoryError::new_err(e.to_string()),
-        other => CatenaryModelError::new_err(other.to_string()),
+        ModelError::Memory { .. } => {
+            PyErr::from_type(error_type(py, &MEMORY_ERROR, "InsufficientMemoryError"), e.to_string())
+        }
+        other => PyErr::from_type(error_type(py, &MODEL_ERROR, "ModelError"), other.to_string()),
     }
 }
 
@@ -92,7 +83,7 @@ fn step_interruptibly(
 }
 
 fn step_error(py: Python<'_>, e: &StepError) -> PyErr {
-    let err = CatenaryStepError::new_err(e.to_string());
+    let err = PyErr::from_type(error_type(py, &STEP_ERROR, "StepError"), e.to_string());
     let (step, time) = match e {
         StepError::Diverged { step, time, .. }
         | StepError::Factor { step, time, .. }
@@ -441,10 +432,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hil::rig, m)?)?;
     m.add_class::<PyRun>()?;
     m.add_class::<PyStepper>()?;
-    m.add("CatenaryError", m.py().get_type::<CatenaryError>())?;
-    m.add("ScenarioError", m.py().get_type::<CatenaryScenarioError>())?;
-    m.add("ModelError", m.py().get_type::<CatenaryModelError>())?;
-    m.add("MemoryError", m.py().get_type::<CatenaryMemoryError>())?;
-    m.add("StepError", m.py().get_type::<CatenaryStepError>())?;
+    let py = m.py();
+    m.add("ScenarioError", error_type(py, &SCENARIO_ERROR, "ScenarioError"))?;
+    m.add("ModelError", error_type(py, &MODEL_ERROR, "ModelError"))?;
+    m.add("InsufficientMemoryError", error_type(py, &MEMORY_ERROR, "InsufficientMemoryError"))?;
+    m.add("StepError", error_type(py, &STEP_ERROR, "StepError"))?;
     Ok(())
 }
