@@ -41,6 +41,13 @@ def _main(
     ] = False,
 ) -> None:
     """Real-time finite-element railway catenary model."""
+    import warnings
+
+    def one_line(message, category, filename, lineno, file=None, line=None):
+        # A warning about the user's scenario is a remark to the user, not a source location.
+        typer.echo(f"warning: {message}", err=True)
+
+    warnings.showwarning = one_line
 
 EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
@@ -443,6 +450,9 @@ def validate_en50318(
         report[str(v)] = {row.statistic: row.as_dict() for row in en50318.rows(stats, v)}
     if as_json:
         _print_json(report)
+        failed = [name for table in report.values() for name, row in table.items() if not row["pass"]]
+        if failed:
+            raise typer.Exit(EXIT_DIVERGED)
         return
     typer.echo(f"EN 50318:2002 reference model (preset {en50318.PRESET}; inputs not verified, see its provenance)")
     typer.echo(f"evaluated spans: {en50318.EVALUATION_WINDOW_M[0]:.0f}-{en50318.EVALUATION_WINDOW_M[1]:.0f} m, contact force low-pass 20 Hz")
@@ -452,6 +462,9 @@ def validate_en50318(
             lo, hi = row["range"]
             verdict = "pass" if row["pass"] else "FAIL"
             typer.echo(f"  {en50318.LABELS[name]:<40} {row['value']:>9.2f}   [{lo:g}, {hi:g}]   {verdict}")
+    failed = [f"{name} at {v} km/h" for v, table in report.items() for name, row in table.items() if not row["pass"]]
+    if failed:
+        _fail("outside the EN 50318 acceptance range: " + ", ".join(failed), EXIT_DIVERGED)
 
 
 def main() -> None:

@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy import signal
 
 from .result import Result
 
@@ -54,6 +53,8 @@ def lowpass(force: np.ndarray, time_step: float, cutoff_hz: float = CUTOFF_HZ) -
     sampling = 1.0 / time_step
     if cutoff_hz >= 0.5 * sampling:
         raise ValueError(f"cutoff {cutoff_hz} Hz must be below the Nyquist frequency {0.5 * sampling} Hz")
+    from scipy import signal  # imported here: scipy.signal takes about a second to import
+
     sos = signal.butter(FILTER_ORDER, cutoff_hz, fs=sampling, output="sos")
     return signal.sosfiltfilt(sos, force)
 

@@ -11,18 +11,23 @@ if TYPE_CHECKING:
     from .result import Result
 
 
-def _figure(rows: int):
-    import matplotlib
+def _figure(rows: int, to_file: bool):
+    """Figure and axes. For a file, a bare Figure (no pyplot, the user's backend untouched); else
+    through pyplot, so it shows wherever the user's backend shows figures (Jupyter, a window)."""
+    size = (9, 3.2 * rows)
+    if to_file:
+        from matplotlib.figure import Figure
 
-    matplotlib.use("Agg", force=False)
+        fig = Figure(figsize=size)
+        return fig, fig.subplots(rows, 1, sharex=True, squeeze=False)
     import matplotlib.pyplot as plt
 
-    return plt.subplots(rows, 1, figsize=(9, 3.2 * rows), sharex=True, squeeze=False)
+    return plt.subplots(rows, 1, figsize=size, sharex=True, squeeze=False)
 
 
 def plot_result(result: Result, path: str | Path | None = None):
     has_slack = "dropper_slack" in result.signals and result.signals["dropper_slack"].size
-    fig, axes = _figure(2 if has_slack else 1)
+    fig, axes = _figure(2 if has_slack else 1, to_file=path is not None)
     ax = axes[0, 0]
     x = result.signals.get("pantograph_position", result.time)
     xlabel = "load position (m)" if "pantograph_position" in result.signals else "time (s)"

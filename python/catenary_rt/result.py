@@ -49,6 +49,13 @@ class Result:
             return signals[name]
         raise AttributeError(name)
 
+    def __repr__(self) -> str:
+        span = f"{self.time[0]:.3f} to {self.time[-1]:.3f} s" if self.time.size else "no samples"
+        return (
+            f"Result({self.scenario_name!r}, {self.frame} frame, {self.status}, {self.time.size} samples, {span}, "
+            f"signals: {', '.join(self.signals)})"
+        )
+
     def signal_unit(self, name: str) -> str:
         """Unit of a signal: as the file stored it, else as the core defines it ("" if unknown)."""
         return self.units.get(name) or _signal_info(name)[0]

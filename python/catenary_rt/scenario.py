@@ -67,6 +67,17 @@ class Scenario:
         )
         return Scenario(self.text, self.overrides + extra, self.source)
 
+    def save(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Writes the normalised TOML (every default filled in) to ``path``; an existing file is
+        replaced only with ``overwrite``."""
+        path = Path(path)
+        if path.exists() and not overwrite:
+            raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
+        partial = path.with_name(path.name + ".partial")
+        partial.write_text(self.toml, encoding="utf-8")
+        partial.replace(path)
+        return path
+
     @property
     def name(self) -> str:
         return self.data.get("name", "")
