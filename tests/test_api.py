@@ -49,11 +49,12 @@ def test_save_and_load_round_trip(tmp_path, short_linear):
     result = crt.simulate(short_linear)
     path = result.save(tmp_path / "run.h5")
     with h5py.File(path) as f:
-        assert f["time"].attrs["unit"] == "s"
-        assert f["signals/contact_point_displacement"].attrs["unit"] == "m"
-        assert f["signals/dropper_force"].attrs["unit"] == "N"
-        assert "contact-wire" in f["signals/contact_point_displacement"].attrs["description"]
-        assert f["model/dropper_unstretched_length"].attrs["unit"] == "m"
+        # Format version 2 (docs/results.md): CF-style units and long_name, time beside the signals.
+        assert f["signals/time"].attrs["units"] == "s"
+        assert f["signals/contact_point_displacement"].attrs["units"] == "m"
+        assert f["signals/dropper_force"].attrs["units"] == "N"
+        assert "contact-wire" in f["signals/contact_point_displacement"].attrs["long_name"]
+        assert f["model/dropper_unstretched_length"].attrs["units"] == "m"
         assert "[catenary.contact_wire]" in f["scenario_toml"][()].decode()
     back = crt.Result.load(path)
     assert back.status == "complete" and back.scenario_name == "paper-linear-resting"

@@ -378,7 +378,7 @@ def test_result_load_checks_the_format_version(tmp_path):
     with pytest.raises(crt.ResultFormatError, match="format version 99"):
         crt.Result.load(path)
     with h5py.File(path, "a") as f:
-        f.attrs["format_version"] = 1
+        f.attrs["format_version"] = crt.result.FORMAT_VERSION
         f["signals"].create_dataset("a_future_signal", data=np.zeros(3))
         del f["model"]
     with pytest.raises(crt.ResultFormatError, match="no /model"):

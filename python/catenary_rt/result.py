@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
@@ -10,8 +11,20 @@ import numpy as np
 
 from .signals import MODEL_UNITS, signal_table
 
-#: File format version of the HDF5 results layout.
-FORMAT_VERSION = 1
+#: File format version of the HDF5 results layout (docs/results.md). 2: CF-style ``units`` and
+#: ``long_name``, time and the column indices as dimension scales in /signals, provenance.
+#: 1: ``/time`` apart, ``unit`` and ``description``; still read.
+FORMAT_VERSION = 2
+
+#: The column dimension of each vector signal, named for what its columns are.
+COLUMN_DIMENSIONS = {
+    "support_uplift": "support",
+    "dropper_force": "dropper",
+    "dropper_slack": "dropper",
+    "dropper_position": "dropper",
+    "contact_force": "pantograph",
+    "pantograph_head_displacement": "pantograph",
+}
 
 
 def _signal_info(name: str) -> tuple[str, str]:
@@ -111,37 +124,56 @@ class Result:
         }
 
     def save(self, path: str | Path) -> Path:
-        """Writes an HDF5 file: ``/time``, ``/signals/<name>``, ``/model/<name>``, each with
-        ``unit`` and ``description`` attributes, and the normalised scenario as ``/scenario_toml``."""
+        """Writes an HDF5 file (layout in docs/results.md): ``/signals/<name>`` with ``/signals/time``
+        (s) as the dimension scale of their first axis and ``support``, ``dropper`` or ``pantograph``
+        of their second, ``/model/<name>``, every dataset with CF-style ``units`` and ``long_name``,
+        the normalised scenario as ``/scenario_toml``, run statistics and provenance as attributes.
+        Written under a temporary name and renamed when complete."""
         import h5py
+
+        from . import __version__
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(path.name + ".partial")
         with h5py.File(tmp, "w") as f:
             f.attrs["format_version"] = FORMAT_VERSION
+            f.attrs["Conventions"] = "CF-1.10"
+            f.attrs["software"] = f"catenary-rt {__version__}"
+            f.attrs["created"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
             f.attrs["scenario_name"] = self.scenario_name
             f.attrs["frame"] = self.frame
             f.attrs["status"] = self.status
             f.attrs["failure"] = self.failure or ""
             f.create_dataset("scenario_toml", data=self.scenario_toml)
-            t = f.create_dataset("time", data=self.time)
-            t.attrs["unit"] = "s"
-            t.attrs["description"] = "sample time"
             g = f.create_group("signals")
+            t = g.create_dataset("time", data=self.time)
+            t.attrs["units"], t.attrs["long_name"] = "s", "sample time"
+            t.make_scale("time")
             for name, values in self.signals.items():
+                values = np.asarray(values)
+                column = COLUMN_DIMENSIONS.get(name)
+                if column is not None and values.ndim == 1:
+                    values = values.reshape(-1, 1)  # one support or pantograph: still (samples, columns)
                 d = g.create_dataset(name, data=values, compression="gzip", compression_opts=4)
-                d.attrs["unit"], d.attrs["description"] = _signal_info(name)
+                d.attrs["units"], d.attrs["long_name"] = self.signal_unit(name), _signal_info(name)[1]
+                d.dims[0].attach_scale(t)
+                if values.ndim == 2 and column is not None:
+                    if column not in g:
+                        scale = g.create_dataset(column, data=np.arange(values.shape[1]))
+                        scale.attrs["long_name"] = f"{column} index"
+                        scale.make_scale(column)
+                    d.dims[1].attach_scale(g[column])
             m = f.create_group("model")
             for name, values in self.model.items():
                 if isinstance(values, np.ndarray):
                     d = m.create_dataset(name, data=values)
-                    d.attrs["unit"], d.attrs["description"] = MODEL_UNITS.get(name, ("", ""))
+                    d.attrs["units"], d.attrs["long_name"] = MODEL_UNITS.get(name, ("", ""))
                 else:
                     m.attrs[name] = values
-            s = f.create_group("statistics")
+            st = f.create_group("statistics")
             for key, value in self.statistics.items():
-                s.attrs[key] = value
+                st.attrs[key] = value
         tmp.replace(path)  # never leave a half-written file under the requested name
         return path
 
@@ -168,9 +200,13 @@ class Result:
                     f"{path}: results format version {int(version)}, newer than this catenary-rt reads "
                     f"(up to {FORMAT_VERSION}): upgrade catenary-rt to read it"
                 )
-            for part in ("scenario_toml", "time", "signals", "model", "statistics"):
+            time_path = "time" if int(version) == 1 else "signals/time"
+            for part in ("scenario_toml", time_path, "signals", "model", "statistics"):
                 if part not in f:
                     raise ResultFormatError(f"{path}: the results file has no /{part}")
+            scales = {"time", *COLUMN_DIMENSIONS.values()}
+            signal_names = [n for n in f["signals"] if not (int(version) >= 2 and n in scales)]
+            unit_key = "unit" if int(version) == 1 else "units"
             for attribute in ("scenario_name", "frame", "status"):
                 if attribute not in f.attrs:
                     raise ResultFormatError(f"{path}: the results file has no {attribute!r} attribute")
@@ -181,9 +217,9 @@ class Result:
                 scenario_name=str(f.attrs["scenario_name"]),
                 frame=str(f.attrs["frame"]),
                 scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
-                time=f["time"][()],
-                signals={name: f["signals"][name][()] for name in f["signals"]},
-                units={name: str(f["signals"][name].attrs.get("unit", "")) for name in f["signals"]},
+                time=f[time_path][()],
+                signals={name: f["signals"][name][()] for name in signal_names},
+                units={name: str(f["signals"][name].attrs.get(unit_key, "")) for name in signal_names},
                 model=model,
                 statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
                 status=str(f.attrs["status"]),

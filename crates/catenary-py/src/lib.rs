@@ -220,14 +220,15 @@ impl PyRun {
         t.into_pyarray(py)
     }
 
-    /// Recorded samples: {"time": (n,), signal: (n,) or (n, width)}.
+    /// Recorded samples: {"time": (n,), signal: (n,) per sample, or (n, columns) per support,
+    /// dropper or pantograph}.
     fn recorded<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let rec = &self.run.recorder;
         let d = PyDict::new(py);
         d.set_item("time", array(py, &rec.time))?;
         for ch in &rec.channels {
             let a = array(py, &ch.values);
-            if ch.width == 1 {
+            if !ch.signal.has_columns() {
                 d.set_item(ch.signal.name(), a)?;
             } else {
                 d.set_item(ch.signal.name(), a.reshape([rec.len(), ch.width])?)?;

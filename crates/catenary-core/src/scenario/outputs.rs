@@ -47,6 +47,20 @@ impl Signal {
         Signal::PantographHeadDisplacement,
     ];
 
+    /// One value per support, dropper or pantograph (recorded as samples x columns, even for a
+    /// single column), rather than one per sample.
+    pub fn has_columns(self) -> bool {
+        matches!(
+            self,
+            Signal::SupportUplift
+                | Signal::DropperForce
+                | Signal::DropperSlack
+                | Signal::DropperPosition
+                | Signal::ContactForce
+                | Signal::PantographHeadDisplacement
+        )
+    }
+
     /// The snake_case name used in files and APIs.
     pub fn name(self) -> &'static str {
         match self {
