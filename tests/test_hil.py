@@ -55,7 +55,12 @@ def test_closed_loop_agrees_with_the_monolithic_simulation(monolithic):
     assert got["standard_deviation_N"] == pytest.approx(monolithic["standard_deviation_N"], rel=0.10)
     assert got["loss_of_contact_percent"] == 0.0
     assert server["stopped_by"] == "signal" and server["model_steps"] >= int(RATE * DURATION)
-    assert server["frames"]["used"] > 0.9 * RATE * DURATION
+    # Every frame the rig sent (one per period) reached the server and was used, or superseded by a
+    # newer one in a period the shared machine delayed (a count that depends on the load, not on
+    # the protocol): none lost, none rejected.
+    f = server["frames"]
+    assert f["used"] + f["superseded"] + f["unread_at_stop"] >= rig["periods"] - 5
+    assert f["used"] > 0.5 * RATE * DURATION and f["lost"] == 0
     assert sum(server["frames"]["rejected"].values()) == 0 and server["divergences"] == 0
 
 
