@@ -147,6 +147,7 @@ def _print_summary(summary: dict, output: Path | None) -> None:
     typer.echo(f"step time       median {summary['step_time_us_median']:.1f} us, p99 {summary['step_time_us_p99']:.1f} us")
     a = summary["active_set"]
     typer.echo(f"droppers        {a['dropper_switches']} state switches, {a['factorizations']} factorisations")
+    typer.echo("signals (raw, over the whole run):")
     for name, s in summary["signals"].items():
         if s["min"] is not None:
             typer.echo(f"{name:<28} min {s['min']: .6g}  max {s['max']: .6g}  mean {s['mean']: .6g}  {s['unit']}")

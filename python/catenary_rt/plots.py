@@ -25,11 +25,35 @@ def _figure(rows: int, to_file: bool):
     return plt.subplots(rows, 1, figsize=size, sharex=True, squeeze=False)
 
 
+def _has_pantograph(result: Result) -> bool:
+    try:
+        return "pantograph" in result.scenario_data()
+    except Exception:  # a result without a readable scenario: no contact panel
+        return False
+
+
 def plot_result(result: Result, path: str | Path | None = None):
-    has_slack = "dropper_slack" in result.signals and result.signals["dropper_slack"].size
-    fig, axes = _figure(2 if has_slack else 1, to_file=path is not None)
-    ax = axes[0, 0]
+    """Contact force first when a pantograph is in contact (raw and 20 Hz low-pass, per
+    pantograph), then the contact-point uplift, then the slack droppers if recorded."""
+    has_slack = "dropper_slack" in result.signals and result.signals["dropper_slack"].size > 0
+    has_contact = "contact_force" in result.signals and _has_pantograph(result)
+    fig, axes = _figure(1 + has_slack + has_contact, to_file=path is not None)
     x = result.signals.get("pantograph_position", result.time)
+    if has_contact:
+        from .contact import lowpass
+
+        ax = axes[0, 0]
+        force = np.asarray(result.signals["contact_force"], dtype=float).reshape(len(result.time), -1)
+        for j in range(force.shape[1]):
+            label = f"pantograph {j + 1}" if force.shape[1] > 1 else "contact force"
+            ax.plot(x, force[:, j], lw=0.5, alpha=0.45, label=f"{label}, raw")
+            if result.time.size > 20 and 1.0 / (result.time[1] - result.time[0]) > 40.0:
+                filtered = lowpass(force[:, j], float(result.time[1] - result.time[0]))
+                ax.plot(x, filtered, lw=1.0, label=f"{label}, 20 Hz low-pass")
+        ax.set_ylabel("contact force (N)")
+        ax.legend(fontsize=7, loc="upper right")
+        ax.grid(alpha=0.3)
+    ax = axes[int(has_contact), 0]
     xlabel = "load position (m)" if "pantograph_position" in result.signals else "time (s)"
     if "contact_point_displacement" in result.signals:
         ax.plot(x, 1e3 * result.signals["contact_point_displacement"], lw=0.9)
@@ -37,14 +61,21 @@ def plot_result(result: Result, path: str | Path | None = None):
     for mast in np.asarray(result.model.get("mast_positions", [])):
         if x[0] <= mast <= x[-1]:
             ax.axvline(mast, color="0.8", lw=0.6, zorder=0)
-    ax.set_title(f"{result.scenario_name} ({result.frame} frame)")
+    axes[0, 0].set_title(f"{result.scenario_name} ({result.frame} frame)")
     ax.grid(alpha=0.3)
     if has_slack:
         slack = result.signals["dropper_slack"]
-        ax2 = axes[1, 0]
-        positions = np.asarray(result.model.get("dropper_positions", np.arange(slack.shape[1])))
+        ax2 = axes[-1, 0]
         rows, cols = np.nonzero(slack > 0.5)
-        ax2.scatter(x[rows], positions[cols], s=1, color="tab:red")
+        fixed = np.asarray(result.model.get("dropper_positions", []))
+        if "dropper_position" in result.signals:
+            # Per sample: the moving frame's columns are the droppers now in the domain.
+            where = np.asarray(result.signals["dropper_position"]).reshape(slack.shape)[rows, cols]
+        elif fixed.size == slack.shape[1]:
+            where = fixed[cols]
+        else:
+            where = cols.astype(float)
+        ax2.scatter(x[rows], where, s=1, color="tab:red")
         ax2.set_ylabel("slack dropper position (m)")
         ax2.grid(alpha=0.3)
     axes[-1, 0].set_xlabel(xlabel)
