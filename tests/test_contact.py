@@ -117,7 +117,7 @@ def test_simulate_json_has_contact_statistics():
     )
     assert out.returncode == 0, out.stderr
     stats = json.loads(out.stdout)["contact_statistics"]
-    assert stats["window_m"] == [60.0, 420.0]
+    assert stats["window_m"] == [240.0, 360.0]  # the EN 50318 presets default to the standard's window
     assert 110.0 < stats["mean_contact_force_N"] < 125.0
 
 

@@ -151,14 +151,14 @@ def _print_summary(summary: dict, output: Path | None) -> None:
     for name, s in summary["signals"].items():
         if s["min"] is not None:
             typer.echo(f"{name:<28} min {s['min']: .6g}  max {s['max']: .6g}  mean {s['mean']: .6g}  {s['unit']}")
-    contact = summary.get("contact_statistics")
-    if contact is not None:
+    for j, contact in enumerate(summary.get("contact_statistics_per_pantograph", [])):
+        label = "contact force" if len(summary["contact_statistics_per_pantograph"]) == 1 else f"pantograph {j + 1}"
         if "unavailable" in contact:
-            typer.echo(f"contact force   no statistics: {contact['unavailable']}")
+            typer.echo(f"{label:<15} no statistics: {contact['unavailable']}")
         else:
             lo, hi = contact["window_m"]
             typer.echo(
-                f"contact force   {lo:.0f}-{hi:.0f} m, 20 Hz low-pass: mean {contact['mean_contact_force_N']:.1f} N, "
+                f"{label:<15} {lo:.0f}-{hi:.0f} m, 20 Hz low-pass: mean {contact['mean_contact_force_N']:.1f} N, "
                 f"sigma {contact['standard_deviation_N']:.1f} N, max {contact['actual_maximum_N']:.1f} N, "
                 f"min {contact['actual_minimum_N']:.1f} N, uplift {contact['maximum_support_uplift_mm']:.1f} mm, "
                 f"loss {contact['loss_of_contact_percent']:.2f} %"
@@ -185,14 +185,29 @@ def _print_json(obj: dict) -> None:
     sys.stdout.write(json.dumps(obj) + "\n")
 
 
-def _contact_summary(result: Result) -> dict:
-    """Contact-force statistics over the default window, or why there are none."""
+def _contact_summary(result: Result, window: tuple[float, float] | None, pantograph: int = 0) -> dict:
+    """Contact-force statistics of one pantograph over the window (default: contact.default_window),
+    or why there are none."""
     from .contact import contact_statistics
 
     try:
-        return contact_statistics(result).as_dict()
+        return contact_statistics(result, window, pantograph).as_dict()
     except ValueError as err:
         return {"unavailable": str(err)}
+
+
+def _window(text: str | None) -> tuple[float, float] | None:
+    """--window LO:HI (m) as a pair, or exit 2 saying what is expected."""
+    if text is None:
+        return None
+    lo, sep, hi = text.partition(":")
+    try:
+        window = (float(lo), float(hi))
+    except ValueError:
+        window = None
+    if not sep or window is None or not all(map(lambda v: v == v and abs(v) != float("inf"), window)) or window[0] >= window[1]:
+        _fail(f"--window {text!r}: expected LO:HI in metres along the line with LO < HI, e.g. 240:360", EXIT_BAD_INPUT)
+    return window
 
 
 @app.command()
@@ -201,7 +216,11 @@ def simulate(
     output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write results to this HDF5 file (checked before the run).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON summary on stdout.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
-    plot: Annotated[Optional[Path], typer.Option("--plot", help="Write a PNG of the contact-point displacement.")] = None,
+    plot: Annotated[Optional[Path], typer.Option("--plot", help="Write a PNG: contact force (with a pantograph), contact-point uplift, slack droppers.")] = None,
+    window: Annotated[
+        Optional[str],
+        typer.Option("--window", help="Contact-force statistics over line positions LO:HI (m); default: EN 50318's 240:360 for its presets, else whole spans after one of run-in."),
+    ] = None,
     force: ForceOption = False,
     set_: SetOption = None,
 ) -> None:
@@ -209,6 +228,7 @@ def simulate(
     from .progress import TerminalProgress
 
     chosen = _scenario(scenario, set_)
+    evaluation_window = _window(window)
     output = _output(output, force, (scenario,))
     plot = _output(plot, force, (scenario,), option="--plot")
     if output is not None and plot is not None and output.resolve() == plot.resolve():
@@ -226,7 +246,10 @@ def simulate(
     summary = result.summary()
     summary["output"] = str(output) if output is not None else None
     if "pantograph" in chosen.data and result.time.size > 1:
-        summary["contact_statistics"] = _contact_summary(result)
+        count = int(chosen.data["pantograph"].get("count", 1))
+        per_pantograph = [_contact_summary(result, evaluation_window, j) for j in range(count)]
+        summary["contact_statistics"] = per_pantograph[0]  # the leading pantograph
+        summary["contact_statistics_per_pantograph"] = per_pantograph
     if as_json:
         _print_json(summary)
     else:

@@ -59,10 +59,24 @@ def lowpass(force: np.ndarray, time_step: float, cutoff_hz: float = CUTOFF_HZ) -
     return signal.sosfiltfilt(sos, force)
 
 
-def default_window(result: Result) -> tuple[float, float]:
-    """Whole spans travelled after a first span of run-in (m): the window used when none is given."""
-    x = np.asarray(result.pantograph_position, dtype=float)
-    span = float(result.scenario_data()["catenary"]["span_length"])
+#: EN 50318:2002's evaluation window (line positions, m): the two central spans of its ten-span
+#: reference section, supports at 240, 300 and 360 m.
+EN50318_WINDOW_M = (240.0, 360.0)
+
+
+def default_window(result: Result, pantograph: int = 0) -> tuple[float, float]:
+    """The window used when none is given (line positions of the pantograph's path, m): for the
+    EN 50318 presets the standard's, while it still lines up with the masts; otherwise the whole
+    spans travelled after a first span of run-in."""
+    data = result.scenario_data()
+    span = float(data["catenary"]["span_length"])
+    spacing = float(data.get("pantograph", {}).get("spacing", 0.0))
+    x = np.asarray(result.pantograph_position, dtype=float) - pantograph * spacing
+    if str(data.get("name", "")).startswith("en50318-2002"):
+        lo, hi = EN50318_WINDOW_M
+        aligned = all(abs(v / span - round(v / span)) < 1e-9 for v in (lo, hi))
+        if aligned and x[0] <= lo and x[-1] >= hi:
+            return lo, hi
     first = (np.ceil(x[0] / span - 1e-9) + 1.0) * span  # the first whole span is the run-in
     last = np.floor(x[-1] / span) * span
     if last <= first:
@@ -79,7 +93,7 @@ def contact_statistics(
     """Statistics of pantograph ``pantograph``'s contact force over line positions ``window`` (m)."""
     if "contact_force" not in result.signals:
         raise ValueError("the result has no contact_force signal (record it in outputs.signals)")
-    lo, hi = window if window is not None else default_window(result)
+    lo, hi = window if window is not None else default_window(result, pantograph)
     time = np.asarray(result.time, dtype=float)
     force = np.asarray(result.contact_force, dtype=float)
     force = force[:, pantograph] if force.ndim > 1 else force

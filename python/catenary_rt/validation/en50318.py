@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..contact import ContactStatistics, contact_statistics
+from ..contact import EN50318_WINDOW_M, ContactStatistics, contact_statistics
 from ..result import Result
 from ..scenario import Scenario
 from ..simulate import ProgressCallback, simulate
@@ -20,7 +20,7 @@ PRESET = "en50318-2002"
 #: The standard's two speeds (km/h).
 SPEEDS_KMH = (250, 300)
 #: Evaluated spans: the central two of the ten (spans 5 and 6, masts 4 to 6), in m.
-EVALUATION_WINDOW_M = (240.0, 360.0)
+EVALUATION_WINDOW_M = EN50318_WINDOW_M
 #: Where each run ends: one span past the window, so the filter and the pantograph see no end effects.
 RUN_END_M = 420.0
 
