@@ -95,3 +95,16 @@ def test_interrupt_saves_results_so_far(tmp_path):
 
     saved = crt.Result.load(path)
     assert saved.status == "interrupted" and 1 < saved.time.size < saved.statistics["planned_steps"]
+
+
+def test_changing_the_scheme_says_what_else_to_set():
+    out = cli("simulate", "paper-linear", "--set", "integrator.scheme=custom")
+    assert out.returncode == 2 and "--set integrator.spectral_radius=" in out.stderr
+    out = cli("simulate", "paper-linear", "--set", "integrator.scheme=custom", "--set", "integrator.spectral_radius=")
+    assert out.returncode == 2 and "--set integrator.gamma=0.5 --set integrator.beta=0.25" in out.stderr
+
+
+def test_flags_show_no_value_placeholder_in_help():
+    out = cli("simulate", "--help")
+    ours = [line for line in out.stdout.splitlines() if any(f in line for f in ("--json", "--quiet", "--force"))]
+    assert out.returncode == 0 and len(ours) == 3 and not any("<bool>" in line for line in ours), ours

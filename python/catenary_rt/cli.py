@@ -37,7 +37,7 @@ def _print_version(value: bool) -> None:
 @app.callback()
 def _main(
     version: Annotated[
-        bool, typer.Option("--version", callback=_print_version, is_eager=True, help="Print the version and exit.")
+        bool, typer.Option("--version", callback=_print_version, is_eager=True, metavar="", help="Print the version and exit.")
     ] = False,
 ) -> None:
     """Real-time finite-element railway catenary model."""
@@ -54,7 +54,7 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
-ForceOption = Annotated[bool, typer.Option("--force", help="Replace existing output files (never a directory, link, device or the input).")]
+ForceOption = Annotated[bool, typer.Option("--force", metavar="", help="Replace existing output files (never a directory, link, device or the input).")]
 
 SetOption = Annotated[
     Optional[list[str]],
@@ -119,7 +119,7 @@ def _terminate_like_interrupt():
 
 
 @app.command()
-def scenarios(as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False) -> None:
+def scenarios(as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print JSON.")] = False) -> None:
     """List the built-in scenarios."""
     listing = builtin_scenarios()
     if as_json:
@@ -214,8 +214,8 @@ def _window(text: str | None) -> tuple[float, float] | None:
 def simulate(
     scenario: Annotated[str, typer.Argument(help="Scenario file or built-in name (see `catenary-rt scenarios`).")],
     output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write results to this HDF5 file (checked before the run).")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON summary on stdout.")] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print one JSON summary on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")] = False,
     plot: Annotated[Optional[Path], typer.Option("--plot", help="Write a PNG: contact force (with a pantograph), contact-point uplift, slack droppers.")] = None,
     window: Annotated[
         Optional[str],
@@ -263,9 +263,9 @@ def simulate(
 
 @app.command()
 def bench(
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
-    quick: Annotated[bool, typer.Option("--quick", help="Reduced set (under a minute).")] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print one JSON object on stdout.")] = False,
+    quick: Annotated[bool, typer.Option("--quick", metavar="", help="Reduced set (under a minute).")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")] = False,
 ) -> None:
     """Step-time distribution of the moving-frame model: production vs scipy baseline, ~500 to ~1e5 DOF."""
     from .bench.runner import run
@@ -291,7 +291,7 @@ def bench(
 
 
 RealtimeOption = Annotated[
-    bool, typer.Option("--realtime", help="Ask for SCHED_FIFO (priority 80) and locked memory; a warning, not a failure, where refused.")
+    bool, typer.Option("--realtime", metavar="", help="Ask for SCHED_FIFO (priority 80) and locked memory; a warning, not a failure, where refused.")
 ]
 CpuOption = Annotated[Optional[int], typer.Option("--cpu", min=0, help="Pin the loop thread to this CPU.")]
 KeyFileOption = Annotated[
@@ -317,14 +317,14 @@ def serve(
     bind: Annotated[str, typer.Option("--bind", help="Address to listen on, HOST:PORT (loopback by default).")] = "127.0.0.1:50000",
     rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz); the model's time step is one period.")] = 1000.0,
     duration: Annotated[Optional[float], typer.Option("--duration", help="Stop this long (s) after the start, whatever happens; default: until SIGINT/SIGTERM.")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the statistics as one JSON object on stdout.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print the statistics as one JSON object on stdout.")] = False,
     peer: Annotated[Optional[str], typer.Option("--peer", help="Accept frames only from this HOST:PORT (default: the source of the first valid frame).")] = None,
     max_force: Annotated[Optional[float], typer.Option("--max-force", help="Reject input forces above this (N); default 10x the scenario's static contact force, at least 1000 N.")] = None,
     key_file: KeyFileOption = None,
     watchdog_periods: Annotated[int, typer.Option("--watchdog-periods", min=1, help="Periods without valid input before the safe behaviour.")] = 50,
     safe_ramp: Annotated[float, typer.Option("--safe-ramp", min=0.0, help="Safe behaviour: contact force ramps to zero over this time (s).")] = 0.5,
     compensate: Annotated[float, typer.Option("--compensate", min=0.0, help="Predict the outputs over this loop delay (s).")] = 0.0,
-    busy_poll: Annotated[bool, typer.Option("--busy-poll", help="Spin to each deadline instead of sleeping (a dedicated core; uses all of it).")] = False,
+    busy_poll: Annotated[bool, typer.Option("--busy-poll", metavar="", help="Spin to each deadline instead of sleeping (a dedicated core; uses all of it).")] = False,
     realtime: RealtimeOption = False,
     cpu: CpuOption = None,
     log: Annotated[Optional[Path], typer.Option("--log", help="Per-period CSV log, written by a non-real-time thread (checked before the start).")] = None,
@@ -384,11 +384,11 @@ def rig(
     bind: Annotated[Optional[str], typer.Option("--bind", help="Send from this HOST:PORT (for a server's --peer); default: an ephemeral port.")] = None,
     rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz).")] = 1000.0,
     duration: Annotated[float, typer.Option("--duration", min=0.0, help="Recorded time after the model's first answer (s).")] = 10.0,
-    as_json: Annotated[bool, typer.Option("--json", help="Print statistics and contact-force figures as one JSON object.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print statistics and contact-force figures as one JSON object.")] = False,
     scenario: Annotated[str, typer.Option("--scenario", help="Scenario whose \\[pantograph] is on the rig.")] = "en50318-2002-moving",
     delay: Annotated[float, typer.Option("--delay", min=0.0, help="Actuator pure delay (s).")] = 0.0,
     lag: Annotated[float, typer.Option("--lag", min=0.0, help="Actuator first-order lag time constant (s).")] = 0.0,
-    compensate: Annotated[bool, typer.Option("--compensate", help="Predict the wire height over the answer's age plus the actuator delay.")] = False,
+    compensate: Annotated[bool, typer.Option("--compensate", metavar="", help="Predict the wire height over the answer's age plus the actuator delay.")] = False,
     noise: Annotated[float, typer.Option("--noise", min=0.0, help="Force-sensor noise, standard deviation (N).")] = 0.0,
     seed: Annotated[int, typer.Option("--seed", min=0, max=2**64 - 1, help="Sensor-noise seed.")] = 1,
     settle: Annotated[float, typer.Option("--settle", min=0.0, help="Contact-force statistics start after this time (s).")] = 2.0,
@@ -454,8 +454,8 @@ def validate_en50318(
     speed: Annotated[
         Optional[list[int]], typer.Option("--speed", help="Speed in km/h: 250 or 300 (repeatable; default both).")
     ] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print one JSON object on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")] = False,
     set_: SetOption = None,
 ) -> None:
     """Run the EN 50318:2002 reference model and compare each statistic with its acceptance range."""

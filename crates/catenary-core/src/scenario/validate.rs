@@ -403,7 +403,8 @@ fn integrator(s: &Scenario) -> Check {
     if i.spectral_radius.is_some() && i.scheme != Scheme::GeneralizedAlpha {
         return Err(ScenarioError::inconsistent(
             "integrator.spectral_radius",
-            "only read with scheme = \"generalized_alpha\"",
+            "only read with scheme = \"generalized_alpha\": when changing the scheme, remove it too \
+             (on the command line: --set integrator.spectral_radius=)",
         ));
     }
     if let Some(rho) = i.spectral_radius {
@@ -411,12 +412,18 @@ fn integrator(s: &Scenario) -> Check {
     }
     match i.scheme {
         Scheme::Custom => {
-            let gamma = i
-                .gamma
-                .ok_or_else(|| ScenarioError::inconsistent("integrator.gamma", "required with scheme = \"custom\""))?;
-            let beta = i
-                .beta
-                .ok_or_else(|| ScenarioError::inconsistent("integrator.beta", "required with scheme = \"custom\""))?;
+            let gamma = i.gamma.ok_or_else(|| {
+                ScenarioError::inconsistent(
+                    "integrator.gamma",
+                    "required with scheme = \"custom\" (with integrator.beta; e.g. --set integrator.gamma=0.5 --set integrator.beta=0.25)",
+                )
+            })?;
+            let beta = i.beta.ok_or_else(|| {
+                ScenarioError::inconsistent(
+                    "integrator.beta",
+                    "required with scheme = \"custom\" (with integrator.gamma)",
+                )
+            })?;
             within("integrator.gamma", gamma, 0.5, 1.0, "")?;
             if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {
                 return Err(ScenarioError::out_of_range("integrator.beta", beta, "0 < beta <= 0.5"));
@@ -427,7 +434,8 @@ fn integrator(s: &Scenario) -> Check {
             if i.gamma.is_some() || i.beta.is_some() {
                 Err(ScenarioError::inconsistent(
                     "integrator",
-                    "`gamma` and `beta` are only read with scheme = \"custom\"",
+                    "`gamma` and `beta` are only read with scheme = \"custom\": when changing the scheme, remove them too \
+                     (on the command line: --set integrator.gamma= --set integrator.beta=)",
                 ))
             } else {
                 Ok(())
