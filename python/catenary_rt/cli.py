@@ -9,6 +9,7 @@ and nothing else there.
 from __future__ import annotations
 
 import json
+import math
 import signal
 import sys
 from contextlib import contextmanager
@@ -205,7 +206,7 @@ def _window(text: str | None) -> tuple[float, float] | None:
         window = (float(lo), float(hi))
     except ValueError:
         window = None
-    if not sep or window is None or not all(map(lambda v: v == v and abs(v) != float("inf"), window)) or window[0] >= window[1]:
+    if not sep or window is None or not all(map(math.isfinite, window)) or window[0] >= window[1]:
         _fail(f"--window {text!r}: expected LO:HI in metres along the line with LO < HI, e.g. 240:360", EXIT_BAD_INPUT)
     return window
 

@@ -74,12 +74,10 @@ def serve(
 
 def save_record(record: dict[str, np.ndarray], path) -> None:
     """Writes a rig record as .npz under a temporary name, renamed over ``path`` when complete."""
-    from pathlib import Path
+    from .outputs import replaced_when_complete
 
-    path = Path(path)
-    partial = path.with_name(path.name + ".partial.npz")
-    np.savez(partial, **record)
-    partial.replace(path)
+    with replaced_when_complete(path) as partial:
+        np.savez(partial, **record)
 
 
 @dataclass

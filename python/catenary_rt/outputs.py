@@ -12,7 +12,8 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -60,3 +61,18 @@ def check_output_path(path: Path | str, *, force: bool = False, inputs: Iterable
     except OSError as err:
         raise OutputPathError(f"{option} {path}: its folder {folder} is not writable ({err.strerror})") from None
     return path
+
+
+@contextmanager
+def replaced_when_complete(path: Path | str) -> Iterator[Path]:
+    """Yields a temporary path beside ``path`` (same suffix) to write to; it is renamed over
+    ``path`` when the block ends, and removed if the block fails: a half-written file never
+    stands under the requested name."""
+    path = Path(path)
+    partial = path.with_name(f"{path.name}.partial{path.suffix}")
+    try:
+        yield partial
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise
+    partial.replace(path)

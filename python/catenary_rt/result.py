@@ -132,11 +132,11 @@ class Result:
         import h5py
 
         from . import __version__
+        from .outputs import replaced_when_complete
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".partial")
-        with h5py.File(tmp, "w") as f:
+        with replaced_when_complete(path) as tmp, h5py.File(tmp, "w") as f:
             f.attrs["format_version"] = FORMAT_VERSION
             f.attrs["Conventions"] = "CF-1.10"
             f.attrs["software"] = f"catenary-rt {__version__}"
@@ -174,7 +174,6 @@ class Result:
             st = f.create_group("statistics")
             for key, value in self.statistics.items():
                 st.attrs[key] = value
-        tmp.replace(path)  # never leave a half-written file under the requested name
         return path
 
     @classmethod

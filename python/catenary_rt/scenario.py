@@ -73,9 +73,10 @@ class Scenario:
         path = Path(path)
         if path.exists() and not overwrite:
             raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
-        partial = path.with_name(path.name + ".partial")
-        partial.write_text(self.toml, encoding="utf-8")
-        partial.replace(path)
+        from .outputs import replaced_when_complete
+
+        with replaced_when_complete(path) as partial:
+            partial.write_text(self.toml, encoding="utf-8")
         return path
 
     @property

@@ -42,8 +42,9 @@ pub struct StepExtremes {
 }
 
 impl PhysicalBounds {
-    /// Bounds for `scenario`, whose static state has `largest_static_dropper_force` (N).
-    pub fn new(scenario: &Scenario, largest_static_dropper_force: f64) -> Self {
+    /// Bounds for `scenario`, whose static state has the dropper tensions `static_dropper_forces` (N).
+    pub fn new(scenario: &Scenario, static_dropper_forces: &[f64]) -> Self {
+        let largest_static_dropper_force = static_dropper_forces.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         let static_contact = match &scenario.pantograph {
             Some(p) => p.total_uplift(scenario.load.speed).abs(),
             None => scenario.load.force.unwrap_or(0.0).abs(),

@@ -144,9 +144,8 @@ impl RestingModel {
         }
         let pantograph = PantographModel::for_scenario(scenario)?;
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
-        let largest_static = statics.dropper_force.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         Ok(RestingModel {
-            bounds: PhysicalBounds::new(scenario, largest_static),
+            bounds: PhysicalBounds::new(scenario, &statics.dropper_force),
             products,
             pantograph,
             scenario: scenario.clone(),

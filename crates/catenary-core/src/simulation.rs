@@ -193,3 +193,12 @@ pub fn build(scenario: &Scenario) -> Result<Box<dyn Simulation>, ModelError> {
         Frame::Moving => Box::new(crate::moving::MovingSimulation::from_scenario(scenario)?),
     })
 }
+
+/// As [`build`], refusing with `ModelError::Memory` a model estimated to need more than
+/// `available_bytes` ([`crate::memory::MemoryEstimate`]) before allocating it.
+pub fn build_within(scenario: &Scenario, available_bytes: Option<u64>) -> Result<Box<dyn Simulation>, ModelError> {
+    if let Some(limit) = available_bytes {
+        crate::memory::MemoryEstimate::for_scenario(scenario).check(limit, false)?;
+    }
+    build(scenario)
+}

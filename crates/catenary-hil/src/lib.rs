@@ -44,6 +44,16 @@ pub fn check_rate(rate_hz: f64) -> Result<(), HilError> {
 /// sizes would lose meaning.
 pub const MAX_PERIODS: f64 = (1u64 << 40) as f64;
 
+/// Checks settings that must be finite and >= 0, each `(key, value, unit)`.
+pub fn check_non_negative(settings: &[(&str, f64, &str)]) -> Result<(), HilError> {
+    for &(key, value, unit) in settings {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0 {unit}")));
+        }
+    }
+    Ok(())
+}
+
 /// Checks that `seconds` at `rate_hz` is a number of periods the runtime can count.
 pub fn check_period_count(key: &str, seconds: f64, rate_hz: f64) -> Result<(), HilError> {
     let periods = seconds * rate_hz;

@@ -116,18 +116,14 @@ pub struct Rig {
 impl Rig {
     pub fn new(config: RigConfig) -> Result<Self, HilError> {
         crate::check_rate(config.rate_hz)?;
-        for (key, value, unit) in [
+        crate::check_non_negative(&[
             ("duration", config.duration_s, "s"),
             ("delay", config.actuator_delay_s, "s"),
             ("lag", config.actuator_lag_s, "s"),
             ("noise", config.sensor_noise_n, "N"),
             ("connect_timeout", config.connect_timeout_s, "s"),
             ("answer_timeout", config.answer_timeout_s, "s"),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0 {unit}")));
-            }
-        }
+        ])?;
         crate::check_period_count("duration", config.duration_s, config.rate_hz)?;
         crate::check_period_count("delay", config.actuator_delay_s, config.rate_hz)?;
         if let Some(limit) = config.memory_limit_bytes {

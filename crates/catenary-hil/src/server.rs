@@ -98,17 +98,12 @@ impl ServerConfig {
     /// Checks every setting; the message names the setting, the value and what is allowed.
     pub fn check(&self) -> Result<(), HilError> {
         crate::check_rate(self.rate_hz)?;
-        let non_negative = [
+        crate::check_non_negative(&[
             ("duration", self.duration_s.unwrap_or(0.0), "s"),
             ("safe_ramp", self.safe_ramp_s, "s"),
             ("compensate", self.compensate_delay_s, "s"),
             ("late_periods", self.late_periods, "periods"),
-        ];
-        for (key, value, unit) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0 {unit}")));
-            }
-        }
+        ])?;
         if let Some(d) = self.duration_s {
             crate::check_period_count("duration", d, self.rate_hz)?;
         }

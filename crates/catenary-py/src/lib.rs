@@ -3,10 +3,9 @@
 
 mod hil;
 
-use catenary_core::memory::MemoryEstimate;
 use catenary_core::run::Run;
 use catenary_core::scenario::{builtin, Frame, Signal};
-use catenary_core::simulation::{build, Observation, Simulation};
+use catenary_core::simulation::{build_within, Observation, Simulation};
 use catenary_core::{ModelError, Scenario, ScenarioError, StepError};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -287,10 +286,7 @@ impl PyStepper {
     #[pyo3(signature = (text, overrides=Vec::new(), memory_limit=None))]
     fn new(py: Python<'_>, text: &str, overrides: Vec<(String, String)>, memory_limit: Option<u64>) -> PyResult<Self> {
         let scenario = parse(py, text, overrides)?;
-        if let Some(limit) = memory_limit {
-            MemoryEstimate::for_scenario(&scenario).check(limit, false).map_err(|e| model_error(py, &e))?;
-        }
-        let sim = py.detach(|| build(&scenario)).map_err(|e| model_error(py, &e))?;
+        let sim = py.detach(|| build_within(&scenario, memory_limit)).map_err(|e| model_error(py, &e))?;
         let observation = Observation::with_widths(sim.output_widths());
         Ok(PyStepper { sim, observation })
     }

@@ -163,9 +163,8 @@ impl MovingModel {
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
-        let largest_static = statics.force.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         Ok(MovingModel {
-            bounds: PhysicalBounds::new(scenario, largest_static),
+            bounds: PhysicalBounds::new(scenario, &statics.force),
             pantograph_model,
             scenario: scenario.clone(),
             spec,
