@@ -16,6 +16,7 @@ from .errors import (
     ModelError,
     ResultFormatError,
     ScenarioError,
+    StateError,
     StepError,
 )
 from .records import Record, load_record
@@ -42,6 +43,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Simulation",
+    "StateError",
     "StepError",
     "builtin_scenarios",
     "contact_statistics",

@@ -7,6 +7,7 @@ very classes.
 - ``ModelError``: a valid scenario describing an impossible model (e.g. a dropper design that must push).
   - ``InsufficientMemoryError``: a run estimated to need more memory than the machine has available.
 - ``StepError`` (``.step``, ``.time``, ``.result``): numerical blow-up; ``.result`` keeps what was computed.
+- ``StateError``: a simulation state restored into a simulation of another model, or bytes that are not a state.
 - ``ResultFormatError``: a results file this version cannot read.
 """
 
@@ -37,6 +38,11 @@ class StepError(CatenaryError):
     time: float = 0.0
 
 
+class StateError(CatenaryError, ValueError):
+    """A state that does not fit the simulation it is restored into (another frame, another mesh,
+    another number of pantographs), or bytes that are not a state of this version."""
+
+
 class ResultFormatError(CatenaryError):
     """A results file this version cannot read: another format version, or a missing part."""
 
@@ -52,5 +58,6 @@ __all__ = [
     "ModelError",
     "ResultFormatError",
     "ScenarioError",
+    "StateError",
     "StepError",
 ]

@@ -4,7 +4,7 @@ read the contact point. The same Rust stepping code serves the batch ``simulate`
 from __future__ import annotations
 
 import threading
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -35,6 +35,11 @@ class Simulation:
     >>> sim = Simulation("paper-linear")
     >>> sim.step(contact_force=112.0)      # one step of sim.time_step seconds
     ContactPoint(displacement=..., velocity=..., acceleration=..., height=..., position=...)
+
+    Its carried state is one value, as in MuJoCo: ``state = sim.snapshot()`` copies it out,
+    ``sim.restore(state)`` continues from it (bit for bit as the run it was taken from), and
+    ``sim.reset()`` goes back to t = 0; a state pickles, and ``state.to_bytes()`` /
+    ``catenary_rt._core.State(data)`` encode and decode it exactly.
 
     A simulation may be used from any thread; calls from several threads at once are taken one
     after the other. Ctrl-C interrupts a long ``step`` within 0.1 s, keeping the steps done.
@@ -108,6 +113,23 @@ class Simulation:
         """Every output signal now (units as in ``catenary_rt.signals.SIGNALS``)."""
         with self._lock:
             return self._stepper.observe()
+
+    def snapshot(self) -> Any:
+        """The carried state now (a ``catenary_rt._core.State``: ``frame``, ``step_index``,
+        ``time``, ``displacement``, ``velocity``, ``acceleration``; picklable)."""
+        with self._lock:
+            return self._stepper.snapshot()
+
+    def restore(self, state: Any) -> None:
+        """Continues from ``state``, a snapshot of a simulation of the same scenario (else
+        ``StateError`` says what differs). Allocates nothing."""
+        with self._lock:
+            self._stepper.restore(state)
+
+    def reset(self) -> None:
+        """Back to the state at t = 0 (the prescribed force too). Allocates nothing."""
+        with self._lock:
+            self._stepper.reset()
 
     @property
     def dropper_switches(self) -> tuple[int, int]:

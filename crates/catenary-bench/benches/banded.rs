@@ -11,8 +11,8 @@ fn effective() -> BandedMatrix {
     let s = builtin::load("paper-linear").expect("built-in");
     let m = MovingModel::build(&s).expect("model");
     let (cm, cc, ck) = s.integrator.newmark().effective_coefficients(s.integrator.time_step);
-    let mut k = m.mass.clone();
-    k.set_linear_combination(&[(cm, &m.mass), (cc, &m.damping), (ck, &m.stiffness)]);
+    let mut k = m.mass().clone();
+    k.set_linear_combination(&[(cm, m.mass()), (cc, m.damping()), (ck, m.stiffness())]);
     k
 }
 

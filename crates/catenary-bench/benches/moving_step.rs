@@ -25,7 +25,7 @@ fn moving_step(c: &mut Criterion) {
         ("paper-nonlinear", "180.0", "default_slack_3044", MovingSolver::LowRank),
     ] {
         let mut sim = MovingSimulation::from_scenario(&scenario(name, interior)).expect("model");
-        sim.solver = solver;
+        sim.set_solver(solver);
         for _ in 0..400 {
             sim.step().expect("warm-up");
         }

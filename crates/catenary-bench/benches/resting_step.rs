@@ -8,8 +8,8 @@ fn resting_step(c: &mut Criterion) {
     for spans in [2usize, 8, 34] {
         let scenario = paper_resting("paper-linear-resting", spans);
         let mut sim = warmed_up(&scenario, 20);
-        group.throughput(Throughput::Elements(sim.model.dof_count() as u64));
-        group.bench_with_input(BenchmarkId::new("linear", sim.model.dof_count()), &spans, |b, _| {
+        group.throughput(Throughput::Elements(sim.model().dof_count() as u64));
+        group.bench_with_input(BenchmarkId::new("linear", sim.model().dof_count()), &spans, |b, _| {
             b.iter(|| {
                 if sim.finished() {
                     sim = warmed_up(&scenario, 20);

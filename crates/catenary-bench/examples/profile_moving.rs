@@ -15,14 +15,14 @@ fn main() {
     let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
     let mut sim = MovingSimulation::from_scenario(&s).unwrap();
     if std::env::var_os("CATENARY_REFACTOR").is_some() {
-        sim.solver = catenary_core::moving::MovingSolver::Refactor;
+        sim.set_solver(catenary_core::moving::MovingSolver::Refactor);
     }
     eprintln!(
         "local-solve halo: {:?} nodes; distinct node blocks of M, C, K: {:?}",
         sim.low_rank_halo(),
-        sim.model.distinct_product_nodes()
+        sim.model().distinct_product_nodes()
     );
-    if let Some(f) = sim.model.wire_factors() {
+    if let Some(f) = sim.model().wire_factors() {
         eprintln!("distinct wire factor nodes: {} of {}", f.distinct_nodes(), f.node_count());
     }
     let t0 = std::time::Instant::now();
@@ -30,5 +30,5 @@ fn main() {
     for _ in 0..steps {
         sim.step().unwrap();
     }
-    println!("{} DOF: {:.1} us per step", sim.model.dof_count(), t0.elapsed().as_secs_f64() * 1e6 / steps as f64);
+    println!("{} DOF: {:.1} us per step", sim.model().dof_count(), t0.elapsed().as_secs_f64() * 1e6 / steps as f64);
 }

@@ -33,7 +33,7 @@ fn main() {
     let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
     println!(
         "{{\"interior_m\": {interior}, \"element_m\": {element}, \"dof\": {}, \"steps\": {steps}, \"median_us\": {:.2}, \"p99_us\": {:.2}, \"p999_us\": {:.2}, \"max_us\": {:.2}}}",
-        sim.model.dof_count(),
+        catenary_core::simulation::Simulation::dof_count(&sim),
         q(0.5),
         q(0.99),
         q(0.999),

@@ -29,7 +29,9 @@ pub mod resting;
 pub mod run;
 pub mod scenario;
 pub mod simulation;
+pub mod state;
 pub mod statics;
+pub mod stepping;
 pub mod subnormal;
 
 pub use error::{ModelError, ScenarioError, StepError};

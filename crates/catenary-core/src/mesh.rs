@@ -183,7 +183,7 @@ impl Mesh {
 /// a quantity at x on one wire is `N(x) . q_e` over the element containing x, a coupling between
 /// the wires at x (a dropper) `g = [N_carrier, -N_contact]` over the element's eight DOFs. Sparse
 /// coefficient vector with at most 8 entries: `value = sum coef[k] * q[dofs[k]]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SparseVector {
     /// Global DOF indices, (len).
     pub dofs: [usize; 8],

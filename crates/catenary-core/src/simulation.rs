@@ -5,33 +5,8 @@
 use crate::error::StepError;
 use crate::scenario::Frame;
 
-/// Counters of the dropper active-set iteration.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ActiveSetStatistics {
-    /// Solves beyond the first, summed over steps.
-    pub extra_iterations: u64,
-    /// Steps whose set did not settle within the iteration limit.
-    pub unsettled_steps: u64,
-    /// Factorisations of the effective matrix (including the first).
-    pub factorizations: u64,
-    /// Dropper state changes between consecutive steps.
-    pub switches: u64,
-    /// Switches undone on the very next step (chattering).
-    pub reversals: u64,
-}
-
-impl ActiveSetStatistics {
-    /// Counts a dropper state change at `step`, and a reversal when the same dropper last changed
-    /// on the step before; `last_switch` is that dropper's record.
-    #[inline]
-    pub fn record_switch(&mut self, last_switch: &mut u64, step: u64) {
-        self.switches += 1;
-        if *last_switch + 1 == step {
-            self.reversals += 1;
-        }
-        *last_switch = step;
-    }
-}
+pub use crate::integrate::active_set::ActiveSetStatistics;
+pub use crate::state::{State, StateError};
 
 /// Widths of the vector-valued outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,28 +46,6 @@ pub struct Observation {
     /// Pantograph head displacement from its static configuration, upwards (m; NaN without a
     /// pantograph), (widths.pantographs).
     pub pantograph_head_displacement: Vec<f64>,
-}
-
-/// The force on the wire at the leading contact point: the leading pantograph's contact force, or
-/// the prescribed force without pantographs (N).
-pub fn leading_contact_force(contacts: Option<&crate::pantograph::contact::Contacts>, prescribed: f64) -> f64 {
-    contacts.map_or(prescribed, |c| c.pantographs[0].contact_force)
-}
-
-/// Writes the pantograph signals of `out`: from the contacts, or the prescribed `force`.
-pub fn observe_pantographs(contacts: Option<&crate::pantograph::contact::Contacts>, force: f64, out: &mut Observation) {
-    match contacts {
-        Some(c) => {
-            for (j, p) in c.pantographs.iter().enumerate() {
-                out.contact_force[j] = p.contact_force;
-                out.pantograph_head_displacement[j] = p.displacement[0];
-            }
-        }
-        None => {
-            out.contact_force.fill(force);
-            out.pantograph_head_displacement.fill(f64::NAN);
-        }
-    }
 }
 
 impl Observation {
@@ -171,6 +124,13 @@ pub trait Simulation: Send + Sync {
     fn set_contact_force(&mut self, force: f64);
     /// The force on the wire at the (leading) contact point (N).
     fn contact_force(&self) -> f64;
+    /// The carried state now, as a value (allocates).
+    fn snapshot(&self) -> State;
+    /// Continues from `state`, a snapshot of a simulation of the same model: the steps that follow
+    /// are bit for bit those that followed the snapshot. Allocates nothing.
+    fn restore(&mut self, state: &State) -> Result<(), StateError>;
+    /// Back to the state at t = 0. Allocates nothing.
+    fn reset(&mut self);
     fn output_widths(&self) -> OutputWidths;
     /// Writes the current outputs. Allocates nothing.
     fn observe(&self, out: &mut Observation);
@@ -182,3 +142,48 @@ pub trait Simulation: Send + Sync {
     /// force's load vector per newton (allocates; for baselines).
     fn couplings_at(&self, t: f64) -> (Vec<(crate::mesh::SparseVector, f64)>, crate::mesh::SparseVector);
 }
+
+/// The [`Simulation`] methods both frames answer alike from their compiled stepping
+/// (`self.model.stepping`), their dynamic state (`self.state.dynamics`) and their own step,
+/// restore and reset: written once, expanded inside each frame's `impl Simulation`.
+macro_rules! shared_simulation_methods {
+    ($frame:ident) => {
+        fn frame(&self) -> crate::scenario::Frame {
+            crate::scenario::Frame::$frame
+        }
+        fn dof_count(&self) -> usize {
+            self.model.dof_count()
+        }
+        fn time_step(&self) -> f64 {
+            self.model.stepping.time_step
+        }
+        fn planned_steps(&self) -> u64 {
+            self.model.stepping.step_count
+        }
+        fn step_index(&self) -> u64 {
+            self.state.dynamics.step
+        }
+        fn step(&mut self) -> Result<(), crate::error::StepError> {
+            Self::step(self)
+        }
+        fn set_contact_force(&mut self, force: f64) {
+            self.state.dynamics.contact_force = force;
+        }
+        fn contact_force(&self) -> f64 {
+            self.state.dynamics.leading_contact_force()
+        }
+        fn snapshot(&self) -> crate::state::State {
+            crate::state::State::$frame(self.state.clone())
+        }
+        fn restore(&mut self, state: &crate::state::State) -> Result<(), crate::state::StateError> {
+            Self::restore(self, state)
+        }
+        fn reset(&mut self) {
+            Self::reset(self)
+        }
+        fn active_set(&self) -> crate::simulation::ActiveSetStatistics {
+            self.state.dynamics.statistics
+        }
+    };
+}
+pub(crate) use shared_simulation_methods;

@@ -42,18 +42,32 @@ fn resting_frame_step_loop_does_not_allocate() {
 fn pantograph_contact_step_loop_does_not_allocate() {
     // Two pantographs in unilateral contact (300 N: droppers slacken) in the resting
     // frame, and the moving-frame pantograph: the contact solve and the chains allocate nothing.
-    let resting = common::scenarios::paper(
-        "en50318-2002",
-        &[
-            ("catenary.spans", "4"),
-            ("load.start_position", "120.0"),
-            ("integrator.duration", "1.2"),
-            ("pantograph.count", "2"),
-            ("pantograph.spacing", "40.0"),
-            ("pantograph.static_uplift_force", "300.0"),
-            ("load.speed", "83.3"),
-        ],
-    );
+    let resting = common::scenarios::two_pantographs_pressing(&[]);
     assert_no_allocation(&resting);
     assert_no_allocation(&common::scenarios::paper("en50318-2002-moving", &[("integrator.duration", "1.5")]));
+}
+
+#[test]
+fn restore_and_reset_do_not_allocate() {
+    // Both frames with pantographs and slack droppers: the snapshot allocates (it is a new
+    // value), restoring it and resetting copy into the simulation's own buffers.
+    for s in [
+        short_paper("paper-nonlinear-resting", &[("load.force", "300.0")]),
+        common::scenarios::paper("en50318-2002-moving", &[("integrator.duration", "0.5")]),
+        common::scenarios::paper("en50318-2002", &[("catenary.spans", "4"), ("integrator.duration", "0.5")]),
+    ] {
+        let mut sim = catenary_core::run::build(&s).unwrap();
+        for _ in 0..100 {
+            sim.step().unwrap();
+        }
+        let snapshot = sim.snapshot();
+        sim.step().unwrap();
+        let before = allocations();
+        sim.restore(&snapshot).unwrap();
+        sim.reset();
+        sim.restore(&snapshot).unwrap();
+        let during = allocations() - before;
+        assert_eq!(during, 0, "{during} allocations restoring and resetting a {:?}-frame run", s.frame);
+        assert_eq!(sim.step_index(), 100);
+    }
 }

@@ -27,12 +27,14 @@ fn short_reference(extra: &[(&str, &str)]) -> catenary_core::Scenario {
 
 /// Contact force minus `k_c max(0, penetration)` of every pantograph at the current state (N).
 fn complementarity_errors(sim: &RestingSimulation) -> Vec<(f64, f64)> {
-    let c = sim.contacts.as_ref().unwrap();
-    (0..c.count())
+    let pantographs = sim.state().dynamics().pantographs();
+    let model = sim.model().pantograph().unwrap();
+    (0..pantographs.len())
         .map(|j| {
-            let p = &c.pantographs[j];
-            let wire = c.static_height[j] + c.points[j].dot(&sim.state.displacement);
-            let expected = c.model.contact_stiffness * p.penetration(wire).max(0.0);
+            let p = &pantographs[j];
+            let (g, static_height) = sim.contact_point(j);
+            let wire = static_height + g.dot(sim.state().dynamics().displacement());
+            let expected = model.contact_stiffness * p.penetration(wire).max(0.0);
             (p.contact_force, p.contact_force - expected)
         })
         .collect()
@@ -51,28 +53,27 @@ fn coupled_step_satisfies_both_equations_of_motion() {
         ("pantograph.spacing", "45.0"),
     ]);
     let mut sim = RestingSimulation::from_scenario(&s).unwrap();
-    let n = sim.model.dof_count();
+    let n = sim.model().dof_count();
     let mut worst_catenary = 0.0_f64;
     let mut worst_chain = 0.0_f64;
     for _ in 0..600 {
         sim.step().unwrap();
-        let st = &sim.state;
-        let m = &sim.model;
-        let k = m.stiffness_with_droppers(&st.dropper_slack);
+        let st = sim.state().dynamics();
+        let m = sim.model();
+        let k = m.stiffness_with_droppers(sim.state().dropper_slack());
         let mut r = vec![0.0; n];
-        m.structure.mass.mul_vec_scaled_add(1.0, &st.acceleration, 0.0, &mut r);
-        m.structure.damping.mul_vec_scaled_add(1.0, &st.velocity, 1.0, &mut r);
-        k.mul_vec_scaled_add(1.0, &st.displacement, 1.0, &mut r);
-        let c = sim.contacts.as_ref().unwrap();
+        m.structure().mass.mul_vec_scaled_add(1.0, st.acceleration(), 0.0, &mut r);
+        m.structure().damping.mul_vec_scaled_add(1.0, st.velocity(), 1.0, &mut r);
+        k.mul_vec_scaled_add(1.0, st.displacement(), 1.0, &mut r);
         let mut scale = 0.0_f64;
-        for (g, p) in c.points.iter().zip(&c.pantographs) {
-            g.scatter_add(-p.contact_force, &mut r);
+        for (j, p) in st.pantographs().iter().enumerate() {
+            sim.contact_point(j).0.scatter_add(-p.contact_force, &mut r);
             scale = scale.max(p.contact_force.abs());
         }
-        m.structure.zero_constrained(&mut r);
+        m.structure().zero_constrained(&mut r);
         worst_catenary = worst_catenary.max(r.iter().fold(0.0_f64, |a, x| a.max(x.abs())) / scale);
-        for p in &c.pantographs {
-            let pm = &c.model;
+        for p in st.pantographs() {
+            let pm = m.pantograph().unwrap();
             let mut q = vec![0.0; pm.stage_count()];
             pm.mass.mul_vec_scaled_add(1.0, &p.acceleration, 0.0, &mut q);
             pm.damping.mul_vec_scaled_add(1.0, &p.velocity, 1.0, &mut q);
@@ -111,8 +112,8 @@ proptest! {
         while !sim.finished() {
             sim.step().unwrap();
             for (force, error) in complementarity_errors(&sim) {
-                prop_assert!(force >= 0.0, "pull {} N at step {}", force, sim.state.step);
-                prop_assert!(error.abs() <= 1e-6 * uplift, "F - kc max(0, d) = {} N at step {}", error, sim.state.step);
+                prop_assert!(force >= 0.0, "pull {} N at step {}", force, sim.state().dynamics().step());
+                prop_assert!(error.abs() <= 1e-6 * uplift, "F - kc max(0, d) = {} N at step {}", error, sim.state().dynamics().step());
                 lost += (force == 0.0) as usize;
             }
         }
@@ -135,7 +136,7 @@ fn low_uplift_at_high_speed_loses_and_regains_contact() {
     let mut was_lost = false;
     while !sim.finished() {
         sim.step().unwrap();
-        let f = sim.contacts.as_ref().unwrap().pantographs[0].contact_force;
+        let f = sim.state().dynamics().pantographs()[0].contact_force;
         steps += 1;
         if f == 0.0 {
             lost += 1;

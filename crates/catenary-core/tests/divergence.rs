@@ -46,7 +46,7 @@ fn the_force_bound_is_crossed_where_the_recorded_forces_cross_it() {
     let mut sim = build(&s).unwrap();
     let reference = {
         let r = catenary_core::resting::RestingSimulation::from_scenario(&s).unwrap();
-        r.model.bounds.reference_force_n
+        r.model().bounds().reference_force_n
     };
     let bound = 2.0 * reference;
     let mut observation = Observation::with_widths(sim.output_widths());

@@ -4,6 +4,7 @@ mod common;
 use catenary_core::dropper::Dropper;
 use catenary_core::mesh::SparseVector;
 use catenary_core::resting::RestingSimulation;
+use catenary_core::simulation::Simulation as _;
 use common::scenarios::short_paper;
 use proptest::prelude::*;
 
@@ -33,14 +34,14 @@ proptest! {
         let mut slack_seen = 0;
         while !sim.finished() {
             sim.step().unwrap();
-            for (d, &slack) in sim.model.droppers.iter().zip(&sim.state.dropper_slack) {
-                let e = d.elongation.dot(&sim.state.displacement);
-                prop_assert_eq!(slack, d.is_slack_at(e), "step {}", sim.state.step);
+            for (d, &slack) in sim.model().droppers().iter().zip(sim.state().dropper_slack()) {
+                let e = d.elongation.dot(sim.state().dynamics().displacement());
+                prop_assert_eq!(slack, d.is_slack_at(e), "step {}", sim.state().dynamics().step());
                 prop_assert!(d.tension(e, slack) >= 0.0);
                 slack_seen += slack as usize;
             }
         }
-        prop_assert_eq!(sim.active_set.unsettled_steps, 0);
+        prop_assert_eq!(sim.active_set().unsettled_steps, 0);
         // The loads are strong enough to slacken droppers: the property is exercised.
         prop_assert!(slack_seen > 0, "no dropper went slack");
     }

@@ -111,23 +111,23 @@ fn undamped_catenary_under_a_standing_force_conserves_energy() {
         ],
     );
     let mut sim = RestingSimulation::from_scenario(&s).unwrap();
-    let m = &sim.model;
-    let k = m.stiffness_with_droppers(&m.statics.dropper_slack);
+    let m = sim.model().clone();
+    let k = m.stiffness_with_droppers(&m.statics().dropper_slack);
     let mesh = m.mesh();
     let mut f = vec![0.0; m.dof_count()];
     mesh.displacement_at(mesh.locate(75.0), Wire::Contact).scatter_add(100.0, &mut f);
-    let mass = m.structure.mass.clone();
+    let mass = m.structure().mass.clone();
     let energy = |u: &[f64], v: &[f64]| {
         0.5 * quadratic_form(&mass, v) + 0.5 * quadratic_form(&k, u) - f.iter().zip(u).map(|(a, b)| a * b).sum::<f64>()
     };
     let mut worst = 0.0_f64;
     let mut scale = 0.0_f64;
-    let e0 = energy(&sim.state.displacement, &sim.state.velocity);
+    let e0 = energy(sim.state().dynamics().displacement(), sim.state().dynamics().velocity());
     while !sim.finished() {
         sim.step().unwrap();
-        let e = energy(&sim.state.displacement, &sim.state.velocity);
+        let e = energy(sim.state().dynamics().displacement(), sim.state().dynamics().velocity());
         worst = worst.max((e - e0).abs());
-        scale = scale.max(0.5 * quadratic_form(&mass, &sim.state.velocity));
+        scale = scale.max(0.5 * quadratic_form(&mass, sim.state().dynamics().velocity()));
     }
     // Relative to the largest kinetic energy reached; round-off over 800 steps of ~4000 DOF.
     eprintln!("catenary energy drift {:e} of peak kinetic energy {scale:e} J", worst / scale);

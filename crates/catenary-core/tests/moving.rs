@@ -32,10 +32,10 @@ fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
         let section = spec.beam_section();
         // The moving frame's mesh is uniform by construction: every element has the nominal
         // length (node differences at x ~ 600 m carry ~1e-13 relative rounding).
-        let h = (m.mesh.end() - m.mesh.start()) / m.mesh.element_count() as f64;
-        for e in 0..m.mesh.element_count() {
+        let h = (m.mesh().end() - m.mesh().start()) / m.mesh().element_count() as f64;
+        for e in 0..m.mesh().element_count() {
             let el = beam_element(&section, h, 0.0, &UniformDamping(spec.damping));
-            let d = m.mesh.element_dofs(e, wire);
+            let d = m.mesh().element_dofs(e, wire);
             for i in 0..4 {
                 for j in 0..4 {
                     mass[d[i] * n + d[j]] += el.mass[i][j];
@@ -45,10 +45,11 @@ fn at_zero_speed_the_moving_matrices_are_the_resting_ones() {
             }
         }
     }
-    for (name, ours, reference) in [("M", &m.mass, &mass), ("C", &m.damping, &damp), ("K", &m.stiffness, &stiff)] {
+    for (name, ours, reference) in [("M", &m.mass(), &mass), ("C", &m.damping(), &damp), ("K", &m.stiffness(), &stiff)]
+    {
         let ours = ours.to_dense();
-        for i in (0..n).filter(|i| !m.constrained.contains(i)) {
-            for j in (0..n).filter(|j| !m.constrained.contains(j)) {
+        for i in (0..n).filter(|i| !m.constrained().contains(i)) {
+            for j in (0..n).filter(|j| !m.constrained().contains(j)) {
                 // Same terms summed in the same order: exactly equal.
                 assert_eq!(ours[i * n + j], reference[i * n + j], "{name}[{i}][{j}]");
             }
@@ -142,11 +143,11 @@ fn compact_beam_products_equal_the_band_products() {
         &[("catenary.spans", "3"), ("load.start_position", "10.0"), ("integrator.duration", "0.1")],
     ))
     .unwrap();
-    let s = &r.structure;
+    let s = r.structure();
     for (name, a) in [
-        ("M", &m.mass),
-        ("C", &m.damping),
-        ("K", &m.stiffness),
+        ("M", m.mass()),
+        ("C", m.damping()),
+        ("K", m.stiffness()),
         ("resting M", &s.mass),
         ("resting C", &s.damping),
         ("resting K", &s.stiffness),
@@ -170,7 +171,7 @@ fn compact_beam_products_equal_the_band_products() {
         }
     }
     // A dropper couples the two wires: the compact form must refuse such a matrix.
-    let mut coupled = m.stiffness.clone();
+    let mut coupled = m.stiffness().clone();
     coupled.add(40, 42, 1.0);
     assert!(WireBand::from_banded(&coupled).is_none());
 }
@@ -182,7 +183,7 @@ fn compact_beam_products_equal_the_band_products() {
 fn uniform_mesh_rows_and_factors_repeat() {
     let s = moving(&[("moving_frame.interior_length", "600.0")]);
     let m = MovingModel::build(&s).unwrap();
-    let nodes = m.mesh.node_count();
+    let nodes = m.mesh().node_count();
     let [mass, damping, stiffness] = m.distinct_product_nodes().expect("compact products");
     assert!(mass <= 8 && stiffness <= 8, "M {mass}, K {stiffness} distinct of {nodes}");
     // C varies node by node across the two sponge layers (24 m each at 0.3 m: 160 nodes).
@@ -198,13 +199,18 @@ fn uniform_mesh_rows_and_factors_repeat() {
 fn clamped_ends_stay_exactly_at_rest_as_supports_pass() {
     let s = moving(&[("moving_frame.interior_length", "60.0"), ("integrator.duration", "30.0")]);
     let mut sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
-    let constrained = sim.model.constrained.clone();
+    let constrained = sim.model().constrained().to_vec();
     // 30 s at 60 m/s: 30 spans' masts and 180 droppers cross both ends.
     while !sim.finished() {
         sim.step().unwrap();
         for &d in &constrained {
-            assert_eq!(sim.state.displacement[d], 0.0, "DOF {d} at t = {}", sim.state.time);
-            assert_eq!(sim.state.velocity[d], 0.0, "DOF {d} at t = {}", sim.state.time);
+            assert_eq!(
+                sim.state().dynamics().displacement()[d],
+                0.0,
+                "DOF {d} at t = {}",
+                sim.state().dynamics().time()
+            );
+            assert_eq!(sim.state().dynamics().velocity()[d], 0.0, "DOF {d} at t = {}", sim.state().dynamics().time());
         }
     }
 }
@@ -215,7 +221,7 @@ fn the_static_sag_profile_gives_its_exact_slope_and_curvature() {
     // the central differences of its values over +-1 mm equal its second derivative up to
     // round-off (1e-12 m / 1e-6 m^2 = 1e-6 of ~1e-4 1/m) and its slope to O(h^2 w''') (1e-9).
     let sim = MovingSimulation::from_scenario(&moving(&[])).unwrap();
-    let statics = &sim.model.statics;
+    let statics = &sim.model().statics();
     let h = 1e-3;
     for x in [7.123, 13.777, 21.4321, 33.3333, 47.01, 58.888] {
         let (w, slope, curvature) = statics.profile(catenary_core::mesh::Wire::Contact, x);

@@ -3,6 +3,7 @@
 //! their trajectories agree to round-off growth.
 
 use catenary_core::moving::{MovingSimulation, MovingSolver};
+use catenary_core::simulation::Simulation as _;
 use catenary_core::Scenario;
 
 mod common;
@@ -11,14 +12,14 @@ mod common;
 /// displacement history.
 fn run(scenario: &Scenario, solver: MovingSolver) -> (Vec<f64>, Vec<f64>, u64) {
     let mut sim = MovingSimulation::from_scenario(scenario).unwrap();
-    sim.solver = solver;
+    sim.set_solver(solver);
     let mut history = Vec::new();
     while !sim.finished() {
         sim.step().unwrap();
-        history.push(sim.model.contact_point().dot(&sim.state.displacement));
+        history.push(sim.model().contact_point().dot(sim.state().dynamics().displacement()));
     }
-    assert_eq!(sim.low_rank_fallbacks, 0, "every step fits the low-rank band");
-    (sim.state.displacement.clone(), history, sim.active_set.switches)
+    assert_eq!(sim.state().low_rank_fallbacks(), 0, "every step fits the low-rank band");
+    (sim.state().dynamics().displacement().to_vec(), history, sim.active_set().switches)
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -73,7 +74,7 @@ fn low_rank_and_refactor_agree_with_a_pantograph() {
     let s = common::scenarios::paper("en50318-2002-moving", &[("integrator.duration", "1.0")]);
     let force = |solver| {
         let mut sim = MovingSimulation::from_scenario(&s).unwrap();
-        sim.solver = solver;
+        sim.set_solver(solver);
         let mut f = Vec::new();
         while !sim.finished() {
             sim.step().unwrap();

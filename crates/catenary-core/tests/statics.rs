@@ -8,7 +8,7 @@ use common::scenarios::paper;
 
 fn heights(model: &RestingModel, wire: Wire, x: f64) -> f64 {
     let mesh = model.mesh();
-    mesh.displacement_at(mesh.locate(x), wire).dot(&model.statics.displacement)
+    mesh.displacement_at(mesh.locate(x), wire).dot(&model.statics().displacement)
 }
 
 #[test]
@@ -36,10 +36,10 @@ fn paper_catenary_sag_is_symmetric_and_matches_cable_formula() {
     assert!((sag - cable).abs() / cable < 0.03, "carrier sag {sag} m vs cable formula {cable} m");
     // All droppers taut, each carrying the contact-wire weight of one 10 m spacing (docs/theory.md section 1).
     let per_dropper = c.contact_wire.mass_per_length * GRAVITY * 10.0;
-    for (i, &f) in model.statics.dropper_force[18..24].iter().enumerate() {
+    for (i, &f) in model.statics().dropper_force[18..24].iter().enumerate() {
         assert!((f - per_dropper).abs() / per_dropper < 0.02, "dropper {i}: {f} N vs {per_dropper} N");
     }
-    assert!(model.statics.dropper_slack.iter().all(|&s| !s));
+    assert!(model.statics().dropper_slack.iter().all(|&s| !s));
     // Table I dropper lengths give an almost level contact wire (docs/theory.md section 1).
     for k in 0..6 {
         let y = heights(&model, Wire::Contact, x0 + 5.0 + 10.0 * k as f64);
@@ -68,7 +68,7 @@ fn pre_sag_design_puts_the_contact_wire_on_target() {
         let s = catenary_core::Scenario::from_toml_with_overrides(&text, &overrides).unwrap();
         let model = RestingModel::build(&s).unwrap();
         let mut worst = 0.0_f64;
-        for d in &model.structure.droppers {
+        for d in &model.structure().droppers {
             let target = catenary_core::statics::pre_sag_height(&s.catenary, 0.03, d.position);
             worst = worst.max((heights(&model, Wire::Contact, d.position) - target).abs());
         }
@@ -76,6 +76,6 @@ fn pre_sag_design_puts_the_contact_wire_on_target() {
         // solvers' round-off, 1e-9 m against a 30 mm pre-sag.
         eprintln!("{kind}: largest deviation from the pre-sag target {worst:e} m");
         assert!(worst < 1e-9, "{kind}: off target by {worst} m");
-        assert!(model.statics.dropper_slack.iter().all(|&s| !s));
+        assert!(model.statics().dropper_slack.iter().all(|&s| !s));
     }
 }

@@ -17,7 +17,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::sync_channel;
 
 use catenary_core::memory::MemoryEstimate;
-use catenary_core::mesh::Wire;
 use catenary_core::moving::MovingSimulation;
 use catenary_core::simulation::Simulation;
 use catenary_core::Scenario;
@@ -228,8 +227,6 @@ pub struct Server {
     config: ServerConfig,
     socket: UdpSocket,
     sim: MovingSimulation,
-    initial: MovingSimulation,
-    speed: f64,
     max_force: f64,
     log: Option<LogWriter>,
     warnings: Vec<String>,
@@ -251,28 +248,18 @@ impl Server {
         let socket = UdpSocket::bind(config.bind).map_err(|e| HilError::Io(format!("bind {}: {e}", config.bind)))?;
         socket.set_nonblocking(true).map_err(|e| HilError::Io(e.to_string()))?;
         let warnings = bind_warnings(&config);
-        Ok(Server { initial: sim.clone(), sim, socket, speed: scenario.load.speed, max_force, log, warnings, config })
+        Ok(Server { sim, socket, max_force, log, warnings, config })
     }
 
     pub fn local_addr(&self) -> SocketAddr {
         self.socket.local_addr().expect("a bound socket has an address")
     }
 
-    /// Contact-wire height at the contact point (static + dynamic, m) and its first two rates
-    /// along the path (m/s, m/s^2); the static sag's are `v w_s'` and `v^2 w_s''`, from the core.
+    /// Contact-wire height at the contact point (m) and its first two rates along the path
+    /// (m/s, m/s^2), from the core: static + dynamic, or the static sag alone.
     fn contact_wire_motion(&self, dynamic: bool) -> (f64, f64, f64) {
-        let m = &self.sim.model;
-        let x = m.load_position(self.sim.state.time);
-        let (sag, slope, curvature) = m.statics.profile(Wire::Contact, x);
-        let v = self.speed;
-        let (d, dv, da) = if dynamic { self.dynamic_contact_point() } else { (0.0, 0.0, 0.0) };
-        (sag + d, dv + v * slope, da + v * v * curvature)
-    }
-
-    fn dynamic_contact_point(&self) -> (f64, f64, f64) {
-        let g = self.sim.model.contact_point();
-        let st = &self.sim.state;
-        (g.dot(&st.displacement), g.dot(&st.velocity), g.dot(&st.acceleration))
+        let m = if dynamic { self.sim.contact_wire_motion() } else { self.sim.static_contact_wire_motion() };
+        (m.height, m.velocity, m.acceleration)
     }
 
     /// Runs until the duration has passed since the start, or `stop` is set (SIGINT/SIGTERM).
@@ -425,7 +412,7 @@ impl Server {
     }
 
     /// One period: wait for its deadline, take the newest valid input, step, answer. Allocates
-    /// nothing (a reset command re-initialises the model, which allocates once).
+    /// nothing (a reset command copies the model's initial state back: `Simulation::reset`).
     pub fn period(&mut self, s: &mut Session) {
         if self.config.busy_poll {
             spin_until(s.deadline);
@@ -440,7 +427,7 @@ impl Server {
         if let Some(f) = fresh {
             s.stats.frames.used += 1;
             if reset {
-                self.sim.clone_from(&self.initial);
+                self.sim.reset();
                 s.diverged = false;
                 s.stats.resets += 1;
             }

@@ -1,5 +1,6 @@
 //! The server's period allocates nothing: a counting allocator (per thread) around a thousand
-//! periods of the loop with a client streaming valid and invalid frames from another thread, and a
+//! periods of the loop with a client streaming valid and invalid frames (and now and then a RESET
+//! command: the model's reset copies its initial state back) from another thread, and a
 //! stranger's frames from a second socket.
 
 use std::net::UdpSocket;
@@ -9,7 +10,7 @@ use std::time::Duration;
 
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
-use catenary_hil::protocol::{InputFrame, INPUT_SIZE};
+use catenary_hil::protocol::{InputFrame, COMMAND_RESET, INPUT_SIZE};
 use catenary_hil::server::{Server, ServerConfig};
 
 #[path = "../../catenary-core/tests/support/counting_allocator.rs"]
@@ -44,7 +45,7 @@ fn server_period_does_not_allocate() {
             let mut b = [0u8; INPUT_SIZE];
             let force = 400.0 * (sequence as f64 * 0.01).sin().abs();
             InputFrame {
-                flags: 0,
+                flags: if sequence % 97 == 0 { COMMAND_RESET } else { 0 },
                 sequence,
                 send_time_ns: 0,
                 contact_force: force,
@@ -89,6 +90,6 @@ fn server_period_does_not_allocate() {
     let _ = std::fs::remove_file(dir);
     assert!(stats.model_steps > 1000 && stats.frames.used > 500, "{stats:?}");
     assert!(stats.frames.rejected["bad_crc"] > 10 && stats.watchdog_engagements >= 1, "{stats:?}");
-    assert!(stats.frames.foreign > 100 && stats.resets == 0, "{stats:?}");
+    assert!(stats.frames.foreign > 100 && stats.resets > 0, "{stats:?}");
     assert_eq!(during, 0, "{during} allocations in 1500 periods");
 }

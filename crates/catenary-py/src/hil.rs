@@ -12,7 +12,8 @@ use pyo3::exceptions::{PyMemoryError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::{model_error, parse, scenario_error, set_arrays};
+use crate::convert::set_arrays;
+use crate::{model_error, parse, scenario_error};
 
 fn hil_error(py: Python<'_>, e: &HilError) -> PyErr {
     match e {

@@ -3,3 +3,4 @@ pub mod newmark;
 pub mod products;
 pub use newmark::{nan_max, AlphaHistory, LinearNewmark, Newmark};
 pub use products::BeamProducts;
+pub mod active_set;

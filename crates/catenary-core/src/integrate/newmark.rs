@@ -135,7 +135,7 @@ pub fn nan_max(largest: f64, m: f64) -> f64 {
 }
 
 /// What generalized-alpha carries from one step to the next: M a_n and f_int,n = C v_n + K_n u_n.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AlphaHistory {
     /// M a_n (N), (n).
     pub mass_acceleration: Vec<f64>,
@@ -144,6 +144,12 @@ pub struct AlphaHistory {
 }
 
 impl AlphaHistory {
+    /// Copies `other` (same length) into `self`, without allocating.
+    pub(crate) fn copy_from(&mut self, other: &AlphaHistory) {
+        self.mass_acceleration.copy_from_slice(&other.mass_acceleration);
+        self.internal_force.copy_from_slice(&other.internal_force);
+    }
+
     /// History at rest with `M a_0 = F_0`: f_int,0 = 0, M a_0 = F_0.
     pub fn at_rest(initial_load: &[f64]) -> Self {
         AlphaHistory { mass_acceleration: initial_load.to_vec(), internal_force: vec![0.0; initial_load.len()] }

@@ -17,6 +17,7 @@
 use crate::dropper::Dropper;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, DOFS_PER_NODE};
+use crate::state::DropperRing;
 
 /// One kind of support of the periodic pattern.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,7 +105,9 @@ pub fn fade(zeta: f64, start: f64, end: f64, length: f64) -> f64 {
     u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
 }
 
-/// The travelling supports and the dropper-state ring.
+/// The support pattern of a span (fixed) and the supports now in the domain (rewritten by every
+/// [`Travelling::update`]); the droppers' states live in the simulation's state
+/// ([`DropperRing`]).
 #[derive(Clone, Debug)]
 pub struct Travelling {
     pub pattern: Vec<PatternEntry>,
@@ -125,11 +128,8 @@ pub struct Travelling {
     pub springs: Vec<SpringCoupling>,
     pub droppers: Vec<ActiveDropper>,
     pub masses: Vec<MassCoupling>,
-    /// Ring of dropper states: global id occupying each slot (-1: none) and its slack flag.
-    ring_id: Vec<i64>,
-    pub ring_slack: Vec<bool>,
-    /// Step of each slot's last state change (0: none).
-    pub ring_last_switch: Vec<u64>,
+    /// Slots of the dropper ring: more than the droppers the domain can hold plus a span's.
+    ring_slots: usize,
 }
 
 impl Travelling {
@@ -168,10 +168,13 @@ impl Travelling {
             springs: Vec::with_capacity(spans_in_domain * springs_per_span),
             masses: Vec::with_capacity(spans_in_domain * masses_per_span),
             droppers: Vec::with_capacity(max_droppers),
-            ring_id: vec![-1; ring],
-            ring_slack: vec![false; ring],
-            ring_last_switch: vec![0; ring],
+            ring_slots: ring,
         }
+    }
+
+    /// The dropper ring these supports need, every slot empty.
+    pub fn empty_ring(&self) -> DropperRing {
+        DropperRing::new(self.ring_slots)
     }
 
     /// Removes the constrained DOFs (the clamped domain ends) from every support's vectors.
@@ -261,8 +264,8 @@ impl Travelling {
     }
 
     /// Enumerates the supports inside the domain at time t, without the constrained DOFs.
-    /// Droppers entering get their static state. Allocates nothing.
-    pub fn update(&mut self, mesh: &Mesh, t: f64) {
+    /// Droppers entering take a slot of `ring` with their static state. Allocates nothing.
+    pub fn update(&mut self, mesh: &Mesh, t: f64, ring: &mut DropperRing) {
         self.springs.clear();
         self.droppers.clear();
         self.masses.clear();
@@ -296,11 +299,11 @@ impl Travelling {
                     }),
                     SupportKind::Dropper { index } => {
                         let id = j * self.droppers_per_span as i64 + index as i64;
-                        let slot = id.rem_euclid(self.ring_id.len() as i64) as usize;
-                        if self.ring_id[slot] != id {
-                            self.ring_id[slot] = id;
-                            self.ring_slack[slot] = self.static_slack[index];
-                            self.ring_last_switch[slot] = 0;
+                        let slot = id.rem_euclid(ring.id.len() as i64) as usize;
+                        if ring.id[slot] != id {
+                            ring.id[slot] = id;
+                            ring.slack[slot] = self.static_slack[index];
+                            ring.last_switch[slot] = 0;
                         }
                         let law = Dropper {
                             elongation: mesh.relative_displacement_at(loc),

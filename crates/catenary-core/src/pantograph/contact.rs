@@ -26,11 +26,11 @@ use crate::scenario::pantograph::MAX_PANTOGRAPHS;
 
 const N: usize = MAX_PANTOGRAPHS;
 
-/// The pantographs of a train and their coupling to the catenary, with all step memory.
+/// The coupling of the pantographs to the catenary for the step being solved: contact points,
+/// influences and forces. Scratch memory sized once; the pantographs' own states are carried in
+/// the simulation's state ([`crate::state::Dynamics`]), their design in its model.
 #[derive(Clone, Debug)]
 pub struct Contacts {
-    pub model: PantographModel,
-    pub pantographs: Vec<PantographState>,
     /// Contact point of each pantograph at the new time: load vector on the catenary DOFs.
     pub points: Vec<SparseVector>,
     /// Static contact-wire height at each contact point at the new time (m).
@@ -41,58 +41,50 @@ pub struct Contacts {
     pub influence_window: Vec<(usize, usize)>,
     /// Contact forces of the step being solved (N).
     pub force: [f64; N],
-    /// Steps on which the contact-force set needed more than one pass.
-    pub extra_passes: u64,
-    /// Element holding each contact point (search hint for a travelling contact point).
-    pub element_hint: Vec<usize>,
+}
+
+/// Largest |contact force| of `pantographs` now (N; NaN if one is NaN).
+#[inline]
+pub fn largest_contact_force(pantographs: &[PantographState]) -> f64 {
+    pantographs.iter().fold(0.0, |a, p| crate::integrate::nan_max(a, p.contact_force.abs()))
+}
+
+/// Predicts every chain for the coming step.
+pub fn predict(model: &PantographModel, pantographs: &mut [PantographState], scheme: &Newmark, dt: f64) {
+    for p in pantographs {
+        p.predict(model, scheme, dt);
+    }
+}
+
+/// The contact forces of `pantographs` on the catenary's DOFs at `points`, `sum_j g_j F_j` (N)
+/// (allocates; start-up).
+pub fn contact_load(points: &[SparseVector], pantographs: &[PantographState], dofs: usize) -> Vec<f64> {
+    let mut f = vec![0.0; dofs];
+    for (g, p) in points.iter().zip(pantographs) {
+        g.scatter_add(p.contact_force, &mut f);
+    }
+    f
 }
 
 impl Contacts {
-    /// Largest |contact force| of the pantographs now (N; NaN if one is NaN).
-    #[inline]
-    pub fn largest_contact_force(&self) -> f64 {
-        self.pantographs.iter().fold(0.0, |a, p| crate::integrate::nan_max(a, p.contact_force.abs()))
-    }
-
-    /// `count` pantographs at rest pressing on static wire heights `wire_heights` (m), coupled to a
-    /// catenary with `dofs` unknowns.
-    pub fn new(model: PantographModel, wire_heights: &[f64], dofs: usize) -> Self {
+    /// The coupling of `count` pantographs to a catenary with `dofs` unknowns, each at rest with
+    /// contact force `uplift` (N) on a wire of static height `wire_heights` (m).
+    pub fn new(uplift: f64, wire_heights: &[f64], dofs: usize) -> Self {
         let count = wire_heights.len();
         assert!(count <= N, "validated: at most {N} pantographs");
-        let pantographs = wire_heights.iter().map(|&h| model.at_rest(h)).collect();
         let mut force = [0.0; N];
-        force[..count].fill(model.uplift);
+        force[..count].fill(uplift);
         Contacts {
-            model,
-            pantographs,
             points: vec![SparseVector::EMPTY; count],
             static_height: wire_heights.to_vec(),
             influence: vec![vec![0.0; dofs]; count],
             influence_window: vec![(0, 0); count],
             force,
-            extra_passes: 0,
-            element_hint: vec![0; count],
         }
-    }
-
-    /// The contact forces on the catenary's DOFs now, `sum_j g_j F_j` (N) (allocates; start-up).
-    pub fn load(&self, dofs: usize) -> Vec<f64> {
-        let mut f = vec![0.0; dofs];
-        for (g, p) in self.points.iter().zip(&self.pantographs) {
-            g.scatter_add(p.contact_force, &mut f);
-        }
-        f
     }
 
     pub fn count(&self) -> usize {
-        self.pantographs.len()
-    }
-
-    /// Predicts every chain for the coming step.
-    pub fn predict(&mut self, scheme: &Newmark, dt: f64) {
-        for p in &mut self.pantographs {
-            p.predict(&self.model, scheme, dt);
-        }
+        self.points.len()
     }
 
     /// Recomputes the influences r_j = A_c^-1 g_j for the catenary's factored effective matrix
@@ -118,26 +110,33 @@ impl Contacts {
 
     /// Solves for the contact forces given the catenary's predicted displacement `u_pred` and its
     /// acceleration without contact `acceleration` (x0, in place: on return it holds a_c).
-    pub fn solve(&mut self, scheme: &Newmark, dt: f64, u_pred: &[f64], acceleration: &mut [f64]) {
+    /// Returns whether the contact set needed more than one pass.
+    pub fn solve(
+        &mut self,
+        model: &PantographModel,
+        pantographs: &[PantographState],
+        scheme: &Newmark,
+        dt: f64,
+        u_pred: &[f64],
+        acceleration: &mut [f64],
+    ) -> bool {
         let n = self.count();
         let du_da = scheme.displacement_coefficient(dt);
         let ck = scheme.new_force_weight() * du_da;
-        let kc = self.model.contact_stiffness;
+        let kc = model.contact_stiffness;
         let mut b = [0.0; N];
         let mut h = [[0.0; N]; N];
         for j in 0..n {
-            let (y_head, a_head) = self.pantographs[j].predicted_head();
+            let (y_head, a_head) = pantographs[j].predicted_head();
             let g = &self.points[j];
-            let penetration = y_head + self.pantographs[j].contact_offset - (self.static_height[j] + g.dot(u_pred));
+            let penetration = y_head + pantographs[j].contact_offset - (self.static_height[j] + g.dot(u_pred));
             b[j] = penetration + du_da * (a_head - g.dot(acceleration));
             for k in 0..n {
                 h[j][k] = ck * g.dot(&self.influence[k]);
             }
-            h[j][j] += ck * self.model.head_compliance() + 1.0 / kc;
+            h[j][j] += ck * model.head_compliance() + 1.0 / kc;
         }
-        if solve_complementarity(n, &h, &b, &mut self.force) > 1 {
-            self.extra_passes += 1;
-        }
+        let extra_passes = solve_complementarity(n, &h, &b, &mut self.force) > 1;
         let w = scheme.new_force_weight();
         for k in 0..n {
             let f = self.force[k];
@@ -148,13 +147,20 @@ impl Contacts {
                 }
             }
         }
+        extra_passes
     }
 
     /// Correctors of every chain with the step's forces; returns max |y| (m).
-    pub fn correct(&mut self, scheme: &Newmark, dt: f64) -> f64 {
+    pub fn correct(
+        &self,
+        model: &PantographModel,
+        pantographs: &mut [PantographState],
+        scheme: &Newmark,
+        dt: f64,
+    ) -> f64 {
         let mut largest = 0.0_f64;
-        for (p, &f) in self.pantographs.iter_mut().zip(&self.force) {
-            largest = nan_max(largest, p.correct(&self.model, scheme, dt, f));
+        for (p, &f) in pantographs.iter_mut().zip(&self.force) {
+            largest = nan_max(largest, p.correct(model, scheme, dt, f));
         }
         largest
     }

@@ -34,8 +34,9 @@ pub struct PantographModel {
     head_response: Vec<f64>,
 }
 
-/// The evolving state of one pantograph.
-#[derive(Clone, Debug, PartialEq)]
+/// The evolving state of one pantograph. Serialised without its step scratch (predictors and
+/// the free acceleration, rewritten by every [`PantographState::predict`]).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PantographState {
     /// Stage displacements from the static configuration, velocities, accelerations (m, m/s,
     /// m/s^2), head first, (n_stages).
@@ -47,10 +48,14 @@ pub struct PantographState {
     /// Head position, in the wire-height coordinate, at which the contact spring is unloaded, minus
     /// the head displacement: penetration = y_head + contact_offset - wire height (m).
     pub contact_offset: f64,
+    #[serde(skip)]
     u_pred: Vec<f64>,
+    #[serde(skip)]
     v_pred: Vec<f64>,
+    #[serde(skip)]
     known: Vec<f64>,
     /// A_p^-1 (known - (1-af)(C v* + K y*)): the chain's acceleration without contact (m/s^2).
+    #[serde(skip)]
     free_acceleration: Vec<f64>,
     history: AlphaHistory,
 }
@@ -132,7 +137,39 @@ impl PantographModel {
     }
 }
 
+/// Equal carried states (the step scratch is not compared).
+impl PartialEq for PantographState {
+    fn eq(&self, other: &Self) -> bool {
+        self.displacement == other.displacement
+            && self.velocity == other.velocity
+            && self.acceleration == other.acceleration
+            && self.contact_force == other.contact_force
+            && self.contact_offset == other.contact_offset
+            && self.history == other.history
+    }
+}
+
 impl PantographState {
+    /// Stages of the chain.
+    pub fn stage_count(&self) -> usize {
+        self.displacement.len()
+    }
+
+    /// Values in the chain's generalized-alpha history.
+    pub(crate) fn history_len(&self) -> usize {
+        self.history.internal_force.len().max(self.history.mass_acceleration.len())
+    }
+
+    /// Copies the carried state of `other` (same chain) into `self`, without allocating.
+    pub(crate) fn copy_from(&mut self, other: &PantographState) {
+        self.displacement.copy_from_slice(&other.displacement);
+        self.velocity.copy_from_slice(&other.velocity);
+        self.acceleration.copy_from_slice(&other.acceleration);
+        self.contact_force = other.contact_force;
+        self.contact_offset = other.contact_offset;
+        self.history.copy_from(&other.history);
+    }
+
     /// Predictor and the chain's free acceleration (without the coming contact force).
     pub fn predict(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64) {
         scheme.predict(dt, &self.displacement, &self.velocity, &self.acceleration, &mut self.u_pred, &mut self.v_pred);

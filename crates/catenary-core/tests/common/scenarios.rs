@@ -16,3 +16,19 @@ pub fn short_paper(name: &str, extra: &[(&str, &str)]) -> Scenario {
     o.extend_from_slice(extra);
     paper(name, &o)
 }
+
+/// EN 50318 in the resting frame on 4 spans with two pantographs 40 m apart pressing 300 N at
+/// 83.3 m/s: droppers slacken under both (contact, chains and active set all at work).
+pub fn two_pantographs_pressing(extra: &[(&str, &str)]) -> Scenario {
+    let mut o = vec![
+        ("catenary.spans", "4"),
+        ("load.start_position", "120.0"),
+        ("integrator.duration", "1.2"),
+        ("pantograph.count", "2"),
+        ("pantograph.spacing", "40.0"),
+        ("pantograph.static_uplift_force", "300.0"),
+        ("load.speed", "83.3"),
+    ];
+    o.extend_from_slice(extra);
+    paper("en50318-2002", &o)
+}

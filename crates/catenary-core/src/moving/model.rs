@@ -1,0 +1,263 @@
+//! The compiled moving-frame model: the domain's mesh and beam matrices with their sponges, the
+//! periodic statics, the support pattern of a span, the constant two-wire factorisation and the
+//! load's path; no scenario inside.
+
+use super::periodic::PeriodicStatics;
+use super::sponge::SpongeDamping;
+use super::travelling::{PatternEntry, SupportKind, Travelling};
+use crate::divergence::PhysicalBounds;
+use crate::element::beam::beam_element;
+use crate::error::ModelError;
+use crate::integrate::BeamProducts;
+use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
+use crate::mesh::SparseVector;
+use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
+use crate::pantograph::PantographModel;
+use crate::scenario::{Catenary, DropperKind, EndCondition, Scenario};
+use crate::stepping::{LoadPath, Stepping};
+
+/// Everything fixed during a moving-frame run.
+#[derive(Clone, Debug)]
+pub struct MovingModel {
+    /// Uniform mesh over the domain (zeta, m).
+    pub(crate) mesh: Mesh,
+    /// Pantograph position zeta_p (m) = the load's line position at t = 0.
+    pub(crate) pantograph: f64,
+    /// Mass, damping (wire + sponge + gyroscopic) and stiffness (beams) matrices; constrained
+    /// rows identity (M, K) or zero (C).
+    pub(crate) mass: BandedMatrix,
+    pub(crate) damping: BandedMatrix,
+    pub(crate) stiffness: BandedMatrix,
+    pub(crate) constrained: Vec<usize>,
+    pub(crate) statics: PeriodicStatics,
+    pub(crate) stepping: Stepping,
+    pub(crate) load: LoadPath,
+    /// The span length L (m) and the support pattern of one span, ordered by position.
+    pub(crate) span_length: f64,
+    pub(crate) pattern: Vec<PatternEntry>,
+    /// Positions of a span's droppers within it (m).
+    pub(crate) dropper_positions: Vec<f64>,
+    /// Dropper stiffness kd (N/m), and whether droppers carry tension only.
+    pub(crate) dropper_stiffness: f64,
+    pub(crate) one_sided: bool,
+    /// Length over which supports fade in and out at the domain ends (m), and the domain's
+    /// length (m).
+    pub(crate) fade_length: f64,
+    pub(crate) domain_length: f64,
+    /// M + gamma dt C + beta dt^2 K without supports, in node blocks ([`crate::linalg::BlockLu`]).
+    pub(crate) effective_base: BlockTridiagonal,
+    /// Its constant factorisation, the wires being uncoupled without their supports
+    /// ([`super::low_rank`]); `None` if they are not.
+    pub(crate) wire_factors: Option<WireLu>,
+    /// The step's M, C, K products (compact where the matrices allow).
+    pub(crate) products: BeamProducts,
+    /// Displacement vector at the pantograph (contact wire).
+    pub(crate) contact_point: SparseVector,
+    /// The pantograph design, when the scenario has one (else a force is prescribed).
+    pub(crate) pantograph_model: Option<PantographModel>,
+    /// What a physically sound step stays within.
+    pub(crate) bounds: PhysicalBounds,
+}
+
+impl MovingModel {
+    /// The domain's uniform mesh, centred on the pantograph.
+    pub fn mesh_for(scenario: &Scenario) -> Mesh {
+        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let half = 0.5 * spec.domain_length();
+        let elements = ((spec.domain_length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
+        let pantograph = scenario.load.start_position;
+        Mesh::uniform(pantograph - half, pantograph + half, elements)
+    }
+
+    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+        let cat = &scenario.catenary;
+        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let pantograph = scenario.load.start_position;
+        let mesh = Self::mesh_for(scenario);
+        let n = mesh.dof_count();
+        let speed = scenario.load.speed;
+        let mut mass = BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
+        let mut damping = mass.clone();
+        let mut stiffness = mass.clone();
+        let element_length = (mesh.end() - mesh.start()) / mesh.element_count() as f64;
+        for (wire, w) in [(Wire::Carrier, &cat.carrier_wire), (Wire::Contact, &cat.contact_wire)] {
+            for e in 0..mesh.element_count() {
+                let profile = SpongeDamping {
+                    wire: w.damping,
+                    trailing_max: spec.trailing_sponge_damping,
+                    trailing_exponent: spec.trailing_sponge_exponent,
+                    leading_max: spec.leading_sponge_damping,
+                    leading_exponent: spec.leading_sponge_exponent,
+                    length: spec.sponge_length,
+                    inner_left: pantograph - 0.5 * spec.interior_length,
+                    inner_right: pantograph + 0.5 * spec.interior_length,
+                    variant: spec.sponge_variant,
+                    element_start: mesh.nodes[e],
+                };
+                // The nominal length, the same for every element of the uniform mesh (node
+                // differences vary in the last bits): equal elements give bitwise-equal rows, which
+                // the compact products store once (linalg/wire_band.rs).
+                let el = beam_element(&w.beam_section(), element_length, speed, &profile);
+                let dofs = mesh.element_dofs(e, wire);
+                for i in 0..4 {
+                    for j in 0..4 {
+                        mass.add(dofs[i], dofs[j], el.mass[i][j]);
+                        damping.add(dofs[i], dofs[j], el.damping[i][j]);
+                        stiffness.add(dofs[i], dofs[j], el.stiffness[i][j]);
+                    }
+                }
+            }
+        }
+        let mut constrained = Vec::new();
+        for node in [0, mesh.node_count() - 1] {
+            for wire in Wire::BOTH {
+                let d = mesh.displacement_dof(node, wire);
+                constrained.push(d);
+                if spec.end_condition == EndCondition::Clamped {
+                    constrained.push(d + 1);
+                }
+            }
+        }
+        for &d in &constrained {
+            mass.constrain(d, 1.0);
+            damping.constrain(d, 0.0);
+            stiffness.constrain(d, 1.0);
+        }
+        let statics = PeriodicStatics::solve(cat, scenario.mesh.target_element_length, scenario.load.gravity)?;
+        let stepping = Stepping::of(scenario);
+        let (cm, cc, ck) = stepping.scheme.effective_coefficients(stepping.time_step);
+        let mut effective_base = mass.clone();
+        effective_base.set_linear_combination(&[(cm, &mass), (cc, &damping), (ck, &stiffness)]);
+        // Elements join adjacent nodes only: the band is block tridiagonal by construction.
+        let effective_base =
+            BlockTridiagonal::from_banded(&effective_base).expect("catenary matrices are block tridiagonal");
+        let wire_factors = WireLu::factor(&effective_base)
+            .map_err(|source| ModelError::Factor { matrix: "effective matrix without supports", source })?;
+        let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
+        let products = BeamProducts::new(&mass, &damping, &stiffness);
+        let pantograph_model = PantographModel::for_scenario(scenario)?;
+        Ok(MovingModel {
+            bounds: PhysicalBounds::new(scenario, &statics.force),
+            pantograph_model,
+            mesh,
+            pantograph,
+            mass,
+            damping,
+            stiffness,
+            constrained,
+            statics,
+            stepping,
+            load: LoadPath::of(scenario),
+            span_length: cat.span_length,
+            pattern: pattern(cat),
+            dropper_positions: cat.droppers.positions.clone(),
+            dropper_stiffness: cat.droppers.stiffness,
+            one_sided: cat.droppers.kind == DropperKind::OneSided,
+            fade_length: spec.fade_length,
+            domain_length: spec.domain_length(),
+            effective_base,
+            wire_factors,
+            products,
+            contact_point,
+        })
+    }
+
+    pub fn dof_count(&self) -> usize {
+        self.mesh.dof_count()
+    }
+    /// The domain's mesh (zeta, m).
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+    /// The beam matrices of the domain (constrained rows identity in M and K, zero in C).
+    pub fn mass(&self) -> &BandedMatrix {
+        &self.mass
+    }
+    pub fn damping(&self) -> &BandedMatrix {
+        &self.damping
+    }
+    pub fn stiffness(&self) -> &BandedMatrix {
+        &self.stiffness
+    }
+    /// The DOFs held at zero at the domain ends.
+    pub fn constrained(&self) -> &[usize] {
+        &self.constrained
+    }
+    /// The static sag of the endless periodic line.
+    pub fn statics(&self) -> &PeriodicStatics {
+        &self.statics
+    }
+    /// Time step dt (s).
+    pub fn time_step(&self) -> f64 {
+        self.stepping.time_step
+    }
+    /// Train speed v (m/s).
+    pub fn speed(&self) -> f64 {
+        self.load.speed
+    }
+
+    /// Distinct node blocks of the compact M, C, K products (None: band products).
+    pub fn distinct_product_nodes(&self) -> Option<[usize; 3]> {
+        self.products.distinct_nodes()
+    }
+
+    /// The constant two-wire factorisation of the effective matrix without supports.
+    pub fn wire_factors(&self) -> Option<&WireLu> {
+        self.wire_factors.as_ref()
+    }
+
+    /// Displacement vector of the contact wire at the pantograph's fixed point.
+    pub fn contact_point(&self) -> &SparseVector {
+        &self.contact_point
+    }
+
+    /// Line position of the pantograph at time t (m).
+    pub fn load_position(&self, t: f64) -> f64 {
+        self.pantograph + self.load.speed * t
+    }
+
+    /// The travelling supports of this model, none yet in the domain (buffers sized for the most
+    /// there can be).
+    pub(crate) fn travelling(&self) -> Travelling {
+        Travelling::new(
+            self.pattern.clone(),
+            self.span_length,
+            self.load.speed,
+            self.fade_length,
+            self.domain_length,
+            self.statics.linear_force.clone(),
+            self.statics.force.clone(),
+            self.statics.slack.clone(),
+            self.dropper_stiffness,
+            self.one_sided,
+            self.constrained.clone(),
+        )
+    }
+
+    pub(crate) fn zero_constrained(&self, f: &mut [f64]) {
+        for &d in &self.constrained {
+            f[d] = 0.0;
+        }
+    }
+}
+
+/// The support pattern of one span, ordered by position.
+fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
+    let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
+    if let Some(arm) = cat.steady_arm {
+        p.push(PatternEntry { offset: 0.0, kind: SupportKind::SteadyArm { stiffness: arm.stiffness } });
+        if arm.mass > 0.0 {
+            p.push(PatternEntry { offset: 0.0, kind: SupportKind::Mass { mass: arm.mass, wire: Wire::Contact } });
+        }
+    }
+    let d = &cat.droppers;
+    for (index, &offset) in d.positions.iter().enumerate() {
+        p.push(PatternEntry { offset, kind: SupportKind::Dropper { index } });
+        for (wire, mass) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
+            if mass > 0.0 {
+                p.push(PatternEntry { offset, kind: SupportKind::Mass { mass, wire } });
+            }
+        }
+    }
+    p
+}

@@ -1,0 +1,130 @@
+//! What a moving-frame simulation offers through [`Simulation`]: its outputs, description and
+//! linear system.
+
+use super::MovingSimulation;
+use crate::mesh::{SparseVector, Wire};
+use crate::simulation::{
+    shared_simulation_methods, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+};
+
+/// The contact wire at the pantograph's contact point, as a rig sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactWireMotion {
+    /// Height above the reference line (m).
+    pub height: f64,
+    /// Its first and second rates along the pantograph's path (m/s, m/s^2).
+    pub velocity: f64,
+    pub acceleration: f64,
+}
+
+impl MovingSimulation {
+    /// The contact wire at the contact point now, static sag plus dynamic displacement: the sag's
+    /// rates along the path are `v w_s'` and `v^2 w_s''`, exact from the periodic statics; the
+    /// dynamic part's are the frame's time derivatives (zeta_p is fixed). Allocates nothing.
+    pub fn contact_wire_motion(&self) -> ContactWireMotion {
+        let (g, st) = (&self.model.contact_point, &self.state.dynamics);
+        let s = self.static_contact_wire_motion();
+        ContactWireMotion {
+            height: s.height + g.dot(&st.displacement),
+            velocity: s.velocity + g.dot(&st.velocity),
+            acceleration: s.acceleration + g.dot(&st.acceleration),
+        }
+    }
+
+    /// The static sag's part of [`MovingSimulation::contact_wire_motion`] alone: what the line
+    /// would show without the dynamics (m, m/s, m/s^2).
+    pub fn static_contact_wire_motion(&self) -> ContactWireMotion {
+        let m = &self.model;
+        let x = m.load_position(self.state.dynamics.time);
+        let (sag, slope, curvature) = m.statics.profile(Wire::Contact, x);
+        let v = m.load.speed;
+        ContactWireMotion { height: sag, velocity: v * slope, acceleration: v * v * curvature }
+    }
+}
+
+impl Simulation for MovingSimulation {
+    shared_simulation_methods!(Moving);
+    fn output_widths(&self) -> OutputWidths {
+        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs: 1 }
+    }
+    fn observe(&self, out: &mut Observation) {
+        let m = &self.model;
+        let st = &self.state.dynamics;
+        let ring = &self.state.ring;
+        let g = &m.contact_point;
+        let x = m.load_position(st.time);
+        out.time = st.time;
+        out.pantograph_position = x;
+        // zeta_p is fixed: the frame time derivatives are the rates along the load path.
+        out.contact_point_displacement = g.dot(&st.displacement);
+        out.contact_point_height = out.contact_point_displacement + m.statics.displacement(Wire::Contact, x);
+        out.contact_point_velocity = g.dot(&st.velocity);
+        out.contact_point_acceleration = g.dot(&st.acceleration);
+        // Contact wire at the mast nearest the pantograph.
+        let l = m.span_length;
+        let mast = (x / l).round() * l - m.load.speed * st.time;
+        let mast = mast.clamp(m.mesh.start(), m.mesh.end());
+        out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
+        for i in 0..out.dropper_force.len() {
+            match self.supports.droppers.get(i) {
+                Some(d) => {
+                    let slack = ring.slack[d.slot];
+                    let e = d.law.elongation.dot(&st.displacement);
+                    // The full (unfaded) tension of the dropper at that elongation.
+                    let f = d.law.stiffness / m.dropper_stiffness;
+                    out.dropper_force[i] = if f > 0.0 { d.law.tension(e, slack) / f } else { f64::NAN };
+                    out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
+                    out.dropper_position[i] = d.position;
+                }
+                None => {
+                    out.dropper_force[i] = f64::NAN;
+                    out.dropper_slack[i] = f64::NAN;
+                    out.dropper_position[i] = f64::NAN;
+                }
+            }
+        }
+        st.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+    }
+    fn linear_system(&self) -> LinearSystem {
+        let m = &self.model;
+        LinearSystem {
+            mass: m.mass.clone(),
+            damping: m.damping.clone(),
+            stiffness: m.stiffness.clone(),
+            constrained: m.constrained.clone(),
+            scheme: m.stepping.scheme,
+            time_step: m.stepping.time_step,
+        }
+    }
+    fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
+        let mut supports = self.supports.clone();
+        let mut ring = self.state.ring.clone();
+        supports.update(&self.model.mesh, t, &mut ring);
+        let mut out: Vec<(SparseVector, f64)> = supports.springs.iter().map(|s| (s.g, s.stiffness)).collect();
+        for d in &supports.droppers {
+            if !ring.slack[d.slot] {
+                out.push((d.law.elongation, d.law.stiffness));
+            }
+        }
+        (out, self.model.contact_point)
+    }
+    fn describe(&self) -> ModelDescription {
+        let m = &self.model;
+        let l = m.span_length;
+        let positions: Vec<f64> = (0..=120).map(|k| l * k as f64 / 120.0).collect();
+        ModelDescription {
+            frame: "moving",
+            dof: m.dof_count(),
+            time_step: m.stepping.time_step,
+            node_positions: m.mesh.nodes.clone(),
+            mast_positions: vec![0.0],
+            dropper_positions: m.dropper_positions.clone(),
+            dropper_unstretched_length: m.statics.unstretched_length.clone(),
+            static_dropper_force: m.statics.force.clone(),
+            static_dropper_slack: m.statics.slack.iter().map(|&s| s as u8 as f64).collect(),
+            static_carrier_displacement: positions.iter().map(|&x| m.statics.displacement(Wire::Carrier, x)).collect(),
+            static_contact_displacement: positions.iter().map(|&x| m.statics.displacement(Wire::Contact, x)).collect(),
+            static_positions: positions,
+        }
+    }
+}

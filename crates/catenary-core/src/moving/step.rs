@@ -1,0 +1,151 @@
+//! The moving-frame step: the supports move to the new time, the right-hand side gains their
+//! forces, and the shared active-set loop solves with the low-rank or the refactored block LU.
+
+use super::low_rank::LowRank;
+use super::travelling::Travelling;
+use super::{MovingSimulation, MovingSolver};
+use crate::divergence::StepExtremes;
+use crate::dropper::largest_tension;
+use crate::error::StepError;
+use crate::integrate::active_set::{commit_slack, solve_step, FrameSolver, StepContext};
+use crate::linalg::{BlockLu, BlockTridiagonal, FactorError, LocalSolve};
+use crate::mesh::Wire;
+use crate::pantograph::contact::largest_contact_force;
+
+/// The moving frame's solve for a slack set. The supports moved, and each further iteration has
+/// a changed set: it factors every time.
+struct MovingFrameSolver<'a> {
+    /// The low-rank form, when this step's supports fit it.
+    low_rank: Option<&'a mut LowRank>,
+    lu: &'a mut BlockLu,
+    base: &'a BlockTridiagonal,
+    supports: &'a Travelling,
+    /// cm, cc, ck of the effective matrix.
+    coefficients: (f64, f64, f64),
+}
+
+impl FrameSolver for MovingFrameSolver<'_> {
+    fn factor_and_solve(&mut self, slack: &[bool], rhs: &mut [f64]) -> Result<bool, FactorError> {
+        if let Some(lr) = &mut self.low_rank {
+            lr.factor(slack)?;
+            lr.solve(rhs);
+            return Ok(true);
+        }
+        let (supports, coefficients) = (self.supports, self.coefficients);
+        self.lu.refactor_modified_and_solve(
+            self.base,
+            |k| {
+                supports.for_each_term(coefficients, |t| {
+                    if !t.dropper.is_some_and(|d| slack[d]) {
+                        k.add_outer(t.u.dofs(), t.u.coefs(), t.v.dofs(), t.v.coefs(), t.coefficient);
+                    }
+                })
+            },
+            rhs,
+        )?;
+        Ok(true)
+    }
+
+    fn local(&mut self) -> &mut dyn LocalSolve {
+        match &mut self.low_rank {
+            Some(lr) => &mut **lr,
+            None => self.lu,
+        }
+    }
+}
+
+impl MovingSimulation {
+    /// Advances one time step. Allocates nothing.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let _flushed = crate::subnormal::SubnormalsFlushed::new(); // see the module: up to 6x
+        let (m, st) = (&self.model, &mut self.state);
+        let (w, lu, low_rank) = (&mut self.work.buffers, &mut self.work.lu, &mut self.work.low_rank);
+        let (s, dt) = (&m.stepping.scheme, m.stepping.time_step);
+        let step = st.dynamics.step + 1;
+        let t_new = step as f64 * dt;
+        let supports = &mut self.supports;
+        supports.update(&m.mesh, t_new, &mut st.ring);
+        let coefficients = s.effective_coefficients(dt);
+        let low_rank_ready = self.solver == MovingSolver::LowRank
+            && low_rank.as_mut().is_some_and(|lr| lr.set_supports(supports, coefficients).is_ok());
+        if self.solver == MovingSolver::LowRank && !low_rank_ready {
+            st.low_rank_fallbacks += 1;
+        }
+        let supports = &self.supports;
+        // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
+        // rhs_base = known - (1-af) (C v* + K(t') u*) for the beams and springs.
+        let weight = s.new_force_weight();
+        st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, m.pantograph_model.as_ref());
+        st.dynamics.history.set_old(s, &mut w.known);
+        m.contact_point.scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
+        m.products.internal_force_from(
+            &m.damping,
+            &m.stiffness,
+            &w.known,
+            &w.u_pred,
+            &w.v_pred,
+            weight,
+            &mut w.rhs_base,
+        );
+        for sp in &supports.springs {
+            sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
+        }
+        for pm in &supports.masses {
+            let (_, damping, stiffness) = pm.inertia_terms(m.load.speed);
+            let f = damping * pm.slope.dot(&w.v_pred) + stiffness * pm.curvature.dot(&w.u_pred);
+            pm.g.scatter_add(-weight * f, &mut w.rhs_base);
+        }
+        w.trial_slack.clear();
+        w.trial_slack.extend(supports.droppers.iter().map(|d| st.ring.slack[d.slot]));
+        if let Some(c) = &mut w.contacts {
+            c.static_height[0] = m.statics.displacement(Wire::Contact, m.load_position(t_new));
+        }
+        let cx = StepContext {
+            scheme: s,
+            dt,
+            step,
+            time: t_new,
+            constrained: &m.constrained,
+            max_iterations: m.stepping.max_active_set_iterations,
+        };
+        let mut solver = MovingFrameSolver {
+            low_rank: low_rank.as_mut().filter(|_| low_rank_ready),
+            lu,
+            base: &m.effective_base,
+            supports,
+            coefficients,
+        };
+        let pantographs = m.pantograph_model.as_ref().map(|p| (p, st.dynamics.pantographs.as_slice()));
+        let laws = || supports.droppers.iter().map(|d| &d.law);
+        solve_step(&cx, w, &mut solver, laws, pantographs, &mut st.dynamics.statistics)?;
+        // M(t') a' with the travelling point masses at their new positions.
+        let mass_product = |a: &[f64], ma: &mut [f64]| {
+            m.products.mass_product(&m.mass, a, ma);
+            for pm in &supports.masses {
+                pm.g.scatter_add(pm.mass * pm.g.dot(a), ma);
+            }
+        };
+        let largest = st.dynamics.correct(
+            s,
+            dt,
+            step,
+            (&w.u_pred, &w.v_pred),
+            &mut w.rhs,
+            w.contacts.as_ref().zip(m.pantograph_model.as_ref()),
+            mass_product,
+            &w.known,
+        );
+        st.last_force = st.dynamics.contact_force;
+        let slots = supports.droppers.iter().map(|d| d.slot);
+        let ring = &mut st.ring;
+        let statistics = &mut st.dynamics.statistics;
+        commit_slack(slots, &w.trial_slack, &mut ring.slack, &mut ring.last_switch, statistics, step);
+        let droppers = supports.droppers.iter().map(|d| (&d.law, ring.slack[d.slot]));
+        let extremes = StepExtremes {
+            displacement_m: largest,
+            dropper_force_n: largest_tension(droppers, &st.dynamics.displacement),
+            contact_force_n: largest_contact_force(&st.dynamics.pantographs),
+        };
+        m.bounds.check(&extremes, step, t_new)
+    }
+}

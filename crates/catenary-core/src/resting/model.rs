@@ -1,0 +1,183 @@
+//! The compiled resting-frame model: the section's structure, its statics, the droppers, the
+//! effective matrix with every dropper taut, and the load's path; no scenario inside.
+
+use crate::assemble::Structure;
+use crate::divergence::PhysicalBounds;
+use crate::dropper::Dropper;
+use crate::error::ModelError;
+use crate::integrate::BeamProducts;
+use crate::linalg::{BandedLu, BandedMatrix, FactorError};
+use crate::mesh::SparseVector;
+use crate::mesh::{Mesh, Wire};
+use crate::pantograph::PantographModel;
+use crate::scenario::{DropperKind, Scenario};
+use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
+use crate::stepping::{LoadPath, Stepping};
+
+/// Everything fixed during a resting-frame run.
+#[derive(Clone, Debug)]
+pub struct RestingModel {
+    pub(crate) structure: Structure,
+    pub(crate) statics: StaticSolution,
+    pub(crate) droppers: Vec<Dropper>,
+    pub(crate) stepping: Stepping,
+    pub(crate) load: LoadPath,
+    /// Distance from each pantograph to the next one behind it (m), and how many there are.
+    pub(crate) pantograph_spacing: f64,
+    pub(crate) pantograph_count: usize,
+    /// Effective matrix `cm M + cc C + ck K` with every dropper taut.
+    pub(crate) effective_all_taut: BandedMatrix,
+    /// The pantograph design, when the scenario has one (else a force is prescribed).
+    pub(crate) pantograph: Option<PantographModel>,
+    /// The step's M, C, K products (compact where the matrices allow).
+    pub(crate) products: BeamProducts,
+    /// What a physically sound step stays within.
+    pub(crate) bounds: PhysicalBounds,
+}
+
+impl RestingModel {
+    /// The section's mesh: nodes at every mast and dropper, elements near the target length.
+    pub fn mesh_for(scenario: &Scenario) -> Mesh {
+        let cat = &scenario.catenary;
+        let mut required: Vec<f64> = (0..=cat.section_spans()).map(|k| k as f64 * cat.span_length).collect();
+        for k in 0..cat.section_spans() {
+            required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
+        }
+        Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length)
+    }
+
+    /// Builds mesh, matrices and the static equilibrium from a validated scenario.
+    pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
+        let cat = &scenario.catenary;
+        let mesh = Self::mesh_for(scenario);
+        let structure = Structure::assemble(cat, mesh, scenario.load.gravity);
+        let lengths = dropper_lengths(&structure, cat)?;
+        let statics = solve_statics(&structure, cat, &lengths)?;
+        let one_sided = cat.droppers.kind == DropperKind::OneSided;
+        let droppers: Vec<Dropper> = structure
+            .droppers
+            .iter()
+            .enumerate()
+            .map(|(i, d)| Dropper {
+                elongation: d.elongation,
+                stiffness: cat.droppers.stiffness,
+                linear_static_force: statics.dropper_linear_force[i],
+                static_force: statics.dropper_force[i],
+                one_sided,
+            })
+            .collect();
+        let stepping = Stepping::of(scenario);
+        let (cm, cc, ck) = stepping.scheme.effective_coefficients(stepping.time_step);
+        let mut effective_all_taut = structure.mass.clone();
+        effective_all_taut.set_linear_combination(&[
+            (cm, &structure.mass),
+            (cc, &structure.damping),
+            (ck, &structure.stiffness),
+        ]);
+        for d in &droppers {
+            let g = &d.elongation;
+            effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
+        }
+        let pantograph = PantographModel::for_scenario(scenario)?;
+        let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
+        let (pantograph_spacing, pantograph_count) =
+            scenario.pantograph.as_ref().map_or((0.0, 0), |p| (p.spacing, p.count));
+        Ok(RestingModel {
+            bounds: PhysicalBounds::new(scenario, &statics.dropper_force),
+            products,
+            pantograph,
+            pantograph_spacing,
+            pantograph_count,
+            load: LoadPath::of(scenario),
+            stepping,
+            structure,
+            statics,
+            droppers,
+            effective_all_taut,
+        })
+    }
+
+    pub fn dof_count(&self) -> usize {
+        self.structure.dof_count()
+    }
+    pub fn mesh(&self) -> &Mesh {
+        &self.structure.mesh
+    }
+    /// The section's assembled linear structure.
+    pub fn structure(&self) -> &Structure {
+        &self.structure
+    }
+    /// The static equilibrium the dynamics are taken about.
+    pub fn statics(&self) -> &StaticSolution {
+        &self.statics
+    }
+    /// Every dropper of the section, in order of position.
+    pub fn droppers(&self) -> &[Dropper] {
+        &self.droppers
+    }
+    /// What a physically sound step stays within.
+    pub fn bounds(&self) -> &PhysicalBounds {
+        &self.bounds
+    }
+    /// The pantograph design, when the scenario has one.
+    pub fn pantograph(&self) -> Option<&PantographModel> {
+        self.pantograph.as_ref()
+    }
+    /// Time step dt (s).
+    pub fn time_step(&self) -> f64 {
+        self.stepping.time_step
+    }
+
+    /// Load position at time t (m).
+    pub fn load_position(&self, t: f64) -> f64 {
+        self.load.position(t)
+    }
+
+    /// Position of pantograph `j` (0: the leading one) at time t (m).
+    pub fn pantograph_position(&self, j: usize, t: f64) -> f64 {
+        self.load_position(t) - j as f64 * self.pantograph_spacing
+    }
+
+    /// Contact point at x (m) from element `hint`: load vector, static contact-wire height (m) and
+    /// the element found.
+    pub(crate) fn contact_point(&self, x: f64, hint: usize) -> (SparseVector, f64, usize) {
+        let loc = self.mesh().locate_from(hint, x);
+        let g = self.mesh().displacement_at(loc, Wire::Contact);
+        (g, g.dot(&self.statics.displacement), loc.element)
+    }
+
+    /// Factors the effective matrix for a slack set: all droppers taut, minus the slack ones,
+    /// with a single copy of the band.
+    pub(crate) fn factor_effective(&self, slack: &[bool], lu: &mut BandedLu) -> Result<(), FactorError> {
+        lu.refactor_modified(&self.effective_all_taut, |k| self.subtract_slack_droppers(slack, k))
+    }
+
+    fn subtract_slack_droppers(&self, slack: &[bool], out: &mut BandedMatrix) {
+        let (_, _, ck) = self.stepping.scheme.effective_coefficients(self.stepping.time_step);
+        for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| s) {
+            let g = &d.elongation;
+            out.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), -ck * d.stiffness);
+        }
+    }
+
+    /// Stiffness of the dynamic system for a slack set (allocates; for analysis and tests).
+    pub fn stiffness_with_droppers(&self, slack: &[bool]) -> BandedMatrix {
+        let mut k = self.structure.stiffness.clone();
+        for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| !s) {
+            let g = &d.elongation;
+            k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), d.stiffness);
+        }
+        k
+    }
+
+    /// The load vector of a force (N) at the load point at time t, as a sparse vector (N).
+    pub(crate) fn load_vector(&self, t: f64, hint: usize, force: f64) -> (SparseVector, usize) {
+        let x = self.load_position(t);
+        let loc = self.mesh().locate_from(hint, x);
+        let mut g = self.mesh().displacement_at(loc, Wire::Contact);
+        for c in &mut g.coef[..g.len] {
+            *c *= force;
+        }
+        (g, loc.element)
+    }
+}

@@ -1,0 +1,87 @@
+//! What a resting-frame simulation offers through [`Simulation`]: its outputs, description and
+//! linear system.
+
+use super::RestingSimulation;
+use crate::mesh::{SparseVector, Wire};
+use crate::simulation::{
+    shared_simulation_methods, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
+};
+
+impl Simulation for RestingSimulation {
+    shared_simulation_methods!(Resting);
+    fn output_widths(&self) -> OutputWidths {
+        OutputWidths {
+            supports: self.model.structure.mast_nodes.len(),
+            droppers: self.model.droppers.len(),
+            pantographs: self.state.dynamics.pantographs.len().max(1),
+        }
+    }
+    fn observe(&self, out: &mut Observation) {
+        let m = &self.model;
+        let (st, dynamics) = (&self.state, &self.state.dynamics);
+        let mesh = m.mesh();
+        let x = m.load_position(dynamics.time);
+        let loc = mesh.locate_from(st.load_element, x);
+        let g = mesh.displacement_at(loc, Wire::Contact);
+        let slope = mesh.slope_at(loc, Wire::Contact);
+        let curvature = mesh.curvature_at(loc, Wire::Contact);
+        let v = m.load.speed;
+        out.time = dynamics.time;
+        out.pantograph_position = x;
+        out.contact_point_displacement = g.dot(&dynamics.displacement);
+        out.contact_point_height = out.contact_point_displacement + g.dot(&m.statics.displacement);
+        // Along the path x_p(t) = x0 + v t: d/dt w = w_t + v w', d2/dt2 w = w_tt + 2 v w_t' + v^2 w''.
+        out.contact_point_velocity = g.dot(&dynamics.velocity) + v * slope.dot(&dynamics.displacement);
+        out.contact_point_acceleration = g.dot(&dynamics.acceleration)
+            + 2.0 * v * slope.dot(&dynamics.velocity)
+            + v * v * curvature.dot(&dynamics.displacement);
+        for (u, &node) in out.support_uplift.iter_mut().zip(&m.structure.mast_nodes) {
+            *u = dynamics.displacement[mesh.displacement_dof(node, Wire::Contact)];
+        }
+        for (i, (d, &slack)) in m.droppers.iter().zip(&st.dropper_slack).enumerate() {
+            out.dropper_force[i] = d.tension(d.elongation.dot(&dynamics.displacement), slack);
+            out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
+            out.dropper_position[i] = m.structure.droppers[i].position;
+        }
+        dynamics.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+    }
+    fn linear_system(&self) -> LinearSystem {
+        let m = &self.model;
+        LinearSystem {
+            mass: m.structure.mass.clone(),
+            damping: m.structure.damping.clone(),
+            stiffness: m.structure.stiffness.clone(),
+            constrained: m.structure.constrained.clone(),
+            scheme: m.stepping.scheme,
+            time_step: m.stepping.time_step,
+        }
+    }
+    fn couplings_at(&self, t: f64) -> (Vec<(SparseVector, f64)>, SparseVector) {
+        let m = &self.model;
+        let taut = m.droppers.iter().zip(&self.state.dropper_slack).filter(|(_, &s)| !s);
+        let couplings = taut.map(|(d, _)| (d.elongation, d.stiffness)).collect();
+        (couplings, m.load_vector(t, self.state.load_element, 1.0).0)
+    }
+    fn describe(&self) -> ModelDescription {
+        let m = &self.model;
+        let st = &m.statics;
+        let mesh = m.mesh();
+        let per_wire = |wire: Wire| -> Vec<f64> {
+            (0..mesh.node_count()).map(|k| st.displacement[mesh.displacement_dof(k, wire)]).collect()
+        };
+        ModelDescription {
+            frame: "resting",
+            dof: m.dof_count(),
+            time_step: m.stepping.time_step,
+            node_positions: mesh.nodes.clone(),
+            mast_positions: m.structure.mast_positions.clone(),
+            dropper_positions: m.structure.droppers.iter().map(|d| d.position).collect(),
+            dropper_unstretched_length: st.unstretched_length.clone(),
+            static_dropper_force: st.dropper_force.clone(),
+            static_dropper_slack: st.dropper_slack.iter().map(|&s| s as u8 as f64).collect(),
+            static_positions: mesh.nodes.clone(),
+            static_carrier_displacement: per_wire(Wire::Carrier),
+            static_contact_displacement: per_wire(Wire::Contact),
+        }
+    }
+}
