@@ -68,3 +68,53 @@ def test_no_import_cycles(crate):
 
 def test_the_check_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+# Small files, one concept each; functions a reader takes in at once. The hot kernels are exempt:
+# the block and two-wire LU recurrences are written the way their algorithms are (one sweep with
+# its pivot blocks, one function per sweep); splitting them would hide the recurrence, and
+# they are guarded by the solver equivalence and benchmark runs instead.
+MAX_FILE_LINES = 400
+MAX_FUNCTION_LINES = 80
+KERNELS = {"catenary-core/src/linalg/block_lu.rs", "catenary-core/src/linalg/wire_lu.rs"}
+RUST_FN = re.compile(r"^(\s*)(?:pub(?:\([a-z]+\))? )?(?:unsafe )?fn (\w+)")
+
+
+def rust_sources():
+    return sorted(p for p in CRATES.glob("*/src/**/*.rs") if str(p.relative_to(CRATES)) not in KERNELS)
+
+
+def long_rust_functions(path: Path) -> list[tuple[str, int]]:
+    lines = path.read_text().splitlines()
+    found = []
+    for i, line in enumerate(lines):
+        m = RUST_FN.match(line)
+        if m and not line.rstrip().endswith(";"):
+            end = next((j for j in range(i + 1, len(lines)) if lines[j] == m.group(1) + "}"), i)
+            if end - i > MAX_FUNCTION_LINES:
+                found.append((m.group(2), end - i))
+    return found
+
+
+def test_no_source_file_is_too_long():
+    python = sorted((CRATES.parent / "python").rglob("*.py"))
+    long = {str(p): n for p in rust_sources() + python if (n := len(p.read_text().splitlines())) > MAX_FILE_LINES}
+    assert long == {}, f"over {MAX_FILE_LINES} lines: split by concept"
+
+
+def test_no_function_is_too_long():
+    import ast
+
+    long = {str(p): f for p in rust_sources() if (f := long_rust_functions(p))}
+    for p in sorted((CRATES.parent / "python").rglob("*.py")):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                if node.end_lineno - node.lineno > MAX_FUNCTION_LINES:
+                    long.setdefault(str(p), []).append((node.name, node.end_lineno - node.lineno))
+    assert long == {}, f"functions over {MAX_FUNCTION_LINES} lines"
+
+
+def test_the_length_check_finds_a_long_function(tmp_path):
+    body = "\n".join(f"    let x{i} = {i};" for i in range(MAX_FUNCTION_LINES + 1))
+    (tmp_path / "long.rs").write_text(f"pub fn long() {{\n{body}\n}}\n")
+    assert long_rust_functions(tmp_path / "long.rs") == [("long", MAX_FUNCTION_LINES + 2)]

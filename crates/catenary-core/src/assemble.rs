@@ -11,7 +11,7 @@
 //! The ends of the section are anchored: both wires pinned (w = 0) at the first and last mast,
 //! imposed as identity rows ([`BandedMatrix::constrain`]).
 
-use crate::element::beam::{beam_element, uniform_load, UniformDamping};
+use crate::element::beam::{beam_element, uniform_load, DampingProfile, UniformDamping};
 use crate::linalg::BandedMatrix;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
@@ -54,20 +54,39 @@ fn add_point(matrix: &mut BandedMatrix, mesh: &Mesh, x: f64, wire: Wire, coef: f
     matrix.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), coef);
 }
 
-/// Assembles one wire's beam elements into M, C, K and its gravity load.
-fn add_wire(s: &mut Structure, spec: &WireSpec, wire: Wire, gravity: f64) {
-    for e in 0..s.mesh.element_count() {
-        let h = s.mesh.element_length(e);
-        let el = beam_element(&spec.beam_section(), h, 0.0, &UniformDamping(spec.damping));
-        let dofs = s.mesh.element_dofs(e, wire);
-        for i in 0..4 {
-            for j in 0..4 {
-                s.mass.add(dofs[i], dofs[j], el.mass[i][j]);
-                s.damping.add(dofs[i], dofs[j], el.damping[i][j]);
-                s.stiffness.add(dofs[i], dofs[j], el.stiffness[i][j]);
+/// The beam matrices M, C, K of both wires on `mesh`: the one element loop of both frames.
+/// Element `e` has length `length(e)` (m), travels at `speed` (m/s; 0 in the resting frame) and
+/// is damped by `damping(wire, e)` (a wire's own damping, or the moving frame's sponge profile).
+pub fn beam_matrices<D: DampingProfile>(
+    mesh: &Mesh,
+    catenary: &Catenary,
+    speed: f64,
+    length: impl Fn(usize) -> f64,
+    damping: impl Fn(&WireSpec, usize) -> D,
+) -> [BandedMatrix; 3] {
+    let n = mesh.dof_count();
+    let mut m = [(); 3].map(|_| BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH));
+    for (wire, spec) in [(Wire::Carrier, &catenary.carrier_wire), (Wire::Contact, &catenary.contact_wire)] {
+        for e in 0..mesh.element_count() {
+            let el = beam_element(&spec.beam_section(), length(e), speed, &damping(spec, e));
+            let dofs = mesh.element_dofs(e, wire);
+            for i in 0..4 {
+                for j in 0..4 {
+                    m[0].add(dofs[i], dofs[j], el.mass[i][j]);
+                    m[1].add(dofs[i], dofs[j], el.damping[i][j]);
+                    m[2].add(dofs[i], dofs[j], el.stiffness[i][j]);
+                }
             }
         }
-        let f = uniform_load(-spec.mass_per_length * gravity, h);
+    }
+    m
+}
+
+/// Adds one wire's consistent gravity load.
+fn add_wire_weight(s: &mut Structure, spec: &WireSpec, wire: Wire, gravity: f64) {
+    for e in 0..s.mesh.element_count() {
+        let f = uniform_load(-spec.mass_per_length * gravity, s.mesh.element_length(e));
+        let dofs = s.mesh.element_dofs(e, wire);
         for i in 0..4 {
             s.gravity_load[dofs[i]] += f[i];
         }
@@ -90,10 +109,12 @@ impl Structure {
             .flat_map(|k| catenary.droppers.positions.iter().map(move |&x| k as f64 * catenary.span_length + x))
             .map(|x| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
             .collect();
+        let [mass, damping, stiffness] =
+            beam_matrices(&mesh, catenary, 0.0, |e| mesh.element_length(e), |w, _| UniformDamping(w.damping));
         let mut s = Structure {
-            mass: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
-            damping: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
-            stiffness: BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH),
+            mass,
+            damping,
+            stiffness,
             gravity_load: vec![0.0; n],
             constrained: Vec::new(),
             mast_positions,
@@ -101,8 +122,8 @@ impl Structure {
             droppers,
             mesh,
         };
-        add_wire(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
-        add_wire(&mut s, &catenary.contact_wire, Wire::Contact, g);
+        add_wire_weight(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
+        add_wire_weight(&mut s, &catenary.contact_wire, Wire::Contact, g);
         for k in 0..s.mast_positions.len() {
             let x = s.mast_positions[k];
             add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, catenary.masts.stiffness);

@@ -163,156 +163,212 @@ impl Rig {
     /// Runs the rig until `duration_s` after the first answer, or `stop`. Allocates nothing per
     /// period (the record is sized up front).
     pub fn run(&mut self, stop: &AtomicBool) -> (RigStatistics, RigRecord) {
-        let c = &self.config;
-        let dt = 1.0 / c.rate_hz;
-        let period_ns = (1e9 * dt).round() as u64;
-        let capacity = (c.duration_s * c.rate_hz).ceil() as usize + 1;
-        let mut record = RigRecord {
-            time: Vec::with_capacity(capacity),
-            contact_force: Vec::with_capacity(capacity),
-            measured_force: Vec::with_capacity(capacity),
-            actuator_position: Vec::with_capacity(capacity),
-            commanded_height: Vec::with_capacity(capacity),
-            head_displacement: Vec::with_capacity(capacity),
-        };
-        let mut stats = RigStatistics { rate_hz: c.rate_hz, warnings: apply(&c.realtime), ..Default::default() };
-        let mut rejected = [0u64; REJECT_REASONS];
-        let delay_periods = (c.actuator_delay_s * c.rate_hz).round() as usize;
-        let mut delay_line = vec![0.0; delay_periods + 1];
-        let lag = if c.actuator_lag_s > 0.0 { 1.0 - (-dt / c.actuator_lag_s).exp() } else { 1.0 };
-        let mut rng = fastrand::Rng::with_seed(c.seed);
-        let mut wake = Histogram::new();
-        let mut round_trip = Histogram::new();
-        let mut state: Option<PantographState> = None;
-        let mut newest: Option<OutputFrame> = None;
-        let mut actuator = 0.0;
-        let mut sequence = 0u32;
-        let mut step = 0usize;
-        let mut buffer = [0u8; 2048];
-        let mut out = [0u8; INPUT_SIZE + TAG_SIZE];
+        let mut l = RigLoop::new(&self.config);
+        let period_ns = (1e9 * l.dt).round() as u64;
         let mut deadline = now_ns() + period_ns;
-        let mut last_answer_period = 0u64;
-        let connect_periods = (c.connect_timeout_s * c.rate_hz).ceil() as u64;
-        let answer_periods = (c.answer_timeout_s * c.rate_hz).ceil() as u64;
-        stats.stopped_by = "signal";
+        l.stats.stopped_by = "signal";
         while !stop.load(Ordering::Relaxed) {
-            if record.time.len() >= capacity {
-                stats.stopped_by = "duration";
-                break;
-            }
-            if newest.is_some_and(|n| n.status & status::STOPPED != 0) {
-                stats.stopped_by = "server_stopped";
-                break;
-            }
-            if newest.is_none() && stats.periods >= connect_periods {
-                stats.stopped_by = "no_server";
-                break;
-            }
-            if newest.is_some() && stats.periods - last_answer_period > answer_periods {
-                stats.stopped_by = "server_silent";
+            if let Some(reason) = l.stop_reason() {
+                l.stats.stopped_by = reason;
                 break;
             }
             sleep_until(deadline);
             let woke = now_ns();
-            wake.record(woke.saturating_sub(deadline));
-            stats.periods += 1;
-            let mut fresh = false;
-            while let Ok(len) = self.socket.recv(&mut buffer) {
-                match c.auth.open(&buffer[..len], OUTPUT_SIZE).and_then(OutputFrame::decode) {
-                    Ok(f) => {
-                        if newest.is_some_and(|n| sequence_distance(f.sequence, n.sequence) <= 0) {
-                            rejected[Reject::OutOfOrder.index()] += 1;
-                            continue;
-                        }
-                        stats.answers_received += 1;
-                        round_trip.record(woke.saturating_sub(f.answered_send_time_ns));
-                        stats.answers_with_watchdog += (f.status & status::WATCHDOG != 0) as u64;
-                        stats.answers_diverged += (f.status & status::DIVERGED != 0) as u64;
-                        stats.compensated |= f.status & status::COMPENSATED != 0;
-                        newest = Some(f);
-                        fresh = true;
-                        last_answer_period = stats.periods;
-                    }
-                    Err(reason) => rejected[reason.index()] += 1,
-                }
-            }
-            let uplift = self.model.uplift;
-            let (force, head) = match (&mut state, newest) {
-                (None, None) => (uplift, 0.0), // at rest, waiting for the model
-                (None, Some(first)) => {
-                    // First answer: the pantograph is at rest on the wire at that height.
-                    actuator = first.height;
-                    delay_line.fill(first.height);
-                    state = Some(self.model.at_rest(first.height));
-                    (uplift, 0.0)
-                }
-                (Some(p), Some(answer)) => {
-                    if !fresh {
-                        stats.periods_without_answer += 1;
-                    }
-                    let slots = delay_line.len();
-                    let command = if c.compensate {
-                        // The answer is the wire at the end of the step driven by the force sent at
-                        // `answered_send_time`; it will act after the actuator's delay.
-                        // An answer older than a few periods (a stalled period on either side)
-                        // is not extrapolated further: the quadratic predictor's error grows as
-                        // h^3 times the wire's jerk. With the horizon uncapped, one session of
-                        // tools/hil_closed_loop.py had a 1.6 % sigma error (0.9 % uncompensated).
-                        let age = woke.saturating_sub(answer.answered_send_time_ns) as f64 * 1e-9 - dt;
-                        let h = age.clamp(0.0, MAX_PREDICTED_AGE_PERIODS * dt) + c.actuator_delay_s;
-                        answer.height + h * answer.velocity + 0.5 * h * h * answer.acceleration
-                    } else {
-                        answer.height
-                    };
-                    // Written now, read `delay_periods` periods later (the pure delay).
-                    delay_line[step % slots] = command;
-                    let target = delay_line[(step + 1) % slots];
-                    step += 1;
-                    actuator += lag * (target - actuator);
-                    p.step_on_rigid_wire(&self.model, &c.scheme, dt, actuator);
-                    let force = p.contact_force;
-                    let noise = if c.sensor_noise_n > 0.0 {
-                        // Box-Muller: a standard normal from two uniforms.
-                        let (u1, u2) = (1.0 - rng.f64(), rng.f64());
-                        c.sensor_noise_n * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-                    } else {
-                        0.0
-                    };
-                    record.time.push(record.time.len() as f64 * dt);
-                    record.contact_force.push(force);
-                    record.measured_force.push(force + noise);
-                    record.actuator_position.push(actuator);
-                    record.commanded_height.push(answer.height);
-                    record.head_displacement.push(p.displacement[0]);
-                    (force + noise, p.displacement[0])
-                }
-                (Some(_), None) => unreachable!("a state exists only after an answer"),
-            };
-            sequence = sequence.wrapping_add(1);
-            let head_velocity = state.as_ref().map_or(0.0, |p| p.velocity[0]);
-            let mut frame = [0u8; INPUT_SIZE];
-            InputFrame {
-                flags: 0,
-                sequence,
-                send_time_ns: now_ns(),
-                contact_force: force,
-                head_position: head,
-                head_velocity,
-            }
-            .encode(&mut frame);
-            out[..INPUT_SIZE].copy_from_slice(&frame);
-            let len = c.auth.seal(&mut out, INPUT_SIZE);
-            let _ = self.socket.send(&out[..len]); // a refused send (server not up yet) is retried next period
+            l.wake.record(woke.saturating_sub(deadline));
+            l.stats.periods += 1;
+            let fresh = self.receive(&mut l, woke);
+            let (force, head) = self.pantograph_period(&mut l, woke, fresh);
+            self.send(&mut l, force, head);
             deadline += period_ns;
             let done = now_ns();
             if done > deadline {
-                stats.overruns += 1;
+                l.stats.overruns += 1;
                 deadline += (done - deadline) / period_ns * period_ns;
             }
         }
-        stats.wake_latency = wake.percentiles();
-        stats.round_trip = round_trip.percentiles();
-        stats.answers_rejected = Reject::named_counts(&rejected);
-        (stats, record)
+        l.stats.wake_latency = l.wake.percentiles();
+        l.stats.round_trip = l.round_trip.percentiles();
+        l.stats.answers_rejected = Reject::named_counts(&l.rejected);
+        (l.stats, l.record)
+    }
+
+    /// Takes every answer waiting; returns whether a new one came.
+    fn receive(&self, l: &mut RigLoop, woke: u64) -> bool {
+        let mut fresh = false;
+        while let Ok(len) = self.socket.recv(&mut l.buffer) {
+            match self.config.auth.open(&l.buffer[..len], OUTPUT_SIZE).and_then(OutputFrame::decode) {
+                Ok(f) => {
+                    if l.newest.is_some_and(|n| sequence_distance(f.sequence, n.sequence) <= 0) {
+                        l.rejected[Reject::OutOfOrder.index()] += 1;
+                        continue;
+                    }
+                    let st = &mut l.stats;
+                    st.answers_received += 1;
+                    l.round_trip.record(woke.saturating_sub(f.answered_send_time_ns));
+                    st.answers_with_watchdog += (f.status & status::WATCHDOG != 0) as u64;
+                    st.answers_diverged += (f.status & status::DIVERGED != 0) as u64;
+                    st.compensated |= f.status & status::COMPENSATED != 0;
+                    l.newest = Some(f);
+                    fresh = true;
+                    l.last_answer_period = st.periods;
+                }
+                Err(reason) => l.rejected[reason.index()] += 1,
+            }
+        }
+        fresh
+    }
+
+    /// The pantograph's period: (force sent, head displacement). At rest until the first answer,
+    /// then one step against the actuator's wire height, recorded.
+    fn pantograph_period(&self, l: &mut RigLoop, woke: u64, fresh: bool) -> (f64, f64) {
+        let (c, dt, uplift) = (&self.config, l.dt, self.model.uplift);
+        let (p, answer) = match (&mut l.state, l.newest) {
+            (None, None) => return (uplift, 0.0), // at rest, waiting for the model
+            (None, Some(first)) => {
+                // First answer: the pantograph is at rest on the wire at that height.
+                l.actuator = first.height;
+                l.delay_line.fill(first.height);
+                l.state = Some(self.model.at_rest(first.height));
+                return (uplift, 0.0);
+            }
+            (Some(p), Some(answer)) => (p, answer),
+            (Some(_), None) => unreachable!("a state exists only after an answer"),
+        };
+        if !fresh {
+            l.stats.periods_without_answer += 1;
+        }
+        let slots = l.delay_line.len();
+        let command = if c.compensate {
+            // The answer is the wire at the end of the step driven by the force sent at
+            // `answered_send_time`; it will act after the actuator's delay.
+            // An answer older than a few periods (a stalled period on either side)
+            // is not extrapolated further: the quadratic predictor's error grows as
+            // h^3 times the wire's jerk. With the horizon uncapped, one session of
+            // tools/hil_closed_loop.py had a 1.6 % sigma error (0.9 % uncompensated).
+            let age = woke.saturating_sub(answer.answered_send_time_ns) as f64 * 1e-9 - dt;
+            let h = age.clamp(0.0, MAX_PREDICTED_AGE_PERIODS * dt) + c.actuator_delay_s;
+            answer.height + h * answer.velocity + 0.5 * h * h * answer.acceleration
+        } else {
+            answer.height
+        };
+        // Written now, read `delay_periods` periods later (the pure delay).
+        l.delay_line[l.step % slots] = command;
+        let target = l.delay_line[(l.step + 1) % slots];
+        l.step += 1;
+        l.actuator += l.lag * (target - l.actuator);
+        p.step_on_rigid_wire(&self.model, &c.scheme, dt, l.actuator);
+        let force = p.contact_force;
+        let noise = if c.sensor_noise_n > 0.0 {
+            // Box-Muller: a standard normal from two uniforms.
+            let (u1, u2) = (1.0 - l.rng.f64(), l.rng.f64());
+            c.sensor_noise_n * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        } else {
+            0.0
+        };
+        let r = &mut l.record;
+        r.time.push(r.time.len() as f64 * dt);
+        r.contact_force.push(force);
+        r.measured_force.push(force + noise);
+        r.actuator_position.push(l.actuator);
+        r.commanded_height.push(answer.height);
+        r.head_displacement.push(p.displacement[0]);
+        (force + noise, p.displacement[0])
+    }
+
+    /// Sends this period's frame: the force and the head's position and velocity.
+    fn send(&self, l: &mut RigLoop, force: f64, head: f64) {
+        l.sequence = l.sequence.wrapping_add(1);
+        let head_velocity = l.state.as_ref().map_or(0.0, |p| p.velocity[0]);
+        let mut frame = [0u8; INPUT_SIZE];
+        InputFrame {
+            flags: 0,
+            sequence: l.sequence,
+            send_time_ns: now_ns(),
+            contact_force: force,
+            head_position: head,
+            head_velocity,
+        }
+        .encode(&mut frame);
+        l.out[..INPUT_SIZE].copy_from_slice(&frame);
+        let len = self.config.auth.seal(&mut l.out, INPUT_SIZE);
+        let _ = self.socket.send(&l.out[..len]); // a refused send (server not up yet) is retried next period
+    }
+}
+
+/// What the rig's loop keeps between periods, allocated before the first.
+struct RigLoop {
+    dt: f64,
+    capacity: usize,
+    record: RigRecord,
+    stats: RigStatistics,
+    rejected: [u64; REJECT_REASONS],
+    /// The actuator's pure delay (one slot per period) and its first-order lag factor per period.
+    delay_line: Vec<f64>,
+    lag: f64,
+    rng: fastrand::Rng,
+    wake: Histogram,
+    round_trip: Histogram,
+    state: Option<PantographState>,
+    newest: Option<OutputFrame>,
+    actuator: f64,
+    sequence: u32,
+    step: usize,
+    buffer: [u8; 2048],
+    out: [u8; INPUT_SIZE + TAG_SIZE],
+    last_answer_period: u64,
+    connect_periods: u64,
+    answer_periods: u64,
+}
+
+impl RigLoop {
+    fn new(c: &RigConfig) -> Self {
+        let dt = 1.0 / c.rate_hz;
+        let capacity = (c.duration_s * c.rate_hz).ceil() as usize + 1;
+        let delay_periods = (c.actuator_delay_s * c.rate_hz).round() as usize;
+        RigLoop {
+            dt,
+            capacity,
+            record: RigRecord {
+                time: Vec::with_capacity(capacity),
+                contact_force: Vec::with_capacity(capacity),
+                measured_force: Vec::with_capacity(capacity),
+                actuator_position: Vec::with_capacity(capacity),
+                commanded_height: Vec::with_capacity(capacity),
+                head_displacement: Vec::with_capacity(capacity),
+            },
+            stats: RigStatistics { rate_hz: c.rate_hz, warnings: apply(&c.realtime), ..Default::default() },
+            rejected: [0u64; REJECT_REASONS],
+            delay_line: vec![0.0; delay_periods + 1],
+            lag: if c.actuator_lag_s > 0.0 { 1.0 - (-dt / c.actuator_lag_s).exp() } else { 1.0 },
+            rng: fastrand::Rng::with_seed(c.seed),
+            wake: Histogram::new(),
+            round_trip: Histogram::new(),
+            state: None,
+            newest: None,
+            actuator: 0.0,
+            sequence: 0,
+            step: 0,
+            buffer: [0u8; 2048],
+            out: [0u8; INPUT_SIZE + TAG_SIZE],
+            last_answer_period: 0,
+            connect_periods: (c.connect_timeout_s * c.rate_hz).ceil() as u64,
+            answer_periods: (c.answer_timeout_s * c.rate_hz).ceil() as u64,
+        }
+    }
+
+    /// Why the loop must end before this period, if it must.
+    fn stop_reason(&self) -> Option<&'static str> {
+        let (newest, st) = (&self.newest, &self.stats);
+        if self.record.time.len() >= self.capacity {
+            Some("duration")
+        } else if newest.is_some_and(|n| n.status & status::STOPPED != 0) {
+            Some("server_stopped")
+        } else if newest.is_none() && st.periods >= self.connect_periods {
+            Some("no_server")
+        } else if newest.is_some() && st.periods - self.last_answer_period > self.answer_periods {
+            Some("server_silent")
+        } else {
+            None
+        }
     }
 }

@@ -5,15 +5,15 @@
 use super::periodic::PeriodicStatics;
 use super::sponge::SpongeDamping;
 use super::travelling::{PatternEntry, SupportKind, Travelling};
+use crate::assemble::beam_matrices;
 use crate::divergence::PhysicalBounds;
-use crate::element::beam::beam_element;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
 use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
-use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
+use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{Catenary, DropperKind, EndCondition, Scenario};
+use crate::scenario::{Catenary, DropperKind, EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
 
 /// Everything fixed during a moving-frame run.
@@ -74,40 +74,24 @@ impl MovingModel {
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
         let mesh = Self::mesh_for(scenario);
-        let n = mesh.dof_count();
-        let speed = scenario.load.speed;
-        let mut mass = BandedMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
-        let mut damping = mass.clone();
-        let mut stiffness = mass.clone();
+        // The nominal length, the same for every element of the uniform mesh (node differences
+        // vary in the last bits): equal elements give bitwise-equal rows, which the compact
+        // products store once (linalg/wire_band.rs).
         let element_length = (mesh.end() - mesh.start()) / mesh.element_count() as f64;
-        for (wire, w) in [(Wire::Carrier, &cat.carrier_wire), (Wire::Contact, &cat.contact_wire)] {
-            for e in 0..mesh.element_count() {
-                let profile = SpongeDamping {
-                    wire: w.damping,
-                    trailing_max: spec.trailing_sponge_damping,
-                    trailing_exponent: spec.trailing_sponge_exponent,
-                    leading_max: spec.leading_sponge_damping,
-                    leading_exponent: spec.leading_sponge_exponent,
-                    length: spec.sponge_length,
-                    inner_left: pantograph - 0.5 * spec.interior_length,
-                    inner_right: pantograph + 0.5 * spec.interior_length,
-                    variant: spec.sponge_variant,
-                    element_start: mesh.nodes[e],
-                };
-                // The nominal length, the same for every element of the uniform mesh (node
-                // differences vary in the last bits): equal elements give bitwise-equal rows, which
-                // the compact products store once (linalg/wire_band.rs).
-                let el = beam_element(&w.beam_section(), element_length, speed, &profile);
-                let dofs = mesh.element_dofs(e, wire);
-                for i in 0..4 {
-                    for j in 0..4 {
-                        mass.add(dofs[i], dofs[j], el.mass[i][j]);
-                        damping.add(dofs[i], dofs[j], el.damping[i][j]);
-                        stiffness.add(dofs[i], dofs[j], el.stiffness[i][j]);
-                    }
-                }
-            }
-        }
+        let sponge = |w: &WireSpec, e: usize| SpongeDamping {
+            wire: w.damping,
+            trailing_max: spec.trailing_sponge_damping,
+            trailing_exponent: spec.trailing_sponge_exponent,
+            leading_max: spec.leading_sponge_damping,
+            leading_exponent: spec.leading_sponge_exponent,
+            length: spec.sponge_length,
+            inner_left: pantograph - 0.5 * spec.interior_length,
+            inner_right: pantograph + 0.5 * spec.interior_length,
+            variant: spec.sponge_variant,
+            element_start: mesh.nodes[e],
+        };
+        let [mut mass, mut damping, mut stiffness] =
+            beam_matrices(&mesh, cat, scenario.load.speed, |_| element_length, sponge);
         let mut constrained = Vec::new();
         for node in [0, mesh.node_count() - 1] {
             for wire in Wire::BOTH {

@@ -3,14 +3,15 @@
 
 use super::low_rank::LowRank;
 use super::travelling::Travelling;
-use super::{MovingSimulation, MovingSolver};
+use super::{MovingModel, MovingSimulation, MovingSolver};
 use crate::divergence::StepExtremes;
 use crate::dropper::largest_tension;
 use crate::error::StepError;
-use crate::integrate::active_set::{commit_slack, solve_step, FrameSolver, StepContext};
+use crate::integrate::active_set::{commit_slack, solve_step, FrameSolver, StepBuffers, StepContext};
 use crate::linalg::{BlockLu, BlockTridiagonal, FactorError, LocalSolve};
 use crate::mesh::Wire;
 use crate::pantograph::contact::largest_contact_force;
+use crate::state::MovingState;
 
 /// The moving frame's solve for a slack set. The supports moved, and each further iteration has
 /// a changed set: it factors every time.
@@ -54,6 +55,25 @@ impl FrameSolver for MovingFrameSolver<'_> {
     }
 }
 
+/// known = (1-af) F' + af F - am M a - af f_int, and rhs_base = known - (1-af) (C v* + K(t') u*)
+/// for the beams and the supports now in the domain (springs, and the travelling masses'
+/// convective damping and stiffness), from the predictors in `w`.
+fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: &mut StepBuffers) {
+    let s = &m.stepping.scheme;
+    let weight = s.new_force_weight();
+    st.dynamics.history.set_old(s, &mut w.known);
+    m.contact_point.scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
+    m.products.internal_force_from(&m.damping, &m.stiffness, &w.known, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+    for sp in &supports.springs {
+        sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
+    }
+    for pm in &supports.masses {
+        let (_, damping, stiffness) = pm.inertia_terms(m.load.speed);
+        let f = damping * pm.slope.dot(&w.v_pred) + stiffness * pm.curvature.dot(&w.u_pred);
+        pm.g.scatter_add(-weight * f, &mut w.rhs_base);
+    }
+}
+
 impl MovingSimulation {
     /// Advances one time step. Allocates nothing.
     pub fn step(&mut self) -> Result<(), StepError> {
@@ -72,29 +92,8 @@ impl MovingSimulation {
             st.low_rank_fallbacks += 1;
         }
         let supports = &self.supports;
-        // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
-        // rhs_base = known - (1-af) (C v* + K(t') u*) for the beams and springs.
-        let weight = s.new_force_weight();
         st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, m.pantograph_model.as_ref());
-        st.dynamics.history.set_old(s, &mut w.known);
-        m.contact_point.scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
-        m.products.internal_force_from(
-            &m.damping,
-            &m.stiffness,
-            &w.known,
-            &w.u_pred,
-            &w.v_pred,
-            weight,
-            &mut w.rhs_base,
-        );
-        for sp in &supports.springs {
-            sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
-        }
-        for pm in &supports.masses {
-            let (_, damping, stiffness) = pm.inertia_terms(m.load.speed);
-            let f = damping * pm.slope.dot(&w.v_pred) + stiffness * pm.curvature.dot(&w.u_pred);
-            pm.g.scatter_add(-weight * f, &mut w.rhs_base);
-        }
+        right_hand_side(m, supports, st, w);
         w.trial_slack.clear();
         w.trial_slack.extend(supports.droppers.iter().map(|d| st.ring.slack[d.slot]));
         if let Some(c) = &mut w.contacts {
