@@ -1,5 +1,7 @@
 //! Global matrices of the catenary's linear structure in the resting frame: both wires' beam
-//! elements, mast springs, steady arms and clamp masses, and the consistent gravity load.
+//! elements ([`beam_matrices`], the element loop of both frames), the supports of every span
+//! (the one pattern of [`crate::supports`]: mast springs, steady arms, clamp masses), and the
+//! consistent gravity load.
 //! Droppers are kept apart ([`DropperCoupling`]) because they switch (slack) and, in the moving
 //! frame, travel.
 //!
@@ -16,6 +18,7 @@ use crate::linalg::BandedMatrix;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::scenario::{load::GRAVITY, Catenary, WireSpec};
+use crate::supports::{pattern, SupportKind};
 
 /// A dropper's coupling: elongation change `e = g . q` between carrier and contact wire.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -105,9 +108,18 @@ impl Structure {
             .map(|&x| mesh.locate(x))
             .map(|l| if l.xi > 0.0 { l.element + 1 } else { l.element })
             .collect();
-        let droppers = (0..catenary.section_spans())
-            .flat_map(|k| catenary.droppers.positions.iter().map(move |&x| k as f64 * catenary.span_length + x))
-            .map(|x| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
+        let pattern = pattern(catenary);
+        let l = catenary.span_length;
+        // Every support of the section: the pattern at each span, and the last mast's supports.
+        let supports: Vec<(f64, SupportKind)> = (0..=catenary.section_spans())
+            .flat_map(|k| pattern.iter().map(move |e| (k, e)))
+            .filter(|&(k, e)| k < catenary.section_spans() || e.offset == 0.0)
+            .map(|(k, e)| (k as f64 * l + e.offset, e.kind))
+            .collect();
+        let droppers = supports
+            .iter()
+            .filter(|(_, kind)| matches!(kind, SupportKind::Dropper { .. }))
+            .map(|&(x, _)| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
             .collect();
         let [mass, damping, stiffness] =
             beam_matrices(&mesh, catenary, 0.0, |e| mesh.element_length(e), |w, _| UniformDamping(w.damping));
@@ -124,23 +136,18 @@ impl Structure {
         };
         add_wire_weight(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
         add_wire_weight(&mut s, &catenary.contact_wire, Wire::Contact, g);
-        for k in 0..s.mast_positions.len() {
-            let x = s.mast_positions[k];
-            add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, catenary.masts.stiffness);
-            if let Some(arm) = &catenary.steady_arm {
-                add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, arm.stiffness);
-                add_point(&mut s.mass, &s.mesh, x, Wire::Contact, arm.mass);
-                s.add_weight(x, Wire::Contact, arm.mass * g);
-            }
-        }
-        let d = &catenary.droppers;
-        for k in 0..s.droppers.len() {
-            let x = s.droppers[k].position;
-            for (wire, m) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
-                if m > 0.0 {
-                    add_point(&mut s.mass, &s.mesh, x, wire, m);
-                    s.add_weight(x, wire, m * g);
+        for &(x, kind) in &supports {
+            match kind {
+                SupportKind::Mast { stiffness } => add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, stiffness),
+                SupportKind::SteadyArm { stiffness } => {
+                    add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, stiffness)
                 }
+                SupportKind::Mass { mass, wire } => {
+                    add_point(&mut s.mass, &s.mesh, x, wire, mass);
+                    s.add_weight(x, wire, mass * g);
+                }
+                // Kept apart: they switch (slack).
+                SupportKind::Dropper { .. } => {}
             }
         }
         // Anchored ends: both wires pinned at the first and last node.

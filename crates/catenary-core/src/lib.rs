@@ -33,6 +33,7 @@ pub mod state;
 pub mod statics;
 pub mod stepping;
 pub mod subnormal;
+pub mod supports;
 
 pub use error::{ModelError, ScenarioError, StepError};
 pub use scenario::Scenario;

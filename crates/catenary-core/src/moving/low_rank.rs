@@ -18,7 +18,8 @@
 use crate::linalg::{BandedLu, BandedMatrix, FactorError, LocalSolve, WireLu};
 use crate::mesh::DOFS_PER_NODE;
 
-use super::travelling::{PatternEntry, SupportTerm, Travelling};
+use super::travelling::{SupportTerm, Travelling};
+use crate::supports::PatternEntry;
 
 /// One support's rank-one term `s u v^T` and where its column of Z lives.
 #[derive(Clone, Copy, Debug)]

@@ -4,7 +4,7 @@
 
 use super::periodic::PeriodicStatics;
 use super::sponge::SpongeDamping;
-use super::travelling::{PatternEntry, SupportKind, Travelling};
+use super::travelling::Travelling;
 use crate::assemble::beam_matrices;
 use crate::divergence::PhysicalBounds;
 use crate::error::ModelError;
@@ -13,8 +13,9 @@ use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{Catenary, DropperKind, EndCondition, Scenario, WireSpec};
+use crate::scenario::{DropperKind, EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
+use crate::supports::{pattern, PatternEntry};
 
 /// Everything fixed during a moving-frame run.
 #[derive(Clone, Debug)]
@@ -223,25 +224,4 @@ impl MovingModel {
             f[d] = 0.0;
         }
     }
-}
-
-/// The support pattern of one span, ordered by position.
-fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
-    let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
-    if let Some(arm) = cat.steady_arm {
-        p.push(PatternEntry { offset: 0.0, kind: SupportKind::SteadyArm { stiffness: arm.stiffness } });
-        if arm.mass > 0.0 {
-            p.push(PatternEntry { offset: 0.0, kind: SupportKind::Mass { mass: arm.mass, wire: Wire::Contact } });
-        }
-    }
-    let d = &cat.droppers;
-    for (index, &offset) in d.positions.iter().enumerate() {
-        p.push(PatternEntry { offset, kind: SupportKind::Dropper { index } });
-        for (wire, mass) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
-            if mass > 0.0 {
-                p.push(PatternEntry { offset, kind: SupportKind::Mass { mass, wire } });
-            }
-        }
-    }
-    p
 }

@@ -18,26 +18,7 @@ use crate::dropper::Dropper;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, DOFS_PER_NODE};
 use crate::state::DropperRing;
-
-/// One kind of support of the periodic pattern.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SupportKind {
-    /// Carrier-wire support spring (N/m).
-    Mast { stiffness: f64 },
-    /// Contact-wire support spring (N/m).
-    SteadyArm { stiffness: f64 },
-    /// Dropper `index` of the span.
-    Dropper { index: usize },
-    /// Point mass (kg) on `wire` (a dropper clamp or a steady arm).
-    Mass { mass: f64, wire: Wire },
-}
-
-/// A support of the periodic pattern: position within the span (m) and kind.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PatternEntry {
-    pub offset: f64,
-    pub kind: SupportKind,
-}
+use crate::supports::{PatternEntry, SupportKind};
 
 /// A spring coupling currently in the domain (mast or steady arm).
 #[derive(Clone, Copy, Debug, PartialEq)]
