@@ -2,16 +2,22 @@
 //! pretensioned Euler–Bernoulli beams, droppers, masts) for real-time and offline
 //! pantograph–catenary simulation. Pure numerics: no Python, no file I/O.
 //!
-//! Pipeline, one module each:
-//! scenario ([`scenario`], TOML schema) -> mesh ([`mesh`]) -> elements ([`element`]) ->
-//! assembly ([`assemble`]) -> statics ([`statics`]) -> dynamics, with [`dropper`] laws,
-//! [`pantograph`] contact and [`integrate`] Newmark / generalized-alpha, in one of two frames
-//! behind the [`simulation`] trait: the resting frame ([`resting`], banded LU of [`linalg`]) or the
-//! moving, pantograph-fixed frame, the real-time model ([`moving`]: an endless periodic line
-//! travelling through a short domain with sponge layers, its supports a low-rank correction of a
-//! constant two-wire factorisation) -> recording ([`record`]) -> run driver with timing ([`run`]). Every step is checked against
-//! physical bounds ([`divergence`]); a run's memory is estimated before it is built ([`memory`]); subnormal numbers
-//! are flushed to zero while a step runs ([`subnormal`]).
+//! The pipeline, one module each:
+//! 1. **scenario** ([`scenario`]): the TOML schema, validated with named errors;
+//! 2. **structure**: [`mesh`], [`element`] matrices, the span's [`supports`] described once,
+//!    [`assemble`] (the beam element loop of both frames), [`statics`];
+//! 3. **frame model**, compiled from the scenario (which it does not keep): the resting frame
+//!    ([`resting`], a finite section, banded LU of [`linalg`]) or the moving, pantograph-fixed
+//!    frame, the real-time model ([`moving`]: an endless periodic line travelling through a short
+//!    domain with sponge layers, its supports a low-rank correction of a constant two-wire
+//!    factorisation); the load's path and time stepping ([`stepping`]);
+//! 4. **state**: one carried value per simulation ([`state`]), snapshot, restore and reset;
+//! 5. **step**: Newmark / generalized-alpha ([`integrate`]) through one active-set loop for both
+//!    frames ([`integrate::active_set`]), with the [`dropper`] law and [`pantograph`] contact;
+//!    checked against physical bounds ([`divergence`]), subnormals flushed ([`subnormal`]);
+//! 6. **observe** and **record** ([`simulation`]: the trait both frames implement; [`record`]);
+//! 7. **run** ([`run`]: build the frame a scenario asks for, within a memory estimate
+//!    ([`memory`]); the batch driver with per-step timing).
 
 pub mod assemble;
 pub mod divergence;

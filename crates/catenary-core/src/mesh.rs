@@ -88,6 +88,7 @@ impl Mesh {
     pub fn end(&self) -> f64 {
         *self.nodes.last().expect("mesh has nodes")
     }
+    #[inline]
     pub fn element_length(&self, e: usize) -> f64 {
         self.nodes[e + 1] - self.nodes[e]
     }
@@ -119,6 +120,7 @@ impl Mesh {
     }
 
     /// Element containing x (clamped to the mesh) and the local coordinate. O(log n).
+    #[inline]
     pub fn locate(&self, x: f64) -> Location {
         let k = self.nodes.partition_point(|&n| n <= x);
         let e = k.saturating_sub(1).min(self.element_count() - 1);
@@ -127,6 +129,7 @@ impl Mesh {
 
     /// Like [`Mesh::locate`], starting the search from a previous element: O(1) when the point moves
     /// by less than an element per call (a pantograph, a travelling dropper).
+    #[inline]
     pub fn locate_from(&self, hint: usize, x: f64) -> Location {
         let last = self.element_count() - 1;
         let mut e = hint.min(last);
@@ -146,6 +149,7 @@ impl Mesh {
     }
 
     /// Interpolation vector of `wire`'s displacement at x: `w(x) = g . q`.
+    #[inline]
     pub fn displacement_at(&self, loc: Location, wire: Wire) -> SparseVector {
         let s = shape(loc.xi, self.element_length(loc.element));
         let mut g = SparseVector::EMPTY;
@@ -154,6 +158,7 @@ impl Mesh {
     }
 
     /// Interpolation vector of `wire`'s slope dw/dx at x.
+    #[inline]
     pub fn slope_at(&self, loc: Location, wire: Wire) -> SparseVector {
         let s = shape(loc.xi, self.element_length(loc.element));
         let mut g = SparseVector::EMPTY;
@@ -162,6 +167,7 @@ impl Mesh {
     }
 
     /// Interpolation vector of `wire`'s curvature d2w/dx2 at x.
+    #[inline]
     pub fn curvature_at(&self, loc: Location, wire: Wire) -> SparseVector {
         let s = shape(loc.xi, self.element_length(loc.element));
         let mut g = SparseVector::EMPTY;
@@ -170,6 +176,7 @@ impl Mesh {
     }
 
     /// Dropper elongation vector at x: `(w_carrier - w_contact)(x) = g . q`.
+    #[inline]
     pub fn relative_displacement_at(&self, loc: Location) -> SparseVector {
         let s = shape(loc.xi, self.element_length(loc.element));
         let mut g = SparseVector::EMPTY;
@@ -197,6 +204,7 @@ impl SparseVector {
     pub const EMPTY: SparseVector = SparseVector { dofs: [0; 8], coef: [0.0; 8], len: 0 };
 
     /// Appends the four entries `scale * n` on `dofs`.
+    #[inline]
     pub fn push4(&mut self, dofs: [usize; 4], n: [f64; 4], scale: f64) {
         for k in 0..4 {
             self.dofs[self.len] = dofs[k];
@@ -205,9 +213,11 @@ impl SparseVector {
         }
     }
 
+    #[inline]
     pub fn dofs(&self) -> &[usize] {
         &self.dofs[..self.len]
     }
+    #[inline]
     pub fn coefs(&self) -> &[f64] {
         &self.coef[..self.len]
     }

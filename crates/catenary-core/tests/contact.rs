@@ -34,8 +34,8 @@ fn complementarity_errors(sim: &RestingSimulation) -> Vec<(f64, f64)> {
             let p = &pantographs[j];
             let (g, static_height) = sim.contact_point(j);
             let wire = static_height + g.dot(sim.state().dynamics().displacement());
-            let expected = model.contact_stiffness * p.penetration(wire).max(0.0);
-            (p.contact_force, p.contact_force - expected)
+            let expected = model.contact_stiffness() * p.penetration(wire).max(0.0);
+            (p.contact_force(), p.contact_force() - expected)
         })
         .collect()
 }
@@ -67,19 +67,19 @@ fn coupled_step_satisfies_both_equations_of_motion() {
         k.mul_vec_scaled_add(1.0, st.displacement(), 1.0, &mut r);
         let mut scale = 0.0_f64;
         for (j, p) in st.pantographs().iter().enumerate() {
-            sim.contact_point(j).0.scatter_add(-p.contact_force, &mut r);
-            scale = scale.max(p.contact_force.abs());
+            sim.contact_point(j).0.scatter_add(-p.contact_force(), &mut r);
+            scale = scale.max(p.contact_force().abs());
         }
         m.structure().zero_constrained(&mut r);
         worst_catenary = worst_catenary.max(r.iter().fold(0.0_f64, |a, x| a.max(x.abs())) / scale);
         for p in st.pantographs() {
             let pm = m.pantograph().unwrap();
             let mut q = vec![0.0; pm.stage_count()];
-            pm.mass.mul_vec_scaled_add(1.0, &p.acceleration, 0.0, &mut q);
-            pm.damping.mul_vec_scaled_add(1.0, &p.velocity, 1.0, &mut q);
-            pm.stiffness.mul_vec_scaled_add(1.0, &p.displacement, 1.0, &mut q);
-            q[0] -= pm.uplift - p.contact_force;
-            worst_chain = worst_chain.max(q.iter().fold(0.0_f64, |a, x| a.max(x.abs())) / pm.uplift);
+            pm.mass().mul_vec_scaled_add(1.0, p.acceleration(), 0.0, &mut q);
+            pm.damping().mul_vec_scaled_add(1.0, p.velocity(), 1.0, &mut q);
+            pm.stiffness().mul_vec_scaled_add(1.0, p.displacement(), 1.0, &mut q);
+            q[0] -= pm.uplift() - p.contact_force();
+            worst_chain = worst_chain.max(q.iter().fold(0.0_f64, |a, x| a.max(x.abs())) / pm.uplift());
         }
     }
     println!("largest relative residual: catenary {worst_catenary:.2e}, pantograph chains {worst_chain:.2e}");
@@ -136,7 +136,7 @@ fn low_uplift_at_high_speed_loses_and_regains_contact() {
     let mut was_lost = false;
     while !sim.finished() {
         sim.step().unwrap();
-        let f = sim.state().dynamics().pantographs()[0].contact_force;
+        let f = sim.state().dynamics().pantographs()[0].contact_force();
         steps += 1;
         if f == 0.0 {
             lost += 1;
@@ -225,12 +225,11 @@ fn bouncing_pantograph_energy_balance() {
             let spec = reference_pantograph(damped);
             let scheme = Newmark::average_acceleration();
             let model = PantographModel::build(&spec, &scheme, dt, 0.0).unwrap();
-            let mut p = model.at_rest(0.0);
-            p.velocity[0] = -1.0;
+            let mut p = model.at_rest(0.0).with_head_velocity(-1.0);
             let energy = |p: &catenary_core::pantograph::PantographState| {
                 let d = p.penetration(0.0).max(0.0);
-                p.kinetic_energy(&model) + p.strain_energy(&model) + 0.5 * model.contact_stiffness * d * d
-                    - model.uplift * p.displacement[0]
+                p.kinetic_energy(&model) + p.strain_energy(&model) + 0.5 * model.contact_stiffness() * d * d
+                    - model.uplift() * p.head_displacement()
             };
             let e0 = energy(&p);
             let (mut dissipated, mut power_old) = (0.0, p.damping_power(&model));
@@ -240,7 +239,7 @@ fn bouncing_pantograph_energy_balance() {
                 let power = p.damping_power(&model);
                 dissipated += 0.5 * dt * (power + power_old); // trapezoid, as the scheme integrates
                 power_old = power;
-                let touching = p.contact_force > 0.0;
+                let touching = p.contact_force() > 0.0;
                 landings += (touching && !in_contact) as usize;
                 in_contact = touching;
             }

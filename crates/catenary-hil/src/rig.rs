@@ -221,7 +221,7 @@ impl Rig {
     /// The pantograph's period: (force sent, head displacement). At rest until the first answer,
     /// then one step against the actuator's wire height, recorded.
     fn pantograph_period(&self, l: &mut RigLoop, woke: u64, fresh: bool) -> (f64, f64) {
-        let (c, dt, uplift) = (&self.config, l.dt, self.model.uplift);
+        let (c, dt, uplift) = (&self.config, l.dt, self.model.uplift());
         let (p, answer) = match (&mut l.state, l.newest) {
             (None, None) => return (uplift, 0.0), // at rest, waiting for the model
             (None, Some(first)) => {
@@ -257,7 +257,7 @@ impl Rig {
         l.step += 1;
         l.actuator += l.lag * (target - l.actuator);
         p.step_on_rigid_wire(&self.model, &c.scheme, dt, l.actuator);
-        let force = p.contact_force;
+        let force = p.contact_force();
         let noise = if c.sensor_noise_n > 0.0 {
             // Box-Muller: a standard normal from two uniforms.
             let (u1, u2) = (1.0 - l.rng.f64(), l.rng.f64());
@@ -271,14 +271,14 @@ impl Rig {
         r.measured_force.push(force + noise);
         r.actuator_position.push(l.actuator);
         r.commanded_height.push(answer.height);
-        r.head_displacement.push(p.displacement[0]);
-        (force + noise, p.displacement[0])
+        r.head_displacement.push(p.head_displacement());
+        (force + noise, p.head_displacement())
     }
 
     /// Sends this period's frame: the force and the head's position and velocity.
     fn send(&self, l: &mut RigLoop, force: f64, head: f64) {
         l.sequence = l.sequence.wrapping_add(1);
-        let head_velocity = l.state.as_ref().map_or(0.0, |p| p.velocity[0]);
+        let head_velocity = l.state.as_ref().map_or(0.0, |p| p.head_velocity());
         let mut frame = [0u8; INPUT_SIZE];
         InputFrame {
             flags: 0,

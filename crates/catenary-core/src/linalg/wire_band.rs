@@ -16,7 +16,7 @@ const OFFSETS: [usize; 6] = [0, 1, 4, 5, 8, 9];
 
 /// A catenary beam matrix (n x n, kl = ku = 7) as six entries per row, node by node: a node's
 /// 24 entries (entry j of its four rows r at `4 j + r`, so that the four rows' j-th entries form
-/// one 4-wide vector for the AVX2 product, [`super::wire_band_simd`]), each distinct set of 24
+/// one 4-wide vector for the AVX2 product, `wire_band_simd.rs`), each distinct set of 24
 /// stored once. On a uniform mesh every interior node of M and K has the same entries, and of C
 /// every node outside the sponge layers: what the products stream per step drops from 144 bytes
 /// per DOF to the vectors alone (the large cases are bound by memory traffic).

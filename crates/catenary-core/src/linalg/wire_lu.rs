@@ -56,7 +56,7 @@ struct NodeFactors {
     upper: Pair,
 }
 
-/// The factorisation: per node, both wires' [`NodeFactors`].
+/// The factorisation: per node, both wires' `NodeFactors`.
 #[derive(Clone, Debug)]
 pub struct WireLu {
     nodes: Vec<[NodeFactors; 2]>,

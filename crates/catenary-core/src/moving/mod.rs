@@ -8,7 +8,7 @@
 //! either side ([`sponge`]), clamped at the outer ends. Masts, steady arms and droppers travel
 //! through it at -v ([`travelling`]); the dynamic part about the periodic static sag
 //! ([`periodic`]) is integrated with Newmark through the shared active-set loop
-//! ([`crate::integrate::active_set`]; [`step`]). The effective matrix is the constant beam part,
+//! ([`crate::integrate::active_set`]; `step.rs`). The effective matrix is the constant beam part,
 //! factored once, plus the couplings of the supports now in the domain as a low-rank correction
 //! ([`low_rank`]: one local solve per support, a small banded capacitance matrix refactored at
 //! each active-set iteration of the one-sided droppers); the block LU of the whole matrix,

@@ -22,13 +22,13 @@ use crate::scenario::PantographSpec;
 #[derive(Clone, Debug)]
 pub struct PantographModel {
     /// Diagonal mass (kg), tridiagonal damping (N s/m) and stiffness (N/m) of the chain, head first.
-    pub mass: BandedMatrix,
-    pub damping: BandedMatrix,
-    pub stiffness: BandedMatrix,
+    pub(crate) mass: BandedMatrix,
+    pub(crate) damping: BandedMatrix,
+    pub(crate) stiffness: BandedMatrix,
     /// Constant upward force the chain pushes the head with, F_u (N).
-    pub uplift: f64,
+    pub(crate) uplift: f64,
     /// Penalty stiffness of the contact, k_c (N/m).
-    pub contact_stiffness: f64,
+    pub(crate) contact_stiffness: f64,
     effective: BandedLu,
     /// A_p^-1 e_head: the chain's acceleration per newton of contact force (1/kg), (n_stages).
     head_response: Vec<f64>,
@@ -40,14 +40,14 @@ pub struct PantographModel {
 pub struct PantographState {
     /// Stage displacements from the static configuration, velocities, accelerations (m, m/s,
     /// m/s^2), head first, (n_stages).
-    pub displacement: Vec<f64>,
-    pub velocity: Vec<f64>,
-    pub acceleration: Vec<f64>,
+    pub(crate) displacement: Vec<f64>,
+    pub(crate) velocity: Vec<f64>,
+    pub(crate) acceleration: Vec<f64>,
     /// Contact force on the head, pushing the wire up (N), from the last step.
-    pub contact_force: f64,
+    pub(crate) contact_force: f64,
     /// Head position, in the wire-height coordinate, at which the contact spring is unloaded, minus
     /// the head displacement: penetration = y_head + contact_offset - wire height (m).
-    pub contact_offset: f64,
+    pub(crate) contact_offset: f64,
     #[serde(skip)]
     u_pred: Vec<f64>,
     #[serde(skip)]
@@ -110,6 +110,25 @@ impl PantographModel {
         self.mass.dim()
     }
 
+    /// Diagonal mass (kg), tridiagonal damping (N s/m) and stiffness (N/m) of the chain, head first.
+    pub fn mass(&self) -> &BandedMatrix {
+        &self.mass
+    }
+    pub fn damping(&self) -> &BandedMatrix {
+        &self.damping
+    }
+    pub fn stiffness(&self) -> &BandedMatrix {
+        &self.stiffness
+    }
+    /// Constant upward force the chain pushes the head with, F_u (N).
+    pub fn uplift(&self) -> f64 {
+        self.uplift
+    }
+    /// Penalty stiffness of the contact, k_c (N/m).
+    pub fn contact_stiffness(&self) -> f64 {
+        self.contact_stiffness
+    }
+
     /// Head acceleration per newton of contact force in the step's solve, (A_p^-1)_head,head (1/kg).
     pub fn head_compliance(&self) -> f64 {
         self.head_response[0]
@@ -153,6 +172,35 @@ impl PantographState {
     /// Stages of the chain.
     pub fn stage_count(&self) -> usize {
         self.displacement.len()
+    }
+
+    /// Stage displacements from the static configuration (m), velocities (m/s), accelerations
+    /// (m/s^2), head first.
+    pub fn displacement(&self) -> &[f64] {
+        &self.displacement
+    }
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity
+    }
+    pub fn acceleration(&self) -> &[f64] {
+        &self.acceleration
+    }
+    /// The head's displacement (m) and velocity (m/s).
+    pub fn head_displacement(&self) -> f64 {
+        self.displacement[0]
+    }
+    pub fn head_velocity(&self) -> f64 {
+        self.velocity[0]
+    }
+    /// Contact force on the head, pushing the wire up (N), from the last step.
+    pub fn contact_force(&self) -> f64 {
+        self.contact_force
+    }
+
+    /// This state with the head moving at `velocity` (m/s, upwards): a drop or strike test.
+    pub fn with_head_velocity(mut self, velocity: f64) -> Self {
+        self.velocity[0] = velocity;
+        self
     }
 
     /// Values in the chain's generalized-alpha history.

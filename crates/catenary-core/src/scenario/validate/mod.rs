@@ -1,6 +1,6 @@
 //! Physical range and consistency checks of a parsed scenario. Each failure names the dotted key,
-//! the value and the allowed range. The catenary's checks are in [`catenary`], the run's (load,
-//! pantograph, integrator, outputs) in [`run`]; this module holds the order and the shared helpers.
+//! the value and the allowed range. The catenary's checks are in `catenary.rs`, the run's (load,
+//! pantograph, integrator, outputs) in `run.rs`; this module holds the order and the shared helpers.
 
 mod catenary;
 mod run;
