@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg as sl
 
-from catenary_rt import _core
+from catenary_rt.element import beam_element_matrices
 
 FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
 RHO_A, EI, T = 1.068, 150.0, 15e3  # Table I contact wire
@@ -61,7 +61,7 @@ def newmark(m: np.ndarray, k: np.ndarray, f: np.ndarray, dt: float, t_end: float
 def finite_elements(elements: int):
     """Assembled M, K (pinned w at both ends removed), load vector, and w at nodes from q."""
     h = LENGTH / elements
-    me, ke = (np.array(a) for a in _core.beam_element_matrices(RHO_A, EI, T, h))
+    me, ke = beam_element_matrices(RHO_A, EI, T, h)
     n = 2 * (elements + 1)
     m, k = np.zeros((n, n)), np.zeros((n, n))
     for e in range(elements):

@@ -118,3 +118,24 @@ def test_the_length_check_finds_a_long_function(tmp_path):
     body = "\n".join(f"    let x{i} = {i};" for i in range(MAX_FUNCTION_LINES + 1))
     (tmp_path / "long.rs").write_text(f"pub fn long() {{\n{body}\n}}\n")
     assert long_rust_functions(tmp_path / "long.rs") == [("long", MAX_FUNCTION_LINES + 2)]
+
+
+def test_examples_use_only_the_public_api():
+    """No example reaches into a private part of the package (a module or name with a leading
+    underscore): what an example shows, a user can write."""
+    import ast
+
+    private = {}
+    for path in sorted((CRATES.parent / "examples").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("catenary_rt"):
+                names = [node.module, *(f"{node.module}.{a.name}" for a in node.names)]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names if a.name.startswith("catenary_rt")]
+            elif isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == "crt":
+                names = [f"catenary_rt.{node.attr}"]
+            bad = [n for n in names if any(part.startswith("_") for part in n.split(".")[1:])]
+            if bad:
+                private.setdefault(path.name, []).extend(bad)
+    assert private == {}
