@@ -42,7 +42,7 @@ def test_restored_and_unpickled_states_continue_bit_for_bit(case):
     switches = sim.dropper_switches[0]
     assert switches > 0, "the case must switch droppers"
     unpickled = pickle.loads(pickle.dumps(state))
-    assert unpickled == state
+    assert isinstance(unpickled, crt.State) and unpickled == state
     assert np.array_equal(unpickled.displacement, state.displacement)
     fresh = simulation(case)
     fresh.restore(unpickled)
@@ -77,6 +77,6 @@ def test_a_state_of_another_model_is_refused_by_name():
     with pytest.raises(crt.StateError, match="degrees of freedom"):
         finer.restore(moving.snapshot())
     with pytest.raises(crt.StateError, match="not a catenary-rt state"):
-        crt._core.State(b"garbage")
+        crt.State(b"garbage")
     with pytest.raises(TypeError):
         moving.restore("not a state")

@@ -49,4 +49,15 @@ __all__ = [
     "contact_statistics",
     "load_record",
     "simulate",
+    "State",
 ]
+
+
+def __getattr__(name: str):
+    # The state type of Simulation.snapshot(), from the compiled core on first use (the package
+    # imports without it).
+    if name == "State":
+        from ._native import core
+
+        return core().State
+    raise AttributeError(f"module 'catenary_rt' has no attribute {name!r}")

@@ -39,7 +39,7 @@ class Simulation:
     Its carried state is one value, as in MuJoCo: ``state = sim.snapshot()`` copies it out,
     ``sim.restore(state)`` continues from it (bit for bit as the run it was taken from), and
     ``sim.reset()`` goes back to t = 0; a state pickles, and ``state.to_bytes()`` /
-    ``catenary_rt._core.State(data)`` encode and decode it exactly.
+    ``catenary_rt.State(data)`` encode and decode it exactly.
 
     A simulation may be used from any thread; calls from several threads at once are taken one
     after the other. Ctrl-C interrupts a long ``step`` within 0.1 s, keeping the steps done.
@@ -115,8 +115,8 @@ class Simulation:
             return self._stepper.observe()
 
     def snapshot(self) -> Any:
-        """The carried state now (a ``catenary_rt._core.State``: ``frame``, ``step_index``,
-        ``time``, ``displacement``, ``velocity``, ``acceleration``; picklable)."""
+        """The carried state now (a ``catenary_rt.State``: ``frame``, ``step_index``, ``time``,
+        ``displacement``, ``velocity``, ``acceleration``; picklable)."""
         with self._lock:
             return self._stepper.snapshot()
 
