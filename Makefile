@@ -34,7 +34,7 @@ demo: install
 test: install test-rust test-python
 
 test-rust:
-	$(CARGO) test --locked -p catenary-core -p catenary-hil
+	$(CARGO) test --locked -p catenary-core -p catenary-hil -p catenary-capi
 
 test-python: install
 	$(VPYTHON) -m pytest -q
