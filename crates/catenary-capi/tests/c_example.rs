@@ -11,16 +11,25 @@ use catenary_core::scenario::builtin;
 use catenary_core::simulation::Observation;
 use catenary_core::Scenario;
 
-/// The directory cargo put this crate's libraries in (the test binary's grandparent).
-fn library_dir() -> PathBuf {
+/// The static library, built by cargo for this test: `cargo test` builds only the crate's rlib,
+/// so the test asks for the library itself, into the test binary's target directory.
+fn static_library() -> PathBuf {
     let exe = std::env::current_exe().expect("test binary path");
-    exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf()
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
+    let target_dir = profile_dir.parent().expect("target").to_path_buf();
+    let status = Command::new(env!("CARGO"))
+        .args(["build", "--locked", "--lib", "-p", "catenary-capi", "--target-dir"])
+        .arg(&target_dir)
+        .status()
+        .expect("cargo");
+    assert!(status.success(), "cargo build -p catenary-capi failed");
+    profile_dir.join("libcatenary.a")
 }
 
 #[test]
 fn the_c_example_builds_runs_and_agrees_with_rust() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let library = library_dir().join("libcatenary.a");
+    let library = static_library();
     assert!(library.exists(), "{} was not built", library.display());
     let binary = std::env::temp_dir().join(format!("catenary-paper-case-{}", std::process::id()));
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
