@@ -12,13 +12,14 @@ use catenary_core::simulation::Observation;
 use catenary_core::Scenario;
 
 /// The static library, built by cargo for this test: `cargo test` builds only the crate's rlib,
-/// so the test asks for the library itself, into the test binary's target directory.
+/// so the test asks for the library itself, in the test profile (whose build of the core it
+/// reuses), into the test binary's target directory.
 fn static_library() -> PathBuf {
     let exe = std::env::current_exe().expect("test binary path");
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
     let target_dir = profile_dir.parent().expect("target").to_path_buf();
     let status = Command::new(env!("CARGO"))
-        .args(["build", "--locked", "--lib", "-p", "catenary-capi", "--target-dir"])
+        .args(["build", "--locked", "--lib", "--profile", "test", "-p", "catenary-capi", "--target-dir"])
         .arg(&target_dir)
         .status()
         .expect("cargo");
