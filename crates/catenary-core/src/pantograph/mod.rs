@@ -203,9 +203,9 @@ impl PantographState {
         self
     }
 
-    /// Values in the chain's generalized-alpha history.
-    pub(crate) fn history_len(&self) -> usize {
-        self.history.internal_force.len().max(self.history.mass_acceleration.len())
+    /// Lengths of the chain's generalized-alpha history (M a, f_int).
+    pub(crate) fn history_lens(&self) -> (usize, usize) {
+        (self.history.mass_acceleration.len(), self.history.internal_force.len())
     }
 
     /// Copies the carried state of `other` (same chain) into `self`, without allocating.

@@ -163,7 +163,9 @@ impl Dynamics {
         }
         for (p, q) in self.pantographs.iter().zip(&other.pantographs) {
             StateError::check("pantograph stages", p.stage_count(), q.stage_count())?;
-            StateError::check("pantograph history values", p.history_len(), q.history_len())?;
+            let ((pm, pf), (qm, qf)) = (p.history_lens(), q.history_lens());
+            StateError::check("pantograph history values", pm, qm)?;
+            StateError::check("pantograph history values", pf, qf)?;
             StateError::check("pantograph velocity values", p.velocity.len(), q.velocity.len())?;
             StateError::check("pantograph acceleration values", p.acceleration.len(), q.acceleration.len())?;
         }
