@@ -122,6 +122,11 @@ pub trait Simulation: Send + Sync {
     /// Prescribed upward force on the contact wire at the contact point for the coming steps (N);
     /// no effect on a scenario with a pantograph, whose contact force follows from the contact.
     fn set_contact_force(&mut self, force: f64);
+    /// Commands the leading pantograph's head, if the scenario prescribes it
+    /// (`pantograph.head = "prescribed"`): displacement (m, upwards from its static configuration,
+    /// where it presses the static uplift force on the static wire) and velocity (m/s) at the end
+    /// of the coming step. No effect otherwise.
+    fn set_head_motion(&mut self, displacement: f64, velocity: f64);
     /// The force on the wire at the (leading) contact point (N).
     fn contact_force(&self) -> f64;
     /// The carried state now, as a value (allocates).
@@ -168,6 +173,11 @@ macro_rules! shared_simulation_methods {
         }
         fn set_contact_force(&mut self, force: f64) {
             self.state.dynamics.contact_force = force;
+        }
+        fn set_head_motion(&mut self, displacement: f64, velocity: f64) {
+            if let Some(p) = self.state.dynamics.pantographs.first_mut() {
+                p.command_head(displacement, velocity);
+            }
         }
         fn contact_force(&self) -> f64 {
             self.state.dynamics.leading_contact_force()

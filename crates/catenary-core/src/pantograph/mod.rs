@@ -11,12 +11,17 @@
 //! with `M_p` diagonal and `C_p`, `K_p` the chain's tridiagonal matrices, and `F_c` the contact force
 //! ([`contact`]). The contact force is treated as an internal force of the coupled system (it
 //! enters generalized-alpha's f_int), so the coupled step is the same scheme as one big system.
+//!
+//! A prescribed head ([`HeadDrive::Prescribed`], co-simulation with a pantograph simulated
+//! elsewhere) replaces the chain by the head displacement and velocity commanded for the end of
+//! each step: its free acceleration and its compliance are zero, so the contact solve sees a head
+//! that does not yield, at the commanded position, and the contact force is the same penalty force.
 
 pub mod contact;
 
 use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix, FactorError};
-use crate::scenario::PantographSpec;
+use crate::scenario::{HeadDrive, PantographSpec};
 
 /// Everything fixed about one pantograph design (shared by the pantographs of a train).
 #[derive(Clone, Debug)]
@@ -29,6 +34,8 @@ pub struct PantographModel {
     pub(crate) uplift: f64,
     /// Penalty stiffness of the contact, k_c (N/m).
     pub(crate) contact_stiffness: f64,
+    /// What moves the head: the chain, or the command of [`PantographState::command_head`].
+    pub(crate) head: HeadDrive,
     effective: BandedLu,
     /// A_p^-1 e_head: the chain's acceleration per newton of contact force (1/kg), (n_stages).
     head_response: Vec<f64>,
@@ -48,6 +55,9 @@ pub struct PantographState {
     /// Head position, in the wire-height coordinate, at which the contact spring is unloaded, minus
     /// the head displacement: penetration = y_head + contact_offset - wire height (m).
     pub(crate) contact_offset: f64,
+    /// Commanded head displacement (m) and velocity (m/s) at the end of the coming step, for a
+    /// prescribed head ([`HeadDrive::Prescribed`]); unused with the chain.
+    pub(crate) head_command: [f64; 2],
     #[serde(skip)]
     u_pred: Vec<f64>,
     #[serde(skip)]
@@ -92,6 +102,7 @@ impl PantographModel {
             stiffness,
             uplift: spec.total_uplift(speed),
             contact_stiffness: spec.contact_stiffness,
+            head: spec.head,
             effective,
             head_response,
         })
@@ -129,9 +140,18 @@ impl PantographModel {
         self.contact_stiffness
     }
 
-    /// Head acceleration per newton of contact force in the step's solve, (A_p^-1)_head,head (1/kg).
+    /// What moves the head.
+    pub fn head(&self) -> HeadDrive {
+        self.head
+    }
+
+    /// Head acceleration per newton of contact force in the step's solve, (A_p^-1)_head,head
+    /// (1/kg); zero for a prescribed head, which does not yield.
     pub fn head_compliance(&self) -> f64 {
-        self.head_response[0]
+        match self.head {
+            HeadDrive::Chain => self.head_response[0],
+            HeadDrive::Prescribed => 0.0,
+        }
     }
 
     /// A pantograph at rest in its static configuration, pressing with `F_u` on a wire whose static
@@ -147,6 +167,7 @@ impl PantographModel {
             acceleration: vec![0.0; n],
             contact_force: self.uplift,
             contact_offset: wire_height + self.uplift / self.contact_stiffness,
+            head_command: [0.0; 2],
             u_pred: vec![0.0; n],
             v_pred: vec![0.0; n],
             known: vec![0.0; n],
@@ -164,6 +185,7 @@ impl PartialEq for PantographState {
             && self.acceleration == other.acceleration
             && self.contact_force == other.contact_force
             && self.contact_offset == other.contact_offset
+            && self.head_command == other.head_command
             && self.history == other.history
     }
 }
@@ -215,11 +237,26 @@ impl PantographState {
         self.acceleration.copy_from_slice(&other.acceleration);
         self.contact_force = other.contact_force;
         self.contact_offset = other.contact_offset;
+        self.head_command = other.head_command;
         self.history.copy_from(&other.history);
     }
 
-    /// Predictor and the chain's free acceleration (without the coming contact force).
+    /// Commands a prescribed head ([`HeadDrive::Prescribed`]) to `displacement` (m, upwards from
+    /// the static configuration) and `velocity` (m/s) at the end of the coming step. No effect on
+    /// a head moved by its chain.
+    pub fn command_head(&mut self, displacement: f64, velocity: f64) {
+        self.head_command = [displacement, velocity];
+    }
+
+    /// Predictor and the chain's free acceleration (without the coming contact force); for a
+    /// prescribed head, the commanded end-of-step head with zero free acceleration.
     pub fn predict(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64) {
+        if model.head == HeadDrive::Prescribed {
+            self.u_pred[0] = self.head_command[0];
+            self.v_pred[0] = self.head_command[1];
+            self.free_acceleration[0] = 0.0;
+            return;
+        }
         scheme.predict(dt, &self.displacement, &self.velocity, &self.acceleration, &mut self.u_pred, &mut self.v_pred);
         // The uplift is constant: (1-af) F_u + af F_u = F_u.
         self.known.fill(0.0);
@@ -239,6 +276,14 @@ impl PantographState {
 
     /// Corrector with the step's contact force `force` (N); returns max |y| (m) for divergence checks.
     pub fn correct(&mut self, model: &PantographModel, scheme: &Newmark, dt: f64, force: f64) -> f64 {
+        if model.head == HeadDrive::Prescribed {
+            // The head is where it was commanded; its acceleration is not modelled here.
+            self.displacement[0] = self.u_pred[0];
+            self.velocity[0] = self.v_pred[0];
+            self.acceleration[0] = 0.0;
+            self.contact_force = force;
+            return self.displacement[0].abs();
+        }
         let w = scheme.new_force_weight();
         for i in 0..self.acceleration.len() {
             self.acceleration[i] = self.free_acceleration[i] - w * force * model.head_response[i];

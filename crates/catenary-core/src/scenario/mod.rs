@@ -22,7 +22,7 @@ pub use integrator::{Integrator, Scheme};
 pub use load::Load;
 pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
-pub use pantograph::{AerodynamicUplift, PantographSpec, Stage};
+pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage};
 pub use parse::toml_value_from_json;
 
 /// Coordinates the catenary is simulated in.

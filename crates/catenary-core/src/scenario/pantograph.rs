@@ -44,6 +44,20 @@ impl AerodynamicUplift {
     }
 }
 
+/// What moves the pantograph head.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadDrive {
+    /// The lumped-mass chain of `stages`, integrated with the catenary (the monolithic model).
+    #[default]
+    Chain,
+    /// The head follows the displacement and velocity set through the step API before each step
+    /// (co-simulation: the pantograph is simulated by another tool, the FMU's head inputs); the
+    /// contact force is still the penalty force of `contact_stiffness`, solved with the catenary.
+    /// `stages` are not used.
+    Prescribed,
+}
+
 fn default_contact_stiffness() -> f64 {
     50_000.0
 }
@@ -68,6 +82,10 @@ pub struct PantographSpec {
     #[serde(default = "default_contact_stiffness")]
     #[schemars(extend("x-unit" = "N/m"), range(min = 1.0, max = 1.0e9))]
     pub contact_stiffness: f64,
+    /// What moves the head: the chain of `stages` ("chain") or the step API ("prescribed").
+    #[serde(default)]
+    #[schemars(extend("x-range" = "\"prescribed\" with count = 1"))]
+    pub head: HeadDrive,
     /// Pantographs on the train (resting frame; 1 in the moving frame).
     #[serde(default = "default_count")]
     #[schemars(extend("x-unit" = "1", "x-range" = "1 in the moving frame"), range(min = 1, max = 8))]

@@ -15,7 +15,7 @@ pub use resting::RestingState;
 use crate::scenario::Frame;
 
 /// Leads every serialised state: the format and its version.
-const MAGIC: &[u8; 8] = b"catst\x00\x01\x00";
+const MAGIC: &[u8; 8] = b"catst\x00\x02\x00"; // 2: the pantograph head command
 
 /// The state of either frame.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

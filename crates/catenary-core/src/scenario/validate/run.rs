@@ -1,7 +1,7 @@
 //! The run's checks: load, pantograph, integrator, outputs.
 
 use super::{non_negative, positive, within, Check};
-use crate::scenario::pantograph::{MAX_PANTOGRAPHS, MAX_STAGES};
+use crate::scenario::pantograph::{HeadDrive, MAX_PANTOGRAPHS, MAX_STAGES};
 use crate::scenario::{Frame, Scenario, Scheme};
 use crate::ScenarioError;
 
@@ -73,6 +73,13 @@ pub(super) fn pantograph(s: &Scenario) -> Check {
         let why =
             if s.frame == Frame::Moving { " (the moving frame holds one pantograph at its fixed point)" } else { "" };
         return Err(ScenarioError::out_of_range("pantograph.count", p.count, format!("1 ..= {max_count}{why}")));
+    }
+    if p.head == HeadDrive::Prescribed && p.count != 1 {
+        return Err(ScenarioError::out_of_range(
+            "pantograph.count",
+            p.count,
+            "1 with head = \"prescribed\" (the step API drives one head)",
+        ));
     }
     if p.count > 1 {
         positive("pantograph.spacing", p.spacing, "m")?;
