@@ -13,7 +13,16 @@ RUST_SOURCES := $(shell find crates -type f \( -name '*.rs' -o -name 'Cargo.toml
 
 .PHONY: install demo test test-rust test-python bench bench-hil lint wheel lock clean
 
-install: $(VENV)/.built
+# The FMU's binary (crates/catenary-fmu), packaged with catenary_rt for `catenary-rt export-fmu`.
+FMU_BINARY := python/catenary_rt/_fmu/catenary_rt.so
+CARGO_TARGET := $(or $(CARGO_TARGET_DIR),target)
+
+install: $(VENV)/.built $(FMU_BINARY)
+
+$(FMU_BINARY): $(RUST_SOURCES)
+	$(CARGO) build --release --locked -p catenary-fmu
+	mkdir -p $(dir $@)
+	cp $(CARGO_TARGET)/release/libcatenary_fmu.so $@
 
 $(VPYTHON):
 	$(PYTHON) -m venv $(VENV)
@@ -34,7 +43,7 @@ demo: install
 test: install test-rust test-python
 
 test-rust:
-	$(CARGO) test --locked -p catenary-core -p catenary-hil -p catenary-capi
+	$(CARGO) test --locked -p catenary-core -p catenary-hil -p catenary-capi -p catenary-fmu
 
 test-python: install
 	$(VPYTHON) -m pytest -q
@@ -51,7 +60,7 @@ bench-hil: install
 	$(VPYTHON) tools/hil_latency.py --seconds 60 --out docs/benchmarks/hil-latency.md
 
 # An abi3 wheel (CPython 3.11+) in dist/: installs with pip where no Rust toolchain is.
-wheel: $(VENV)/.dependencies
+wheel: $(VENV)/.dependencies $(FMU_BINARY)
 	$(VPYTHON) -m maturin build --release --locked --out dist
 
 # Re-resolve the lock after changing pyproject.toml or requirements.in (needs uv in the venv).
@@ -66,4 +75,4 @@ lint:
 
 clean:
 	$(CARGO) clean
-	rm -rf out .pytest_cache python/catenary_rt/*.so $(VENV) dist
+	rm -rf out .pytest_cache python/catenary_rt/*.so $(FMU_BINARY) $(VENV) dist

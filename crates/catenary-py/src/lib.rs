@@ -78,6 +78,22 @@ fn normalize_scenario(py: Python<'_>, text: &str, overrides: Vec<(String, String
     Ok((s.to_toml(), json))
 }
 
+/// The text files of an FMU for scenario TOML `text`: (modelDescription.xml,
+/// resources/scenario.toml, resources/export.toml). `inputs` is "force" or "head_motion",
+/// `fmi_version` 3 or 2.
+#[pyfunction]
+fn fmu_files(py: Python<'_>, text: &str, inputs: &str, fmi_version: u32) -> PyResult<(String, String, String)> {
+    let s = parse(py, text, Vec::new())?;
+    let inputs = match inputs {
+        "force" => catenary_fmu::InputMode::Force,
+        "head_motion" => catenary_fmu::InputMode::HeadMotion,
+        other => return Err(PyValueError::new_err(format!("inputs = {other:?}: \"force\" or \"head_motion\""))),
+    };
+    let version = catenary_fmu::FmiVersion::from_number(fmi_version).map_err(PyValueError::new_err)?;
+    let files = catenary_fmu::export(&s, inputs, version).map_err(PyValueError::new_err)?;
+    Ok((files.model_description, files.scenario, files.options))
+}
+
 /// Validates a scenario given as JSON (the same schema); returns normalised TOML.
 #[pyfunction]
 fn scenario_from_json(py: Python<'_>, json: &str) -> PyResult<String> {
@@ -125,6 +141,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(builtin_text, m)?)?;
     m.add_function(wrap_pyfunction!(normalize_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu_files, m)?)?;
     m.add_function(wrap_pyfunction!(signal_info, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_schema, m)?)?;
     m.add_function(wrap_pyfunction!(toml_value_from_json, m)?)?;

@@ -1,0 +1,374 @@
+//! The FMI 2.0 co-simulation functions, hand-written (no maintained crate exports FMI 2.0 from
+//! Rust): the signatures of `fmi2Functions.h` / `fmi2FunctionTypes.h` 2.0.x with its types
+//! spelled out below. The model-exchange functions are absent: this FMU is co-simulation only.
+#![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+
+use crate::guard::{resource_path_from_uri, slice, slice_mut, with_instance, Outcome};
+use crate::instance::{FmuState, Instance, Severity};
+
+pub type fmi2Component = *mut c_void;
+pub type fmi2ComponentEnvironment = *mut c_void;
+pub type fmi2FMUstate = *mut c_void;
+pub type fmi2ValueReference = c_uint;
+pub type fmi2Real = f64;
+pub type fmi2Integer = c_int;
+pub type fmi2Boolean = c_int;
+pub type fmi2String = *const c_char;
+pub type fmi2Byte = c_char;
+/// fmi2OK = 0, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending.
+pub type fmi2Status = c_int;
+pub type fmi2Type = c_int;
+pub type fmi2StatusKind = c_int;
+
+const OK: fmi2Status = 0;
+const ERROR: fmi2Status = 3;
+const FATAL: fmi2Status = 4;
+const CO_SIMULATION: fmi2Type = 1;
+
+pub type fmi2CallbackLogger =
+    Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>;
+
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct fmi2CallbackFunctions {
+    pub logger: fmi2CallbackLogger,
+    pub allocateMemory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+fn status(outcome: Outcome) -> fmi2Status {
+    match outcome {
+        Outcome::Ok => OK,
+        Outcome::Error => ERROR,
+        Outcome::Fatal => FATAL,
+    }
+}
+
+/// The importer's logger as the instance's: message passed through "%s", never as a format.
+fn logger(functions: fmi2CallbackFunctions, name: CString) -> crate::instance::Logger {
+    struct Callbacks(fmi2CallbackFunctions);
+    // The importer's environment pointer is only handed back to its own logger.
+    unsafe impl Send for Callbacks {}
+    impl Callbacks {
+        fn get(&self) -> fmi2CallbackFunctions {
+            self.0
+        }
+    }
+    let callbacks = Callbacks(functions);
+    Box::new(move |severity, message| {
+        let functions = callbacks.get();
+        let Some(log) = functions.logger else { return };
+        let (code, category) = match severity {
+            Severity::Warning => (1, c"logStatusWarning"),
+            Severity::Error => (ERROR, c"logStatusError"),
+        };
+        let text = CString::new(message.replace('\0', " ")).expect("no NUL left");
+        unsafe { log(functions.componentEnvironment, name.as_ptr(), code, category.as_ptr(), c"%s".as_ptr(), text.as_ptr()) };
+    })
+}
+
+unsafe fn text<'a>(s: fmi2String) -> &'a str {
+    if s.is_null() {
+        ""
+    } else {
+        CStr::from_ptr(s).to_str().unwrap_or("")
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    _loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let Some(functions) = functions.as_ref().copied() else { return std::ptr::null_mut() };
+    let name = CString::new(text(instanceName)).unwrap_or_default();
+    let log = logger(functions, name.clone());
+    let made = std::panic::catch_unwind(|| {
+        if fmuType != CO_SIMULATION {
+            return Err("this FMU supports co-simulation only (fmuType = fmi2CoSimulation)".to_string());
+        }
+        let resources = resource_path_from_uri(text(fmuResourceLocation))?;
+        Instance::from_resources(&resources, text(fmuGUID), logger(functions, name))
+    });
+    match made {
+        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi2Component,
+        Ok(Err(message)) => {
+            log(Severity::Error, &format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(payload) => {
+            log(Severity::Error, &format!("fmi2Instantiate: internal error: {}", crate::guard::panic_text(payload.as_ref())));
+            std::ptr::null_mut()
+        }
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if !c.is_null() {
+        let _ = std::panic::catch_unwind(|| drop(Box::from_raw(c as *mut Instance)));
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    _loggingOn: fmi2Boolean,
+    _nCategories: usize,
+    _categories: *const fmi2String,
+) -> fmi2Status {
+    // Errors are always logged, and there is nothing else to log.
+    status(with_instance(c, "fmi2SetDebugLogging", |_| Ok(())))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _toleranceDefined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    startTime: fmi2Real,
+    _stopTimeDefined: fmi2Boolean,
+    _stopTime: fmi2Real,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2SetupExperiment", |i| i.set_start_time(startTime)))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    status(with_instance(c, "fmi2EnterInitializationMode", |i| {
+        i.enter_initialization()
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    status(with_instance(c, "fmi2ExitInitializationMode", |i| i.exit_initialization()))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    status(with_instance(c, "fmi2Terminate", |i| i.terminate()))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    status(with_instance(c, "fmi2Reset", |i| {
+        i.reset();
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2GetReal", |i| {
+        for (r, v) in slice(vr, nvr)?.iter().zip(slice_mut(value, nvr)?) {
+            *v = i.get_real(*r)?;
+        }
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2SetReal", |i| {
+        for (r, v) in slice(vr, nvr)?.iter().zip(slice(value, nvr)?) {
+            i.set_real(*r, *v)?;
+        }
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2GetBoolean", |i| {
+        for (r, v) in slice(vr, nvr)?.iter().zip(slice_mut(value, nvr)?) {
+            *v = i.get_boolean(*r)? as fmi2Boolean;
+        }
+        Ok(())
+    }))
+}
+
+/// Setters and getters of types this FMU has no variables of.
+macro_rules! no_variables_of_type {
+    ($($name:ident($value:ty);)*) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            _value: $value,
+        ) -> fmi2Status {
+            status(with_instance(c, stringify!($name), |_| {
+                match slice(vr, nvr)?.first() {
+                    None => Ok(()),
+                    Some(r) => Err(format!("no variable of this type has value reference {r}")),
+                }
+            }))
+        }
+    )*};
+}
+
+no_variables_of_type! {
+    fmi2GetInteger(*mut fmi2Integer);
+    fmi2SetInteger(*const fmi2Integer);
+    fmi2GetString(*mut fmi2String);
+    fmi2SetString(*const fmi2String);
+    fmi2SetBoolean(*const fmi2Boolean);
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2DoStep", |i| i.do_step(currentCommunicationPoint, communicationStepSize)))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    status(with_instance(c, "fmi2CancelStep", |_| Err("steps are never asynchronous here".to_string())))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    status(with_instance(c, "fmi2GetFMUstate", |i| {
+        let out = state.as_mut().ok_or("FMUstate is NULL")?;
+        let snapshot = i.snapshot()?;
+        match (*out as *mut FmuState).as_mut() {
+            Some(existing) => *existing = snapshot,
+            None => *out = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate,
+        }
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    status(with_instance(c, "fmi2SetFMUstate", |i| {
+        i.restore((state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?)
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    status(with_instance(c, "fmi2FreeFMUstate", |_| {
+        if let Some(s) = state.as_mut() {
+            if !s.is_null() {
+                drop(Box::from_raw(*s as *mut FmuState));
+            }
+            *s = std::ptr::null_mut();
+        }
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    status(with_instance(c, "fmi2SerializedFMUstateSize", |_| {
+        let s = (state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?;
+        *size.as_mut().ok_or("size is NULL")? = s.to_bytes().len();
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2SerializeFMUstate", |_| {
+        let bytes = (state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?.to_bytes();
+        if bytes.len() != size {
+            return Err(format!("the state takes {} bytes, the buffer has {size}", bytes.len()));
+        }
+        slice_mut(serializedState as *mut u8, size)?.copy_from_slice(&bytes);
+        Ok(())
+    }))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    status(with_instance(c, "fmi2DeSerializeFMUstate", |_| {
+        let decoded = FmuState::from_bytes(slice(serializedState as *const u8, size)?)?;
+        let out = state.as_mut().ok_or("FMUstate is NULL")?;
+        match (*out as *mut FmuState).as_mut() {
+            Some(existing) => *existing = decoded,
+            None => *out = Box::into_raw(Box::new(decoded)) as fmi2FMUstate,
+        }
+        Ok(())
+    }))
+}
+
+/// Functions of capabilities the description does not claim: an error if called.
+macro_rules! unsupported {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+            $(let _ = $arg;)*
+            status(with_instance(c, stringify!($name), |_| {
+                Err("not supported by this FMU (see its modelDescription.xml)".to_string())
+            }))
+        }
+    )*};
+}
+
+unsupported! {
+    fmi2GetDirectionalDerivative(
+        vUnknown_ref: *const fmi2ValueReference, nUnknown: usize, vKnown_ref: *const fmi2ValueReference,
+        nKnown: usize, dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real
+    );
+    fmi2SetRealInputDerivatives(
+        vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real
+    );
+    fmi2GetRealOutputDerivatives(
+        vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real
+    );
+    fmi2GetStatus(s: fmi2StatusKind, value: *mut fmi2Status);
+    fmi2GetRealStatus(s: fmi2StatusKind, value: *mut fmi2Real);
+    fmi2GetIntegerStatus(s: fmi2StatusKind, value: *mut fmi2Integer);
+    fmi2GetBooleanStatus(s: fmi2StatusKind, value: *mut fmi2Boolean);
+    fmi2GetStringStatus(s: fmi2StatusKind, value: *mut fmi2String);
+}

@@ -1,0 +1,106 @@
+//! The boundary every exported function passes: a Rust panic never crosses it, and an error
+//! becomes the version's status with the message logged through the importer's logger.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use crate::instance::{Failure, Instance, Severity};
+
+/// How a call ended, before the version maps it to its status enum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Ok,
+    Error,
+    /// A caught panic: the instance may be inconsistent, only freeing it is safe.
+    Fatal,
+}
+
+/// The panic's text.
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown".to_string())
+}
+
+/// Runs `body` on the instance behind `pointer` (NULL: an error nobody can be told about).
+///
+/// # Safety
+/// `pointer` is NULL or an instance made by this library's instantiate functions, used by one
+/// thread at a time (FMI's rule).
+pub unsafe fn with_instance(
+    pointer: *mut std::ffi::c_void,
+    what: &str,
+    body: impl FnOnce(&mut Instance) -> Result<(), Failure>,
+) -> Outcome {
+    let Some(instance) = (pointer as *mut Instance).as_mut() else { return Outcome::Error };
+    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+        Ok(Ok(())) => Outcome::Ok,
+        Ok(Err(message)) => {
+            instance.log(Severity::Error, &format!("{what}: {message}"));
+            Outcome::Error
+        }
+        Err(payload) => {
+            let text = panic_text(payload.as_ref());
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                instance.log(Severity::Error, &format!("{what}: internal error (please report): {text}"))
+            }));
+            Outcome::Fatal
+        }
+    }
+}
+
+/// `n` values at `pointer` as a slice (empty for n = 0, whatever the pointer).
+///
+/// # Safety
+/// `pointer` holds `n` readable values when n > 0.
+pub unsafe fn slice<'a, T>(pointer: *const T, n: usize) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        Ok(&[])
+    } else if pointer.is_null() {
+        Err("an array argument is NULL".to_string())
+    } else {
+        Ok(std::slice::from_raw_parts(pointer, n))
+    }
+}
+
+/// `n` writable values at `pointer` as a slice.
+///
+/// # Safety
+/// `pointer` holds `n` writable values when n > 0.
+pub unsafe fn slice_mut<'a, T>(pointer: *mut T, n: usize) -> Result<&'a mut [T], Failure> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if pointer.is_null() {
+        Err("an array argument is NULL".to_string())
+    } else {
+        Ok(std::slice::from_raw_parts_mut(pointer, n))
+    }
+}
+
+/// The FMU's resources directory from FMI 2.0's `fmuResourceLocation` URI (`file:///abs/path`,
+/// `file:/abs/path` or `file://localhost/abs/path`, percent-encoded).
+pub fn resource_path_from_uri(uri: &str) -> Result<std::path::PathBuf, Failure> {
+    let rest = uri
+        .strip_prefix("file://localhost")
+        .or_else(|| uri.strip_prefix("file://"))
+        .or_else(|| uri.strip_prefix("file:"))
+        .ok_or_else(|| format!("fmuResourceLocation {uri:?} is not a file: URI"))?;
+    let decoded = percent_encoding::percent_decode_str(rest)
+        .decode_utf8()
+        .map_err(|e| format!("fmuResourceLocation {uri:?} is not UTF-8 once decoded: {e}"))?;
+    Ok(std::path::PathBuf::from(decoded.as_ref()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resource_path_from_uri;
+
+    #[test]
+    fn resource_uris() {
+        for uri in ["file:///tmp/a%20b/resources", "file:/tmp/a%20b/resources", "file://localhost/tmp/a%20b/resources"] {
+            assert_eq!(resource_path_from_uri(uri).unwrap().to_str(), Some("/tmp/a b/resources"), "{uri}");
+        }
+        assert!(resource_path_from_uri("http://x/resources").is_err());
+    }
+}
