@@ -104,6 +104,20 @@ class Simulation:
             self._stepper.advance(int(steps))
             return self.contact_point()
 
+    def set_head_motion(self, displacement: float, velocity: float) -> None:
+        """Commands the pantograph head of a scenario with ``pantograph.head = "prescribed"`` (a
+        pantograph simulated elsewhere): its displacement (m, upwards from its position at t = 0,
+        where it presses the static uplift force) and velocity (m/s) at the end of the coming
+        step. The contact force then follows from the penalty contact, solved with the catenary."""
+        pantograph = self.scenario.data.get("pantograph", {})
+        if pantograph.get("head") != "prescribed":
+            raise ValueError(
+                f"{self.scenario.name} does not prescribe its pantograph head: set pantograph.head = "
+                "\"prescribed\" to drive the head from outside"
+            )
+        with self._lock:
+            self._stepper.set_head_motion(float(displacement), float(velocity))
+
     def contact_point(self) -> ContactPoint:
         """The contact wire at the contact point now, without stepping."""
         with self._lock:

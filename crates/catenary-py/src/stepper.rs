@@ -52,6 +52,17 @@ impl PyStepper {
         Ok(())
     }
 
+    /// Commands a prescribed head (pantograph.head = "prescribed") for the end of the coming step.
+    fn set_head_motion(&mut self, displacement: f64, velocity: f64) -> PyResult<()> {
+        for (name, value, unit) in [("displacement", displacement, "m"), ("velocity", velocity, "m/s")] {
+            if !value.is_finite() {
+                return Err(PyValueError::new_err(format!("head {name} = {value}: must be finite ({unit})")));
+            }
+        }
+        self.sim.set_head_motion(displacement, velocity);
+        Ok(())
+    }
+
     #[getter]
     fn time(&self) -> f64 {
         self.sim.time()
