@@ -13,7 +13,7 @@ from .errors import ScenarioError as ScenarioError
 from .errors import StateError as StateError
 from .errors import StepError as StepError
 
-__all__ = ['InsufficientMemoryError', 'ModelError', 'Run', 'ScenarioError', 'State', 'StateError', 'StepError', 'Stepper', 'beam_element_matrices', 'builtin_names', 'builtin_text', 'normalize_scenario', 'rig', 'scenario_from_json', 'scenario_schema', 'serve', 'signal_info', 'toml_value_from_json']
+__all__ = ['InsufficientMemoryError', 'ModelError', 'Run', 'ScenarioError', 'State', 'StateError', 'StepError', 'Stepper', 'beam_element_matrices', 'builtin_names', 'builtin_text', 'fmu_files', 'normalize_scenario', 'rig', 'scenario_from_json', 'scenario_schema', 'serve', 'signal_info', 'toml_value_from_json']
 
 _Overrides = Sequence[tuple[str, str]]
 _Array = npt.NDArray[np.float64]

@@ -50,6 +50,8 @@ typedef struct CatenaryOutputs {
   double acceleration;
   // Contact force on the wire, upwards (N): the prescribed one, or the pantograph's.
   double contact_force;
+  // Dynamic contact-wire uplift at the support nearest the contact point (m).
+  double support_uplift;
 } CatenaryOutputs;
 
 #ifdef __cplusplus
@@ -82,6 +84,17 @@ void catenary_free(struct CatenarySimulation *sim);
 // # Safety
 // `sim` came from [`catenary_create`].
 enum CatenaryStatus catenary_set_contact_force(struct CatenarySimulation *sim, double force);
+
+// Commands the pantograph head of a scenario with `pantograph.head = "prescribed"` (a pantograph
+// simulated by the caller): its displacement (m, upwards from its position at t = 0, where it
+// presses the static uplift force) and velocity (m/s) at the end of the coming step. The contact
+// force then follows from the penalty contact. Without effect on other scenarios.
+//
+// # Safety
+// `sim` came from [`catenary_create`].
+enum CatenaryStatus catenary_set_head_motion(struct CatenarySimulation *sim,
+                                             double displacement,
+                                             double velocity);
 
 // Advances `steps` time steps of [`catenary_time_step`] seconds each. Allocates nothing.
 //

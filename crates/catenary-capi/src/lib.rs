@@ -1,5 +1,5 @@
 //! The C API of the catenary model (docs/c-api.md): create a simulation from scenario TOML, set
-//! the contact force, step, read the contact point, snapshot / restore / reset its state, free.
+//! the contact force (or the pantograph head's motion), step, read the contact point, snapshot / restore / reset its state, free.
 //!
 //! Every function returns a [`CatenaryStatus`]; on an error, [`catenary_last_error`] gives the
 //! message (the scenario's named key, value and allowed range; the step and time of a blow-up).
@@ -63,6 +63,8 @@ pub struct CatenaryOutputs {
     pub acceleration: f64,
     /// Contact force on the wire, upwards (N): the prescribed one, or the pantograph's.
     pub contact_force: f64,
+    /// Dynamic contact-wire uplift at the support nearest the contact point (m).
+    pub support_uplift: f64,
 }
 
 thread_local! {
@@ -196,6 +198,31 @@ pub unsafe extern "C" fn catenary_set_contact_force(sim: *mut CatenarySimulation
     })
 }
 
+/// Commands the pantograph head of a scenario with `pantograph.head = "prescribed"` (a pantograph
+/// simulated by the caller): its displacement (m, upwards from its position at t = 0, where it
+/// presses the static uplift force) and velocity (m/s) at the end of the coming step. The contact
+/// force then follows from the penalty contact. Without effect on other scenarios.
+///
+/// # Safety
+/// `sim` came from [`catenary_create`].
+#[no_mangle]
+pub unsafe extern "C" fn catenary_set_head_motion(
+    sim: *mut CatenarySimulation,
+    displacement: f64,
+    velocity: f64,
+) -> CatenaryStatus {
+    guard(|| {
+        let s = get_mut(sim, "sim")?;
+        for (name, value, unit) in [("displacement", displacement, "m"), ("velocity", velocity, "m/s")] {
+            if !value.is_finite() {
+                return Err(invalid(&format!("head {name} = {value}: must be finite ({unit})")));
+            }
+        }
+        s.sim.set_head_motion(displacement, velocity);
+        Ok(())
+    })
+}
+
 /// Advances `steps` time steps of [`catenary_time_step`] seconds each. Allocates nothing.
 ///
 /// # Safety
@@ -230,6 +257,7 @@ pub unsafe extern "C" fn catenary_observe(sim: *mut CatenarySimulation, out: *mu
             velocity: o.contact_point_velocity,
             acceleration: o.contact_point_acceleration,
             contact_force: s.sim.contact_force(),
+            support_uplift: o.nearest_support_uplift,
         };
         Ok(())
     })

@@ -35,6 +35,8 @@ pub struct Observation {
     pub contact_point_acceleration: f64,
     /// Contact-wire dynamic displacement at supports (m), (widths.supports).
     pub support_uplift: Vec<f64>,
+    /// The same at the support nearest the (leading) contact point (m).
+    pub nearest_support_uplift: f64,
     /// Dropper tension (N), slack flag (1/0) and position along the line (m), (widths.droppers);
     /// NaN where fewer droppers than the width are present (moving frame).
     pub dropper_force: Vec<f64>,
@@ -58,6 +60,7 @@ impl Observation {
             contact_point_velocity: 0.0,
             contact_point_acceleration: 0.0,
             support_uplift: vec![0.0; w.supports],
+            nearest_support_uplift: 0.0,
             dropper_force: vec![0.0; w.droppers],
             dropper_slack: vec![0.0; w.droppers],
             dropper_position: vec![0.0; w.droppers],

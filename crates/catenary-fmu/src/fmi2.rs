@@ -6,7 +6,8 @@
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 
 use crate::guard::{resource_path_from_uri, slice, slice_mut, with_instance, Outcome};
-use crate::instance::{FmuState, Instance, Severity};
+use crate::instance::{Instance, Severity};
+use crate::state_exports;
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -67,7 +68,9 @@ fn logger(functions: fmi2CallbackFunctions, name: CString) -> crate::instance::L
             Severity::Error => (ERROR, c"logStatusError"),
         };
         let text = CString::new(message.replace('\0', " ")).expect("no NUL left");
-        unsafe { log(functions.componentEnvironment, name.as_ptr(), code, category.as_ptr(), c"%s".as_ptr(), text.as_ptr()) };
+        unsafe {
+            log(functions.componentEnvironment, name.as_ptr(), code, category.as_ptr(), c"%s".as_ptr(), text.as_ptr())
+        };
     })
 }
 
@@ -116,7 +119,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             std::ptr::null_mut()
         }
         Err(payload) => {
-            log(Severity::Error, &format!("fmi2Instantiate: internal error: {}", crate::guard::panic_text(payload.as_ref())));
+            log(
+                Severity::Error,
+                &format!("fmi2Instantiate: internal error: {}", crate::guard::panic_text(payload.as_ref())),
+            );
             std::ptr::null_mut()
         }
     }
@@ -154,9 +160,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    status(with_instance(c, "fmi2EnterInitializationMode", |i| {
-        i.enter_initialization()
-    }))
+    status(with_instance(c, "fmi2EnterInitializationMode", |i| i.enter_initialization()))
 }
 
 #[no_mangle]
@@ -267,44 +271,26 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    status(with_instance(c, "fmi2GetFMUstate", |i| {
-        let out = state.as_mut().ok_or("FMUstate is NULL")?;
-        let snapshot = i.snapshot()?;
-        match (*out as *mut FmuState).as_mut() {
-            Some(existing) => *existing = snapshot,
-            None => *out = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate,
-        }
-        Ok(())
-    }))
+    status(state_exports::get(c, state, "fmi2GetFMUstate"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    status(with_instance(c, "fmi2SetFMUstate", |i| {
-        i.restore((state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?)
-    }))
+    status(state_exports::set(c, state, "fmi2SetFMUstate"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    status(with_instance(c, "fmi2FreeFMUstate", |_| {
-        if let Some(s) = state.as_mut() {
-            if !s.is_null() {
-                drop(Box::from_raw(*s as *mut FmuState));
-            }
-            *s = std::ptr::null_mut();
-        }
-        Ok(())
-    }))
+    status(state_exports::free(c, state, "fmi2FreeFMUstate"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    status(with_instance(c, "fmi2SerializedFMUstateSize", |_| {
-        let s = (state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?;
-        *size.as_mut().ok_or("size is NULL")? = s.to_bytes().len();
-        Ok(())
-    }))
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    status(state_exports::size(c, state, size, "fmi2SerializedFMUstateSize"))
 }
 
 #[no_mangle]
@@ -314,14 +300,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    status(with_instance(c, "fmi2SerializeFMUstate", |_| {
-        let bytes = (state as *const FmuState).as_ref().ok_or("FMUstate is NULL")?.to_bytes();
-        if bytes.len() != size {
-            return Err(format!("the state takes {} bytes, the buffer has {size}", bytes.len()));
-        }
-        slice_mut(serializedState as *mut u8, size)?.copy_from_slice(&bytes);
-        Ok(())
-    }))
+    status(state_exports::serialize(c, state, serializedState as *mut u8, size, "fmi2SerializeFMUstate"))
 }
 
 #[no_mangle]
@@ -331,15 +310,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    status(with_instance(c, "fmi2DeSerializeFMUstate", |_| {
-        let decoded = FmuState::from_bytes(slice(serializedState as *const u8, size)?)?;
-        let out = state.as_mut().ok_or("FMUstate is NULL")?;
-        match (*out as *mut FmuState).as_mut() {
-            Some(existing) => *existing = decoded,
-            None => *out = Box::into_raw(Box::new(decoded)) as fmi2FMUstate,
-        }
-        Ok(())
-    }))
+    status(state_exports::deserialize(c, serializedState as *const u8, size, state, "fmi2DeSerializeFMUstate"))
 }
 
 /// Functions of capabilities the description does not claim: an error if called.

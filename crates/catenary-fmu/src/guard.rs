@@ -98,7 +98,8 @@ mod tests {
 
     #[test]
     fn resource_uris() {
-        for uri in ["file:///tmp/a%20b/resources", "file:/tmp/a%20b/resources", "file://localhost/tmp/a%20b/resources"] {
+        for uri in ["file:///tmp/a%20b/resources", "file:/tmp/a%20b/resources", "file://localhost/tmp/a%20b/resources"]
+        {
             assert_eq!(resource_path_from_uri(uri).unwrap().to_str(), Some("/tmp/a b/resources"), "{uri}");
         }
         assert!(resource_path_from_uri("http://x/resources").is_err());

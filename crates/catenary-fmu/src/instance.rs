@@ -9,36 +9,13 @@
 use std::path::Path;
 
 use catenary_core::run::build;
-use catenary_core::simulation::{Observation, Simulation, State};
+use catenary_core::simulation::{Observation, Simulation};
 use catenary_core::Scenario;
 
+pub use crate::fmu_state::FmuState;
 use crate::options::{prepare, ExportOptions, InputMode, OPTIONS_FILE, SCENARIO_FILE};
+pub use crate::phase::{Failure, Logger, Phase, Severity};
 use crate::variables::{self, vr, Causality};
-
-/// Where the instance is in the FMI life cycle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
-    /// Instantiated (or reset): parameters and inputs may be set.
-    Instantiated,
-    /// Between entering and leaving initialisation mode.
-    Initialization,
-    /// Stepping (FMI 2.0 "slave initialized", FMI 3.0 step mode).
-    Stepping,
-    Terminated,
-}
-
-/// What a failed call reports: the message the FMU logs.
-pub type Failure = String;
-
-/// Where a log message comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Severity {
-    Warning,
-    Error,
-}
-
-/// The importer's logger, wrapped by the version's exports.
-pub type Logger = Box<dyn Fn(Severity, &str) + Send>;
 
 /// The outputs at the last communication point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -55,9 +32,6 @@ struct Outputs {
 struct Built {
     sim: Box<dyn Simulation>,
     observation: Observation,
-    /// Support positions along the line (m), ascending; empty when the simulation reports the
-    /// nearest support itself (moving frame).
-    supports: Vec<f64>,
     /// What it was built with: the parameters and the force at t = 0 (force input).
     key: [f64; 4],
 }
@@ -77,38 +51,6 @@ pub struct Instance {
     outputs: Outputs,
     diverged: bool,
     logger: Logger,
-}
-
-/// A snapshot of an instance: the simulation's state, the inputs and the divergence flag.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FmuState {
-    state: State,
-    inputs: [f64; 2],
-    diverged: bool,
-}
-
-const STATE_MAGIC: &[u8; 8] = b"catfmu\x00\x01";
-
-impl FmuState {
-    /// The bytes of FMI's serialised state (allocates).
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = STATE_MAGIC.to_vec();
-        for x in self.inputs {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-        out.push(self.diverged as u8);
-        out.extend_from_slice(&self.state.to_bytes());
-        out
-    }
-
-    pub fn from_bytes(bytes: &[u8]) -> Result<Self, Failure> {
-        let body = bytes.strip_prefix(STATE_MAGIC.as_slice()).filter(|b| b.len() > 17).ok_or_else(|| {
-            format!("not a serialised state of this FMU ({} bytes, without its header)", bytes.len())
-        })?;
-        let input = |i: usize| f64::from_le_bytes(body[8 * i..8 * i + 8].try_into().expect("8 bytes"));
-        let state = State::from_bytes(&body[17..]).map_err(|e| e.to_string())?;
-        Ok(FmuState { state, inputs: [input(0), input(1)], diverged: body[16] != 0 })
-    }
 }
 
 impl Instance {
@@ -179,7 +121,7 @@ impl Instance {
 
     /// The tool's time at the simulation's t = 0 (s); before initialisation.
     pub fn set_start_time(&mut self, start_time: f64) -> Result<(), Failure> {
-        self.expect_phase("set the start time", &[Phase::Instantiated])?;
+        self.expect_phase(&[Phase::Instantiated], || "set the start time".to_string())?;
         if !start_time.is_finite() {
             return Err(format!("start time = {start_time}: must be finite (s)"));
         }
@@ -188,7 +130,7 @@ impl Instance {
     }
 
     pub fn enter_initialization(&mut self) -> Result<(), Failure> {
-        self.expect_phase("enter initialization mode", &[Phase::Instantiated])?;
+        self.expect_phase(&[Phase::Instantiated], || "enter initialization mode".to_string())?;
         self.phase = Phase::Initialization;
         Ok(())
     }
@@ -196,14 +138,14 @@ impl Instance {
     /// Leaves initialisation mode: builds the model with the parameters set (or reuses the one
     /// built with the same parameters, back at t = 0).
     pub fn exit_initialization(&mut self) -> Result<(), Failure> {
-        self.expect_phase("exit initialization mode", &[Phase::Initialization])?;
+        self.expect_phase(&[Phase::Initialization], || "exit initialization mode".to_string())?;
         self.ensure_built()?;
         self.phase = Phase::Stepping;
         Ok(())
     }
 
     pub fn terminate(&mut self) -> Result<(), Failure> {
-        self.expect_phase("terminate", &[Phase::Stepping, Phase::Initialization])?;
+        self.expect_phase(&[Phase::Stepping, Phase::Initialization], || "terminate".to_string())?;
         self.phase = Phase::Terminated;
         Ok(())
     }
@@ -219,11 +161,13 @@ impl Instance {
         self.phase = Phase::Instantiated;
     }
 
-    fn expect_phase(&self, what: &str, allowed: &[Phase]) -> Result<(), Failure> {
+    /// Whether the phase allows `what` (a closure: the message is only made for an error, so
+    /// the checks of a step allocate nothing).
+    fn expect_phase(&self, allowed: &[Phase], what: impl FnOnce() -> String) -> Result<(), Failure> {
         if allowed.contains(&self.phase) {
             Ok(())
         } else {
-            Err(format!("cannot {what} in phase {:?} (allowed in {allowed:?})", self.phase))
+            Err(format!("cannot {} in phase {:?} (allowed in {allowed:?})", what(), self.phase))
         }
     }
 
@@ -257,8 +201,7 @@ impl Instance {
             let scenario = self.scenario_with_parameters()?;
             let sim = build(&scenario).map_err(|e| e.to_string())?;
             let observation = Observation::with_widths(sim.output_widths());
-            let supports = if sim.output_widths().supports > 1 { sim.describe().mast_positions } else { Vec::new() };
-            self.built = Some(Built { sim, observation, supports, key });
+            self.built = Some(Built { sim, observation, key });
         }
         self.diverged = false;
         self.observe();
@@ -273,7 +216,9 @@ impl Instance {
         }
         match v.causality {
             Causality::Parameter => {
-                self.expect_phase(&format!("set the parameter {}", v.name), &[Phase::Instantiated, Phase::Initialization])?;
+                self.expect_phase(&[Phase::Instantiated, Phase::Initialization], || {
+                    format!("set the parameter {}", v.name)
+                })?;
                 let index = match value_reference {
                     vr::SPEED => 0,
                     vr::START_POSITION => 1,
@@ -288,10 +233,9 @@ impl Instance {
                 }
             }
             Causality::Input => {
-                self.expect_phase(
-                    &format!("set the input {}", v.name),
-                    &[Phase::Instantiated, Phase::Initialization, Phase::Stepping],
-                )?;
+                self.expect_phase(&[Phase::Instantiated, Phase::Initialization, Phase::Stepping], || {
+                    format!("set the input {}", v.name)
+                })?;
                 let index = usize::from(value_reference == vr::HEAD_VELOCITY);
                 self.inputs[index] = value;
                 if value_reference == vr::FORCE {
@@ -364,7 +308,7 @@ impl Instance {
     /// Advances from the tool's time `t` by `h` (s), a whole number of internal steps, the inputs
     /// held (the force) or the head moving with its velocity. Allocates nothing.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Failure> {
-        self.expect_phase("do a step", &[Phase::Stepping])?;
+        self.expect_phase(&[Phase::Stepping], || "do a step".to_string())?;
         let inputs = self.options.inputs;
         let (y, v) = (self.inputs[0], self.inputs[1]);
         let start_time = self.start_time;
@@ -383,7 +327,7 @@ impl Instance {
             ));
         }
         let steps = (h / dt).round();
-        if !(steps >= 1.0) || (steps * dt - h).abs() > 1e-9 * h {
+        if !h.is_finite() || steps < 1.0 || (steps * dt - h).abs() > 1e-9 * h {
             return Err(format!(
                 "communication step h = {h} s is not a whole multiple of the internal step dt = {dt} s \
                  (the scenario's integrator.time_step)"
@@ -408,14 +352,13 @@ impl Instance {
         let Some(b) = self.built.as_mut() else { return };
         b.sim.observe(&mut b.observation);
         let o = &b.observation;
-        let support = nearest(&b.supports, o.pantograph_position);
         self.outputs = Outputs {
             height: o.contact_point_height,
             velocity: o.contact_point_velocity,
             acceleration: o.contact_point_acceleration,
             contact_force: b.sim.contact_force(),
             position: o.pantograph_position,
-            support_uplift: o.support_uplift[support],
+            support_uplift: o.nearest_support_uplift,
         };
     }
 
@@ -427,7 +370,7 @@ impl Instance {
 
     /// Continues from a snapshot of this FMU. Allocates nothing.
     pub fn restore(&mut self, state: &FmuState) -> Result<(), Failure> {
-        self.expect_phase("set an FMU state", &[Phase::Initialization, Phase::Stepping])?;
+        self.expect_phase(&[Phase::Initialization, Phase::Stepping], || "set an FMU state".to_string())?;
         self.outputs_available()?;
         let b = self.built.as_mut().expect("built in initialization and step mode");
         b.sim.restore(&state.state).map_err(|e| e.to_string())?;
@@ -438,32 +381,5 @@ impl Instance {
         self.diverged = state.diverged;
         self.observe();
         Ok(())
-    }
-}
-
-/// Index of the support nearest `x` among the ascending `positions` (0 when there are none: the
-/// simulation's single, nearest one).
-fn nearest(positions: &[f64], x: f64) -> usize {
-    let i = positions.partition_point(|&p| p < x);
-    match (i.checked_sub(1), positions.get(i)) {
-        (Some(j), Some(&p)) if x - positions[j] <= p - x => j,
-        (Some(j), None) => j,
-        _ => i.min(positions.len().saturating_sub(1)),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::nearest;
-
-    #[test]
-    fn nearest_support() {
-        let masts = [0.0, 65.0, 130.0];
-        assert_eq!(nearest(&masts, -5.0), 0);
-        assert_eq!(nearest(&masts, 30.0), 0);
-        assert_eq!(nearest(&masts, 34.0), 1);
-        assert_eq!(nearest(&masts, 129.0), 2);
-        assert_eq!(nearest(&masts, 500.0), 2);
-        assert_eq!(nearest(&[], 3.0), 0);
     }
 }

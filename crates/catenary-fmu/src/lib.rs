@@ -9,9 +9,13 @@
 
 pub mod description;
 pub mod export;
+mod fmu_state;
 mod guard;
 pub mod instance;
 pub mod options;
+mod phase;
+#[cfg(feature = "exports")]
+mod state_exports;
 pub mod variables;
 
 #[cfg(feature = "exports")]

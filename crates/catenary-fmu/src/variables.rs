@@ -78,11 +78,7 @@ const fn described(v: Variable, description: &'static str, carried: Carried) -> 
 /// Every variable of either input mode.
 pub const VARIABLES: &[Variable] = &[
     described(real(vr::TIME, "time", Independent, "s"), "Simulated time", Always),
-    described(
-        real(vr::SPEED, "load.speed", Parameter, "m/s"),
-        "Train speed (the scenario's load.speed)",
-        Always,
-    ),
+    described(real(vr::SPEED, "load.speed", Parameter, "m/s"), "Train speed (the scenario's load.speed)", Always),
     described(
         real(vr::START_POSITION, "load.start_position", Parameter, "m"),
         "Contact point along the line at t = 0 (the scenario's load.start_position)",
@@ -128,11 +124,7 @@ pub const VARIABLES: &[Variable] = &[
         "Contact force on the wire, upwards (the input force, or the penalty contact force)",
         Always,
     ),
-    described(
-        real(vr::POSITION, "contact_point.position", Output, "m"),
-        "Contact point along the line",
-        Always,
-    ),
+    described(real(vr::POSITION, "contact_point.position", Output, "m"), "Contact point along the line", Always),
     described(
         real(vr::SUPPORT_UPLIFT, "support.uplift", Output, "m"),
         "Dynamic contact-wire uplift at the support nearest the contact point",

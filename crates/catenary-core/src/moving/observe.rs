@@ -65,6 +65,7 @@ impl Simulation for MovingSimulation {
         let mast = (x / l).round() * l - m.load.speed * st.time;
         let mast = mast.clamp(m.mesh.start(), m.mesh.end());
         out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
+        out.nearest_support_uplift = out.support_uplift[0];
         for i in 0..out.dropper_force.len() {
             match self.supports.droppers.get(i) {
                 Some(d) => {

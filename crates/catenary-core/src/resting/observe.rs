@@ -38,6 +38,7 @@ impl Simulation for RestingSimulation {
         for (u, &node) in out.support_uplift.iter_mut().zip(&m.structure.mast_nodes) {
             *u = dynamics.displacement[mesh.displacement_dof(node, Wire::Contact)];
         }
+        out.nearest_support_uplift = out.support_uplift[nearest(&m.structure.mast_positions, x)];
         for (i, (d, &slack)) in m.droppers.iter().zip(&st.dropper_slack).enumerate() {
             out.dropper_force[i] = d.tension(d.elongation.dot(&dynamics.displacement), slack);
             out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
@@ -82,6 +83,29 @@ impl Simulation for RestingSimulation {
             static_positions: mesh.nodes.clone(),
             static_carrier_displacement: per_wire(Wire::Carrier),
             static_contact_displacement: per_wire(Wire::Contact),
+        }
+    }
+}
+
+/// Index of the position nearest `x` among the ascending, non-empty `positions`.
+fn nearest(positions: &[f64], x: f64) -> usize {
+    let i = positions.partition_point(|&p| p < x);
+    match (i.checked_sub(1), positions.get(i)) {
+        (Some(j), Some(&p)) if x - positions[j] <= p - x => j,
+        (Some(j), None) => j,
+        _ => i,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nearest;
+
+    #[test]
+    fn nearest_mast() {
+        let masts = [0.0, 65.0, 130.0];
+        for (x, expected) in [(-5.0, 0), (30.0, 0), (34.0, 1), (65.0, 1), (129.0, 2), (500.0, 2)] {
+            assert_eq!(nearest(&masts, x), expected, "x = {x}");
         }
     }
 }

@@ -7,8 +7,11 @@
 
 use std::ffi::{c_char, c_void, CStr, CString};
 
+mod unsupported;
+
 use crate::guard::{panic_text, slice, slice_mut, with_instance, Outcome};
-use crate::instance::{FmuState, Instance, Severity};
+use crate::instance::{Instance, Severity};
+use crate::state_exports;
 
 pub type fmi3Instance = *mut c_void;
 pub type fmi3InstanceEnvironment = *mut c_void;
@@ -46,7 +49,7 @@ pub type fmi3IntermediateUpdateCallback = Option<
 pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
-fn status(outcome: Outcome) -> fmi3Status {
+pub(crate) fn status(outcome: Outcome) -> fmi3Status {
     match outcome {
         Outcome::Ok => OK,
         Outcome::Error => ERROR,
@@ -130,7 +133,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             std::ptr::null_mut()
         }
         Err(payload) => {
-            log(Severity::Error, &format!("fmi3InstantiateCoSimulation: internal error: {}", panic_text(payload.as_ref())));
+            log(
+                Severity::Error,
+                &format!("fmi3InstantiateCoSimulation: internal error: {}", panic_text(payload.as_ref())),
+            );
             std::ptr::null_mut()
         }
     }
@@ -197,11 +203,9 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
     // Without event mode, exiting initialisation enters step mode: nothing left to do.
-    status(with_instance(instance, "fmi3EnterStepMode", |i| {
-        match i.phase() {
-            crate::instance::Phase::Stepping => Ok(()),
-            p => Err(format!("cannot enter step mode in phase {p:?}")),
-        }
+    status(with_instance(instance, "fmi3EnterStepMode", |i| match i.phase() {
+        crate::instance::Phase::Stepping => Ok(()),
+        p => Err(format!("cannot enter step mode in phase {p:?}")),
     }))
 }
 
@@ -275,63 +279,6 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     }))
 }
 
-/// Getters and setters of types this FMU has no variables of: an error naming the reference.
-macro_rules! no_variables_of_type {
-    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            instance: fmi3Instance,
-            valueReferences: *const fmi3ValueReference,
-            nValueReferences: usize,
-            $($arg: $ty),*
-        ) -> fmi3Status {
-            $(let _ = $arg;)*
-            status(with_instance(instance, stringify!($name), |_| {
-                match slice(valueReferences, nValueReferences)?.first() {
-                    None => Ok(()),
-                    Some(r) => Err(format!("no variable of this type has value reference {r}")),
-                }
-            }))
-        }
-    )*};
-}
-
-no_variables_of_type! {
-    fmi3GetFloat32(values: *mut f32, nValues: usize);
-    fmi3GetInt8(values: *mut i8, nValues: usize);
-    fmi3GetUInt8(values: *mut u8, nValues: usize);
-    fmi3GetInt16(values: *mut i16, nValues: usize);
-    fmi3GetUInt16(values: *mut u16, nValues: usize);
-    fmi3GetInt32(values: *mut i32, nValues: usize);
-    fmi3GetUInt32(values: *mut u32, nValues: usize);
-    fmi3GetInt64(values: *mut i64, nValues: usize);
-    fmi3GetUInt64(values: *mut u64, nValues: usize);
-    fmi3GetString(values: *mut fmi3String, nValues: usize);
-    fmi3GetBinary(valueSizes: *mut usize, values: *mut fmi3Binary, nValues: usize);
-    fmi3GetClock(values: *mut fmi3Clock);
-    fmi3SetFloat32(values: *const f32, nValues: usize);
-    fmi3SetInt8(values: *const i8, nValues: usize);
-    fmi3SetUInt8(values: *const u8, nValues: usize);
-    fmi3SetInt16(values: *const i16, nValues: usize);
-    fmi3SetUInt16(values: *const u16, nValues: usize);
-    fmi3SetInt32(values: *const i32, nValues: usize);
-    fmi3SetUInt32(values: *const u32, nValues: usize);
-    fmi3SetInt64(values: *const i64, nValues: usize);
-    fmi3SetUInt64(values: *const u64, nValues: usize);
-    fmi3SetBoolean(values: *const fmi3Boolean, nValues: usize);
-    fmi3SetString(values: *const fmi3String, nValues: usize);
-    fmi3SetBinary(valueSizes: *const usize, values: *const fmi3Binary, nValues: usize);
-    fmi3SetClock(values: *const fmi3Clock);
-    fmi3GetIntervalDecimal(intervals: *mut f64, qualifiers: *mut fmi3IntervalQualifier);
-    fmi3GetIntervalFraction(counters: *mut u64, resolutions: *mut u64, qualifiers: *mut fmi3IntervalQualifier);
-    fmi3GetShiftDecimal(shifts: *mut f64);
-    fmi3GetShiftFraction(counters: *mut u64, resolutions: *mut u64);
-    fmi3SetIntervalDecimal(intervals: *const f64);
-    fmi3SetIntervalFraction(counters: *const u64, resolutions: *const u64);
-    fmi3SetShiftDecimal(shifts: *const f64);
-    fmi3SetShiftFraction(counters: *const u64, resolutions: *const u64);
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi3DoStep(
     instance: fmi3Instance,
@@ -359,35 +306,17 @@ pub unsafe extern "C" fn fmi3DoStep(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    status(with_instance(instance, "fmi3GetFMUState", |i| {
-        let out = state.as_mut().ok_or("FMUState is NULL")?;
-        let snapshot = i.snapshot()?;
-        match (*out as *mut FmuState).as_mut() {
-            Some(existing) => *existing = snapshot,
-            None => *out = Box::into_raw(Box::new(snapshot)) as fmi3FMUState,
-        }
-        Ok(())
-    }))
+    status(state_exports::get(instance, state, "fmi3GetFMUState"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
-    status(with_instance(instance, "fmi3SetFMUState", |i| {
-        i.restore((state as *const FmuState).as_ref().ok_or("FMUState is NULL")?)
-    }))
+    status(state_exports::set(instance, state, "fmi3SetFMUState"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    status(with_instance(instance, "fmi3FreeFMUState", |_| {
-        if let Some(s) = state.as_mut() {
-            if !s.is_null() {
-                drop(Box::from_raw(*s as *mut FmuState));
-            }
-            *s = std::ptr::null_mut();
-        }
-        Ok(())
-    }))
+    status(state_exports::free(instance, state, "fmi3FreeFMUState"))
 }
 
 #[no_mangle]
@@ -396,11 +325,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     state: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3SerializedFMUStateSize", |_| {
-        let s = (state as *const FmuState).as_ref().ok_or("FMUState is NULL")?;
-        *size.as_mut().ok_or("size is NULL")? = s.to_bytes().len();
-        Ok(())
-    }))
+    status(state_exports::size(instance, state, size, "fmi3SerializedFMUStateSize"))
 }
 
 #[no_mangle]
@@ -410,14 +335,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     serializedState: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3SerializeFMUState", |_| {
-        let bytes = (state as *const FmuState).as_ref().ok_or("FMUState is NULL")?.to_bytes();
-        if bytes.len() != size {
-            return Err(format!("the state takes {} bytes, the buffer has {size}", bytes.len()));
-        }
-        slice_mut(serializedState, size)?.copy_from_slice(&bytes);
-        Ok(())
-    }))
+    status(state_exports::serialize(instance, state, serializedState, size, "fmi3SerializeFMUState"))
 }
 
 #[no_mangle]
@@ -427,69 +345,5 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3DeserializeFMUState", |_| {
-        let decoded = FmuState::from_bytes(slice(serializedState, size)?)?;
-        let out = state.as_mut().ok_or("FMUState is NULL")?;
-        match (*out as *mut FmuState).as_mut() {
-            Some(existing) => *existing = decoded,
-            None => *out = Box::into_raw(Box::new(decoded)) as fmi3FMUState,
-        }
-        Ok(())
-    }))
-}
-
-/// Functions of capabilities the description does not claim: an error if called.
-macro_rules! unsupported {
-    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
-            $(let _ = $arg;)*
-            status(with_instance(instance, stringify!($name), |_| {
-                Err("not supported by this FMU (see its modelDescription.xml)".to_string())
-            }))
-        }
-    )*};
-}
-
-unsupported! {
-    fmi3EnterEventMode();
-    fmi3GetNumberOfVariableDependencies(valueReference: fmi3ValueReference, nDependencies: *mut usize);
-    fmi3GetVariableDependencies(
-        dependent: fmi3ValueReference, elementIndicesOfDependent: *mut usize,
-        independents: *mut fmi3ValueReference, elementIndicesOfIndependents: *mut usize,
-        dependencyKinds: *mut fmi3DependencyKind, nDependencies: usize
-    );
-    fmi3GetDirectionalDerivative(
-        unknowns: *const fmi3ValueReference, nUnknowns: usize, knowns: *const fmi3ValueReference,
-        nKnowns: usize, seed: *const f64, nSeed: usize, sensitivity: *mut f64, nSensitivity: usize
-    );
-    fmi3GetAdjointDerivative(
-        unknowns: *const fmi3ValueReference, nUnknowns: usize, knowns: *const fmi3ValueReference,
-        nKnowns: usize, seed: *const f64, nSeed: usize, sensitivity: *mut f64, nSensitivity: usize
-    );
-    fmi3EnterConfigurationMode();
-    fmi3ExitConfigurationMode();
-    fmi3EvaluateDiscreteStates();
-    fmi3UpdateDiscreteStates(
-        discreteStatesNeedUpdate: *mut bool, terminateSimulation: *mut bool,
-        nominalsOfContinuousStatesChanged: *mut bool, valuesOfContinuousStatesChanged: *mut bool,
-        nextEventTimeDefined: *mut bool, nextEventTime: *mut f64
-    );
-    fmi3EnterContinuousTimeMode();
-    fmi3CompletedIntegratorStep(
-        noSetFMUStatePriorToCurrentPoint: bool, enterEventMode: *mut bool, terminateSimulation: *mut bool
-    );
-    fmi3SetTime(time: f64);
-    fmi3SetContinuousStates(continuousStates: *const f64, nContinuousStates: usize);
-    fmi3GetContinuousStateDerivatives(derivatives: *mut f64, nContinuousStates: usize);
-    fmi3GetEventIndicators(eventIndicators: *mut f64, nEventIndicators: usize);
-    fmi3GetContinuousStates(continuousStates: *mut f64, nContinuousStates: usize);
-    fmi3GetNominalsOfContinuousStates(nominals: *mut f64, nContinuousStates: usize);
-    fmi3GetNumberOfEventIndicators(nEventIndicators: *mut usize);
-    fmi3GetNumberOfContinuousStates(nContinuousStates: *mut usize);
-    fmi3GetOutputDerivatives(
-        valueReferences: *const fmi3ValueReference, nValueReferences: usize, orders: *const i32,
-        values: *mut f64, nValues: usize
-    );
-    fmi3ActivateModelPartition(clockReference: fmi3ValueReference, activationTime: f64);
+    status(state_exports::deserialize(instance, serializedState, size, state, "fmi3DeserializeFMUState"))
 }
