@@ -5,7 +5,7 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 
-use crate::guard::{resource_path_from_uri, slice, slice_mut, with_instance, Outcome};
+use crate::guard::{get_values, resource_path_from_uri, set_values, slice, with_instance, Outcome};
 use crate::instance::{Instance, Severity};
 use crate::state_exports;
 
@@ -188,12 +188,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    status(with_instance(c, "fmi2GetReal", |i| {
-        for (r, v) in slice(vr, nvr)?.iter().zip(slice_mut(value, nvr)?) {
-            *v = i.get_real(*r)?;
-        }
-        Ok(())
-    }))
+    status(get_values(c, "fmi2GetReal", (vr, nvr), (value, nvr), Instance::get_real))
 }
 
 #[no_mangle]
@@ -203,12 +198,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    status(with_instance(c, "fmi2SetReal", |i| {
-        for (r, v) in slice(vr, nvr)?.iter().zip(slice(value, nvr)?) {
-            i.set_real(*r, *v)?;
-        }
-        Ok(())
-    }))
+    status(set_values(c, "fmi2SetReal", (vr, nvr), (value, nvr), Instance::set_real))
 }
 
 #[no_mangle]
@@ -218,12 +208,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    status(with_instance(c, "fmi2GetBoolean", |i| {
-        for (r, v) in slice(vr, nvr)?.iter().zip(slice_mut(value, nvr)?) {
-            *v = i.get_boolean(*r)? as fmi2Boolean;
-        }
-        Ok(())
-    }))
+    status(get_values(c, "fmi2GetBoolean", (vr, nvr), (value, nvr), |i, r| Ok(i.get_boolean(r)? as fmi2Boolean)))
 }
 
 /// Setters and getters of types this FMU has no variables of.

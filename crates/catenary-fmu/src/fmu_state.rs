@@ -3,7 +3,7 @@
 
 use catenary_core::simulation::State;
 
-use crate::instance::Failure;
+use crate::phase::Failure;
 
 /// A snapshot of an instance: the simulation's state, the inputs and the divergence flag.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,7 +3,8 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::instance::{Failure, Instance, Severity};
+use crate::instance::Instance;
+use crate::phase::{Failure, Severity};
 
 /// How a call ended, before the version maps it to its status enum.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,6 +49,51 @@ pub unsafe fn with_instance(
             Outcome::Fatal
         }
     }
+}
+
+/// Writes the value of each of the `n_references` value references into `values` (`n_values`
+/// of them, FMI 3.0's check; FMI 2.0 passes the same count), read with `get`.
+///
+/// # Safety
+/// As [`with_instance`]; the arrays hold their counts of values.
+pub unsafe fn get_values<T>(
+    instance: *mut std::ffi::c_void,
+    what: &str,
+    (references, n_references): (*const u32, usize),
+    (values, n_values): (*mut T, usize),
+    get: impl Fn(&mut Instance, u32) -> Result<T, Failure>,
+) -> Outcome {
+    with_instance(instance, what, |i| {
+        if n_values != n_references {
+            return Err(format!("{n_values} values for {n_references} scalar variables"));
+        }
+        for (r, v) in slice(references, n_references)?.iter().zip(slice_mut(values, n_values)?) {
+            *v = get(i, *r)?;
+        }
+        Ok(())
+    })
+}
+
+/// Sets each of the `n_references` value references to its value in `values`, with `set`.
+///
+/// # Safety
+/// As [`get_values`].
+pub unsafe fn set_values<T: Copy>(
+    instance: *mut std::ffi::c_void,
+    what: &str,
+    (references, n_references): (*const u32, usize),
+    (values, n_values): (*const T, usize),
+    set: impl Fn(&mut Instance, u32, T) -> Result<(), Failure>,
+) -> Outcome {
+    with_instance(instance, what, |i| {
+        if n_values != n_references {
+            return Err(format!("{n_values} values for {n_references} scalar variables"));
+        }
+        for (r, v) in slice(references, n_references)?.iter().zip(slice(values, n_values)?) {
+            set(i, *r, *v)?;
+        }
+        Ok(())
+    })
 }
 
 /// `n` values at `pointer` as a slice (empty for n = 0, whatever the pointer).

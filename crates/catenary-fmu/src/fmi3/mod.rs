@@ -9,7 +9,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 
 mod unsupported;
 
-use crate::guard::{panic_text, slice, slice_mut, with_instance, Outcome};
+use crate::guard::{get_values, panic_text, set_values, with_instance, Outcome};
 use crate::instance::{Instance, Severity};
 use crate::state_exports;
 
@@ -230,15 +230,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3GetFloat64", |i| {
-        if nValues != nValueReferences {
-            return Err(format!("{nValues} values for {nValueReferences} scalar variables"));
-        }
-        for (r, v) in slice(valueReferences, nValueReferences)?.iter().zip(slice_mut(values, nValues)?) {
-            *v = i.get_real(*r)?;
-        }
-        Ok(())
-    }))
+    let (references, values) = ((valueReferences, nValueReferences), (values, nValues));
+    status(get_values(instance, "fmi3GetFloat64", references, values, Instance::get_real))
 }
 
 #[no_mangle]
@@ -249,15 +242,8 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3SetFloat64", |i| {
-        if nValues != nValueReferences {
-            return Err(format!("{nValues} values for {nValueReferences} scalar variables"));
-        }
-        for (r, v) in slice(valueReferences, nValueReferences)?.iter().zip(slice(values, nValues)?) {
-            i.set_real(*r, *v)?;
-        }
-        Ok(())
-    }))
+    let (references, values) = ((valueReferences, nValueReferences), (values, nValues));
+    status(set_values(instance, "fmi3SetFloat64", references, values, Instance::set_real))
 }
 
 #[no_mangle]
@@ -268,15 +254,8 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    status(with_instance(instance, "fmi3GetBoolean", |i| {
-        if nValues != nValueReferences {
-            return Err(format!("{nValues} values for {nValueReferences} scalar variables"));
-        }
-        for (r, v) in slice(valueReferences, nValueReferences)?.iter().zip(slice_mut(values, nValues)?) {
-            *v = i.get_boolean(*r)?;
-        }
-        Ok(())
-    }))
+    let (references, values) = ((valueReferences, nValueReferences), (values, nValues));
+    status(get_values(instance, "fmi3GetBoolean", references, values, Instance::get_boolean))
 }
 
 #[no_mangle]
