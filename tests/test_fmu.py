@@ -72,10 +72,11 @@ def test_prescribed_force_gives_the_native_run_bit_for_bit(fmus, fmi):
     for n in range(200):
         fmu.set("pantograph.force", force_at(n))
         fmu.step(n * dt, dt)
-        point = native.step(contact_force=force_at(n))
-        height, velocity, acceleration, force, position, _ = fmu.get(*OUTPUTS)
-        assert (height, velocity, acceleration, force, position) == (
-            point.height, point.velocity, point.acceleration, force_at(n), point.position), n
+        native.step(contact_force=force_at(n))
+        o = native.observe()
+        assert fmu.get(*OUTPUTS) == [
+            o["contact_point_height"], o["contact_point_height_rate"], o["contact_point_height_acceleration"],
+            force_at(n), o["pantograph_position"], o["support_uplift"][0]], n
     fmu.close()
 
 
@@ -223,3 +224,44 @@ def test_cli_export_fmu(tmp_path):
     bad = subprocess.run(["catenary-rt", "export-fmu", "paper-linear", "-o", str(tmp_path / "h.fmu"),
                           "--inputs", "head-motion"], capture_output=True, text=True)
     assert bad.returncode == 2 and "[pantograph]" in bad.stderr
+
+
+def test_the_fmu_runs_from_c_through_the_standard_headers(tmp_path):
+    """examples/c/fmu_step_time.c (the doStep benchmark) compiles against the standard's function
+    types, loads the FMU's binary with dlopen, and its heights equal the C API's bit for bit."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "fmu_step_time", Path(__file__).resolve().parents[1] / "tools" / "fmu_step_time.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    run = tool.run_c(tool.build_program(tmp_path), tool.unzipped_fmu(tmp_path), 1000)
+    assert run["same_heights"] is True and run["periods"] == 900
+    assert run["fmu_median_us"] > 0 and run["capi_median_us"] > 0
+
+
+def test_the_docs_hold_the_generated_variable_table():
+    from pathlib import Path
+
+    from catenary_rt.fmu import variables_markdown
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "fmu.md").read_text()
+    start = page.index("<!-- variables: generated -->\n") + len("<!-- variables: generated -->\n")
+    assert page[start:page.index("<!-- end of variables -->")] == variables_markdown()
+
+
+@pytest.mark.parametrize("fmi", VERSIONS)
+def test_the_description_lists_the_table(fmus, fmi):
+    from fmpy import read_model_description
+
+    from catenary_rt._native import core
+
+    described = {v.name: v for v in read_model_description(str(fmus[(fmi, "force")])).modelVariables}
+    for reference, name, causality, unit, _, mode in core().fmu_variables():
+        if mode == "head_motion" or (name == "time" and fmi == 2):
+            assert name not in described
+            continue
+        v = described[name]
+        assert (v.valueReference, v.causality) == (reference, causality)
+        assert (v.unit or "") == unit or (v.type == "Boolean" and unit == "")

@@ -72,3 +72,15 @@ def export_fmu(
         if os.path.exists(scratch):
             os.unlink(scratch)
     return path
+
+
+def variables_markdown() -> str:
+    """The FMU's variables as the Markdown table of docs/fmu.md (generated from the Rust table the
+    FMU and its modelDescription.xml are made from)."""
+    lines = ["| value reference | name | causality | unit | inputs | meaning |", "|---:|---|---|---|---|---|"]
+    for reference, name, causality, unit, description, mode in core().fmu_variables():
+        carried = {"": "both", "force": "force", "head_motion": "head motion"}[mode]
+        if name == "time":
+            carried = "both (FMI 3.0 only)"
+        lines.append(f"| {reference} | `{name}` | {causality} | {unit or '-'} | {carried} | {description} |")
+    return "\n".join(lines) + "\n"

@@ -33,6 +33,10 @@ pub struct Observation {
     /// d/dt and d^2/dt^2 of the contact-point displacement along the load path (m/s, m/s^2).
     pub contact_point_velocity: f64,
     pub contact_point_acceleration: f64,
+    /// d/dt and d^2/dt^2 of the contact-point height, static sag plus dynamic displacement, along
+    /// the load path (m/s, m/s^2): the wire's motion a pantograph head following it sees.
+    pub contact_point_height_rate: f64,
+    pub contact_point_height_acceleration: f64,
     /// Contact-wire dynamic displacement at supports (m), (widths.supports).
     pub support_uplift: Vec<f64>,
     /// The same at the support nearest the (leading) contact point (m).
@@ -59,6 +63,8 @@ impl Observation {
             contact_point_height: 0.0,
             contact_point_velocity: 0.0,
             contact_point_acceleration: 0.0,
+            contact_point_height_rate: 0.0,
+            contact_point_height_acceleration: 0.0,
             support_uplift: vec![0.0; w.supports],
             nearest_support_uplift: 0.0,
             dropper_force: vec![0.0; w.droppers],

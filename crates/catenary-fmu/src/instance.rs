@@ -354,8 +354,8 @@ impl Instance {
         let o = &b.observation;
         self.outputs = Outputs {
             height: o.contact_point_height,
-            velocity: o.contact_point_velocity,
-            acceleration: o.contact_point_acceleration,
+            velocity: o.contact_point_height_rate,
+            acceleration: o.contact_point_height_acceleration,
             contact_force: b.sim.contact_force(),
             position: o.pantograph_position,
             support_uplift: o.nearest_support_uplift,

@@ -94,6 +94,24 @@ fn fmu_files(py: Python<'_>, text: &str, inputs: &str, fmi_version: u32) -> PyRe
     Ok((files.model_description, files.scenario, files.options))
 }
 
+/// The FMU's variable table: (value reference, name, causality, unit, description, input mode or
+/// "" for both), in table order.
+#[pyfunction]
+fn fmu_variables() -> Vec<(u32, &'static str, String, &'static str, &'static str, &'static str)> {
+    use catenary_fmu::variables::{Carried, VARIABLES};
+    VARIABLES
+        .iter()
+        .map(|v| {
+            let mode = match v.carried {
+                Carried::Always => "",
+                Carried::With(catenary_fmu::InputMode::Force) => "force",
+                Carried::With(catenary_fmu::InputMode::HeadMotion) => "head_motion",
+            };
+            (v.value_reference, v.name, format!("{:?}", v.causality).to_lowercase(), v.unit, v.description, mode)
+        })
+        .collect()
+}
+
 /// Validates a scenario given as JSON (the same schema); returns normalised TOML.
 #[pyfunction]
 fn scenario_from_json(py: Python<'_>, json: &str) -> PyResult<String> {
@@ -142,6 +160,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(normalize_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(fmu_files, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu_variables, m)?)?;
     m.add_function(wrap_pyfunction!(signal_info, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_schema, m)?)?;
     m.add_function(wrap_pyfunction!(toml_value_from_json, m)?)?;

@@ -98,6 +98,8 @@ impl PyStepper {
         d.set_item("contact_point_height", o.contact_point_height)?;
         d.set_item("contact_point_velocity", o.contact_point_velocity)?;
         d.set_item("contact_point_acceleration", o.contact_point_acceleration)?;
+        d.set_item("contact_point_height_rate", o.contact_point_height_rate)?;
+        d.set_item("contact_point_height_acceleration", o.contact_point_height_acceleration)?;
         d.set_item("support_uplift", array(py, &o.support_uplift))?;
         d.set_item("dropper_force", array(py, &o.dropper_force))?;
         d.set_item("dropper_slack", array(py, &o.dropper_slack))?;

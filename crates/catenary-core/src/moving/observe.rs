@@ -60,6 +60,9 @@ impl Simulation for MovingSimulation {
         out.contact_point_height = out.contact_point_displacement + m.statics.displacement(Wire::Contact, x);
         out.contact_point_velocity = g.dot(&st.velocity);
         out.contact_point_acceleration = g.dot(&st.acceleration);
+        let motion = self.contact_wire_motion();
+        out.contact_point_height_rate = motion.velocity;
+        out.contact_point_height_acceleration = motion.acceleration;
         // Contact wire at the mast nearest the pantograph.
         let l = m.span_length;
         let mast = (x / l).round() * l - m.load.speed * st.time;

@@ -35,6 +35,10 @@ impl Simulation for RestingSimulation {
         out.contact_point_acceleration = g.dot(&dynamics.acceleration)
             + 2.0 * v * slope.dot(&dynamics.velocity)
             + v * v * curvature.dot(&dynamics.displacement);
+        // The static sag's rates along the path: v w_s' and v^2 w_s''.
+        out.contact_point_height_rate = out.contact_point_velocity + v * slope.dot(&m.statics.displacement);
+        out.contact_point_height_acceleration =
+            out.contact_point_acceleration + v * v * curvature.dot(&m.statics.displacement);
         for (u, &node) in out.support_uplift.iter_mut().zip(&m.structure.mast_nodes) {
             *u = dynamics.displacement[mesh.displacement_dof(node, Wire::Contact)];
         }
