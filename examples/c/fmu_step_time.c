@@ -14,6 +14,7 @@
  * does all of this.) Prints one JSON object: median and p99.9 of both periods (us), and the checks
  * that both runs gave the same heights bit for bit. Exit status 0 when they did. */
 #include <catenary.h>
+#include "timing.h"
 #include <fmi3FunctionTypes.h>
 
 #include <dlfcn.h>
@@ -23,17 +24,6 @@
 #include <time.h>
 
 #define BLOCK 500
-
-static double now_us(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
-}
-
-static int compare(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static double quantile(double *sorted, long n, double p) { return sorted[(long)((n - 1) * p + 0.5)]; }
 
@@ -166,8 +156,8 @@ int main(int argc, char **argv) {
 
     /* The first tenth is warm-up (caches, page faults), as in the Rust benchmarks. */
     long warm = periods / 10, n = periods - warm;
-    qsort(fmu_us + warm, n, sizeof(double), compare);
-    qsort(capi_us + warm, n, sizeof(double), compare);
+    qsort(fmu_us + warm, n, sizeof(double), compare_doubles);
+    qsort(capi_us + warm, n, sizeof(double), compare_doubles);
     printf("{\"periods\": %ld, \"time_step\": %.17g, \"fmu_median_us\": %.3f, \"fmu_p999_us\": %.3f, "
            "\"capi_median_us\": %.3f, \"capi_p999_us\": %.3f, \"same_heights\": %s}\n",
            n, dt, quantile(fmu_us + warm, n, 0.5), quantile(fmu_us + warm, n, 0.999), quantile(capi_us + warm, n, 0.5),

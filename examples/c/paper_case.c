@@ -7,6 +7,7 @@
  *
  * Prints one JSON object on stdout. Exit status 0 when every check held. */
 #include <catenary.h>
+#include "timing.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -23,17 +24,6 @@ static int check(CatenaryStatus status, const char *what) {
         return 0;
     }
     return 1;
-}
-
-static double now_us(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
-}
-
-static int compare(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 int main(int argc, char **argv) {
@@ -84,7 +74,7 @@ int main(int argc, char **argv) {
     int named = refused == CATENARY_STATUS_SCENARIO_ERROR && bad == NULL && strstr(message, "catenary") != NULL;
     int nan_refused = catenary_set_contact_force(sim, NAN) == CATENARY_STATUS_INVALID_ARGUMENT;
 
-    qsort(times, steps, sizeof(double), compare);
+    qsort(times, steps, sizeof(double), compare_doubles);
     uint64_t bits;
     memcpy(&bits, &heights[steps - 1], sizeof bits);
     printf("{\"steps\": %ld, \"time_step_s\": %g, \"final_height_m\": %.17g, \"final_height_bits\": \"%016llx\", "
