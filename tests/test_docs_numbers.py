@@ -160,7 +160,7 @@ def test_the_architecture_page_names_every_source_file():
     page = (ROOT / "docs" / "architecture.md").read_text()
     named = set(re.findall(r"`([\w/]+\.(?:rs|py|pyi))`", page))
     roots = {"crates/catenary-core/src": "*.rs", "crates/catenary-hil/src": "*.rs", "crates/catenary-py/src": "*.rs",
-             "crates/catenary-capi/src": "*.rs", "python/catenary_rt": "*.py*"}
+             "crates/catenary-capi/src": "*.rs", "crates/catenary-fmu/src": "*.rs", "python/catenary_rt": "*.py*"}
     missing = []
     for folder, pattern in roots.items():
         for path in sorted((ROOT / folder).rglob(pattern)):

@@ -132,3 +132,37 @@ def automatic(label: str) -> TerminalProgress | NotebookProgress | None:
     if sys.stderr is not None and sys.stderr.isatty():
         return TerminalProgress(label)
     return None
+
+
+class PointsProgress:
+    """Progress of a study: ``(done, total, failed)``, shown by a step-style display whose label
+    carries the failed count (points done, failed, and the display's time left)."""
+
+    def __init__(self, label: str, display: TerminalProgress | NotebookProgress) -> None:
+        self.label, self.display = label, display
+        self._failed = 0
+
+    def __call__(self, done: int, total: int, failed: int) -> None:
+        if failed != self._failed:
+            self._failed = failed
+            self.display.label = f"{self.label} ({failed} failed)"
+            task = getattr(self.display, "_task", None)
+            bar = getattr(self.display, "_progress", None)
+            if bar is not None and task is not None:
+                bar.update(task, description=self.display.label)
+        self.display(done, total)
+
+    def close(self) -> None:
+        self.display.close()
+
+
+def points_progress(label: str, enabled: bool | None = None) -> PointsProgress | None:
+    """A study's progress: in a notebook, on a terminal, or (``enabled=True``, the command line)
+    plain lines on stderr when it is not a terminal; None when nothing is to be shown."""
+    if enabled is False:
+        return None
+    if in_notebook():
+        return PointsProgress(label, NotebookProgress(label, unit="points"))
+    if enabled or (sys.stderr is not None and sys.stderr.isatty()):
+        return PointsProgress(label, TerminalProgress(label, unit="points"))
+    return None

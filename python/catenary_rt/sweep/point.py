@@ -1,0 +1,73 @@
+"""One point of a study, as a worker runs it: the scenario (base text plus the point's overrides)
+simulated to its end, reduced to the study's per-point figures. Plain data in and out, so that
+Dask ships it to worker processes; the same function runs the sequential loop, so a cluster and a
+loop give the same numbers."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+#: Contact-force statistics per pantograph (contact.ContactStatistics' fields, with their units).
+CONTACT_FIGURES = (
+    "mean_contact_force_N",
+    "standard_deviation_N",
+    "statistical_maximum_N",
+    "statistical_minimum_N",
+    "actual_maximum_N",
+    "actual_minimum_N",
+    "maximum_support_uplift_mm",
+    "loss_of_contact_percent",
+)
+
+#: Window of the contact statistics (line positions, m) from a point's scenario data, or None for
+#: the default (contact.default_window).
+WindowRule = Callable[[dict], tuple[float, float]]
+
+
+def run_point(
+    text: str,
+    base_overrides: tuple[tuple[str, str], ...],
+    overrides: dict[str, Any],
+    series: tuple[str, ...] = (),
+    window: WindowRule | None = None,
+) -> dict[str, Any]:
+    """Simulates one point; never raises for the model's sake: a failure is the result's
+    ``status`` ("diverged", "failed") with its ``error``."""
+    from ..errors import CatenaryError
+    from ..scenario import Scenario
+    from ..simulate import simulate
+
+    started = time.perf_counter()
+    out: dict[str, Any] = {"status": "failed", "error": "", "steps": 0, "wall_time_s": 0.0,
+                           "step_time_us_median": float("nan"), "maximum_support_uplift_m": float("nan"),
+                           "contact": [], "series": {}}
+    try:
+        scenario = Scenario(text, base_overrides).with_overrides(overrides)
+        result = simulate(scenario, progress=False, check=False)
+    except CatenaryError as err:
+        out["error"] = f"{type(err).__name__}: {err}"
+        out["wall_time_s"] = time.perf_counter() - started
+        return out
+    summary = result.summary()
+    out["status"] = "complete" if result.complete else result.status
+    out["error"] = result.failure or ""
+    out["steps"] = summary["steps"]
+    out["step_time_us_median"] = summary["step_time_us_median"]
+    if "support_uplift" in result.signals and result.time.size:
+        uplift = np.asarray(result.signals["support_uplift"], dtype=float)
+        finite = uplift[np.isfinite(uplift)]
+        out["maximum_support_uplift_m"] = float(finite.max()) if finite.size else float("nan")
+    if result.complete:
+        statistics = result.pantograph_contact_statistics(window(result.scenario_data()) if window else None)
+        out["contact"] = [{k: float(s[k]) for k in CONTACT_FIGURES} if "unavailable" not in s else {}
+                          for s in statistics]
+    out["series"] = {name: np.asarray(result.signals[name], dtype=float) for name in series
+                     if name in result.signals}
+    if series:
+        out["series"]["time"] = np.asarray(result.time, dtype=float)
+    out["wall_time_s"] = time.perf_counter() - started
+    return out
