@@ -130,3 +130,16 @@ def test_ex04_full_run_matches_the_page(tmp_path):
     # The moving model is as calm as the resting one; average acceleration chatters by > 10x.
     assert calm["switches_per_s"] < 1.5 * resting["switches_per_s"]
     assert chattering["switches_per_s"] > 10 * calm["switches_per_s"]
+
+
+def test_ex07_speed_sweep(tmp_path):
+    rows = load("ex07_speed_sweep").main(quick=True, figure_dir=tmp_path, store=tmp_path / "study.zarr", workers=2)
+    # Golden numbers of the quick study (deterministic: 0.1 %).
+    assert rows[(320.0, 130.0)]["sigma_N"] == pytest.approx(44.09, rel=1e-3)
+    assert rows[(200.0, 100.0)]["max_N"] == pytest.approx(171.44, rel=1e-3)
+    # What the study shows: sigma grows with speed, and a higher uplift raises the maximum.
+    for force in (100.0, 130.0):
+        assert rows[(200.0, force)]["sigma_N"] < rows[(320.0, force)]["sigma_N"]
+    for speed in (200.0, 260.0, 320.0):
+        assert rows[(speed, 100.0)]["max_N"] < rows[(speed, 130.0)]["max_N"]
+    assert (tmp_path / "speed_sweep.png").exists()

@@ -1,7 +1,8 @@
 """EN 50318 validation report: ``python tools/en50318_report.py [--quick] [--out DIR]``.
 
 Writes ``docs/validation/en50318.md`` with its figures and ``en50318.json`` (every number in the
-page). Sections: the reference results at 250 and 300 km/h against the ranges; a sensitivity table
+page). The sensitivity and convergence runs are one parameter study (``catenary_rt.sweep``, on a
+local Dask cluster, stored in ``out/en50318-study.zarr`` and resumed from it if interrupted). Sections: the reference results at 250 and 300 km/h against the ranges; a sensitivity table
 over the uncertain inputs (each alternative changes one input of the preset, nothing is tuned); the
 mesh and time-step convergence of the statistics; the moving-frame model against the resting frame
 with the same pantograph; the wall time of the 300 km/h run. Takes about ten minutes on one core.
@@ -20,6 +21,7 @@ import numpy as np
 from catenary_rt.contact import ContactStatistics, contact_statistics, lowpass
 from catenary_rt.result import Result
 from catenary_rt.scenario import Scenario
+from catenary_rt.sweep import sweep
 from catenary_rt.validation import en50318
 
 #: The repository's docs (this script is the lab's, not installed).
@@ -76,15 +78,8 @@ STATISTICS = list(en50318.RANGES)
 
 
 def _run(speed: int, alternative: Alternative, quick: bool) -> tuple[Result, ContactStatistics]:
-    overrides = dict(alternative.overrides)
-    span = alternative.span
-    lo, hi = alternative.window_spans[0] * span, alternative.window_spans[1] * span
-    end = hi + span
-    if quick:
-        overrides.update({"mesh.target_element_length": 0.5, "integrator.time_step": 0.001})
-    overrides["integrator.duration"] = end / (speed / 3.6)
-    result = en50318.simulate(en50318.scenario(speed, **overrides))
-    return result, contact_statistics(result, (lo, hi))
+    result = en50318.simulate(Scenario.builtin(en50318.PRESET).with_overrides(_overrides(speed, alternative, quick)))
+    return result, contact_statistics(result, _window(alternative))
 
 
 def _verdicts(stats: ContactStatistics, speed: int) -> dict:
@@ -143,7 +138,62 @@ def _fmt(value: float) -> str:
     return f"{value:.1f}" if abs(value) >= 10 else f"{value:.2f}"
 
 
-def build(quick: bool = False, out: Path = DOCS) -> dict:
+CONVERGENCE_FIGURES = ("mean_contact_force_N", "standard_deviation_N", "actual_maximum_N", "maximum_support_uplift_mm")
+
+
+class _Figures:
+    """A study point's contact statistics as ``en50318.rows`` reads them."""
+
+    def __init__(self, figures: dict) -> None:
+        self.figures = figures
+
+    def as_dict(self) -> dict:
+        return self.figures
+
+
+def _window(alternative: Alternative) -> tuple[float, float]:
+    """The masts bounding an alternative's evaluated spans (240-360 m for the preset)."""
+    return alternative.window_spans[0] * alternative.span, alternative.window_spans[1] * alternative.span
+
+
+def _overrides(speed: int, alternative: Alternative, quick: bool) -> dict:
+    """The scenario keys of one alternative at one speed, run to one span past its window."""
+    overrides = dict(alternative.overrides)
+    end = alternative.window_spans[1] * alternative.span + alternative.span
+    if quick:
+        overrides.update({"mesh.target_element_length": 0.5, "integrator.time_step": 0.001})
+    overrides.update({"load.speed": speed / 3.6, "integrator.duration": end / (speed / 3.6)})
+    return overrides
+
+
+def _study_cases(quick: bool) -> tuple[dict[str, dict], dict[str, tuple[float, float]], list[str]]:
+    """The sensitivity's and the convergence's points, "label @ speed" -> scenario overrides, and
+    each one's window; the convergence levels: element length and time step halved together from
+    the preset (and doubled, for the trend)."""
+    cases, windows = {}, {}
+    for alt in ALTERNATIVES[1:]:
+        for speed in en50318.SPEEDS_KMH:
+            cases[f"{alt.label} @ {speed}"] = _overrides(speed, alt, quick)
+            windows[f"{alt.label} @ {speed}"] = _window(alt)
+    base_h, base_dt = (0.5, 0.001) if quick else (0.25, 0.0005)
+    levels = []
+    for factor in (2.0, 1.0, 0.5):
+        h, dt = base_h * factor, base_dt * factor
+        level = f"{h:g} m, {1e3 * dt:g} ms"
+        levels.append(level)
+        for speed in en50318.SPEEDS_KMH:
+            overrides = _overrides(speed, ALTERNATIVES[0], False)
+            overrides.update({"mesh.target_element_length": h, "integrator.time_step": dt})
+            cases[f"{level} @ {speed}"] = overrides
+            windows[f"{level} @ {speed}"] = _window(ALTERNATIVES[0])
+    return cases, windows, levels
+
+
+#: The study's store (git ignores out/): an interrupted report resumes from it.
+STUDY = Path(__file__).resolve().parents[1] / "out" / "en50318-study.zarr"
+
+
+def build(quick: bool = False, out: Path = DOCS, workers: int | None = None, study_store: Path = STUDY) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     from datetime import date
 
@@ -169,28 +219,24 @@ def build(quick: bool = False, out: Path = DOCS) -> dict:
         }
     _plot_contact_force(results, out / "en50318_contact_force.png")
     _plot_uplift(results, out / "en50318_support_uplift.png")
-    # 2. Sensitivity.
+    # 2. Sensitivity and 3. convergence: one study on Dask (catenary_rt.sweep), a case per
+    # alternative or level and speed, stored in out/en50318-study.zarr (resumed if interrupted).
+    study_cases, windows, convergence_labels = _study_cases(quick)
+    study = sweep(Scenario.builtin(en50318.PRESET), cases=study_cases, store=study_store, window=windows,
+                  workers=workers)
+    figures = {label: {f: float(study[f].sel(case=label, pantograph=0)) for f in STATISTICS} for label in study_cases}
+    failed = [label for label in study_cases if str(study["status"].sel(case=label).values) != "complete"]
+    if failed:
+        raise RuntimeError(f"study points failed: {failed} (their errors are in {study_store})")
     for alt in ALTERNATIVES[1:]:
         data["sensitivity"][alt.label] = {"provenance": alt.provenance}
         for speed in en50318.SPEEDS_KMH:
-            _, stats = _run(speed, alt, quick)
-            data["sensitivity"][alt.label][str(speed)] = _verdicts(stats, speed)
-    # 3. Convergence: element length and time step halved together (and doubled, for the trend).
+            data["sensitivity"][alt.label][str(speed)] = _verdicts(_Figures(figures[f"{alt.label} @ {speed}"]), speed)
     for speed in en50318.SPEEDS_KMH:
-        levels = {}
-        base_h, base_dt = (0.5, 0.001) if quick else (0.25, 0.0005)
-        for factor in (2.0, 1.0, 0.5):
-            h, dt = base_h * factor, base_dt * factor
-            scenario = en50318.scenario(speed, **{"mesh.target_element_length": h, "integrator.time_step": dt})
-            r = en50318.simulate(scenario)
-            s = contact_statistics(r, en50318.EVALUATION_WINDOW_M)
-            levels[f"{h:g} m, {1e3 * dt:g} ms"] = {
-                "mean_contact_force_N": s.mean_contact_force_N,
-                "standard_deviation_N": s.standard_deviation_N,
-                "actual_maximum_N": s.actual_maximum_N,
-                "maximum_support_uplift_mm": s.maximum_support_uplift_mm,
-            }
-        data["convergence"][str(speed)] = levels
+        data["convergence"][str(speed)] = {
+            level: {k: figures[f"{level} @ {speed}"][k] for k in CONVERGENCE_FIGURES}
+            for level in convergence_labels
+        }
     # 4. Moving frame vs resting frame, same pantograph, same catenary.
     for speed in en50318.SPEEDS_KMH:
         extra = {"mesh.target_element_length": 0.5, "integrator.time_step": 0.001} if quick else {}
@@ -327,8 +373,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="coarse mesh and step (for tests; not the published page)")
     parser.add_argument("--out", type=Path, default=DOCS)
+    parser.add_argument("--workers", type=int, default=None, help="local Dask workers (default: one per core)")
+    parser.add_argument("--study", type=Path, default=STUDY, help="the sensitivity and convergence study's Zarr store")
     args = parser.parse_args()
-    build(quick=args.quick, out=args.out)
+    build(quick=args.quick, out=args.out, workers=args.workers, study_store=args.study)
     print(f"wrote {args.out / 'en50318.md'}")
 
 

@@ -58,6 +58,18 @@ def _series_shapes(scenarios: list[Scenario], series: tuple[str, ...]) -> dict[s
     return shapes
 
 
+def _windows(window: WindowRule | None, plan: Plan, scenarios: list[Scenario]) -> list[tuple[float, float] | None]:
+    """Each point's contact-statistics window, resolved here (the workers get numbers)."""
+    if window is None or isinstance(window, tuple):
+        return [window] * len(plan.points)
+    if isinstance(window, dict):
+        labels = plan.dimensions.get(plans.CASE_DIMENSION)
+        if labels is None or set(window) != set(labels):
+            raise ValueError("a window per case needs a study of cases and one window for every case label")
+        return [tuple(window[labels[p.index[0]]]) for p in plan.points]
+    return [tuple(window(s.data)) for s in scenarios]
+
+
 def _client(client: Any, scheduler: str | None, workers: int | None):
     """(client, whether we own it): the given one, one connected to ``scheduler``, or a
     LocalCluster of worker processes, one per core (or ``workers``), one thread each."""
@@ -85,6 +97,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
     pantographs = max(int(s.data.get("pantograph", {}).get("count", 1)) if "pantograph" in s.data else 0
                       for s in scenarios)
     shapes = _series_shapes(scenarios, tuple(series))
+    windows = _windows(window, plan, scenarios)
     pending = pending_points(store, plan, base.toml, shapes)
     # The engine before the store: an unreachable scheduler leaves nothing behind.
     engine, owned = _client(client, scheduler, workers) if pending else (None, False)
@@ -103,13 +116,13 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
             futures = {}
             for i in pending:
                 point = plan.points[i]
-                future = engine.submit(run_point, base.text, base.overrides, point.overrides, tuple(series), window,
+                future = engine.submit(run_point, base.text, base.overrides, point.overrides, tuple(series), windows[i],
                                        pure=False, key=f"catenary-point-{i}-{time.time_ns()}")
                 futures[future] = point
             for future in as_completed(futures):
                 point = futures[future]
                 if future.status == "error":
-                    result = {"status": "failed", "error": f"worker: {future.exception()!r}", "steps": 0,
+                    result = {"status": "failed", "error": f"worker: {future.exception()!r}", "warnings": "", "steps": 0,
                               "wall_time_s": float("nan"), "step_time_us_median": float("nan"),
                               "maximum_support_uplift_m": float("nan"), "contact": [], "series": {}}
                 else:
@@ -149,8 +162,9 @@ def sweep(base: Scenario | str, vary: dict[str, Any] | None = None, *, store: st
     - ``store``: the Zarr store; an existing one of the same study is resumed (only pending points
       run), one of another study refused (``StoreMismatchError``).
     - ``series``: signals to keep as time series (same number of steps at every point).
-    - ``window``: function of a point's scenario data giving the contact statistics' window
-      (line positions, m); default ``contact.default_window``.
+    - ``window``: the contact statistics' window (line positions, m): a pair for every point, a
+      function of a point's scenario data, or (with ``cases``) a dict label -> pair; default
+      ``contact.default_window``.
     - ``client``: a ``distributed.Client``; or ``scheduler="tcp://HOST:PORT"``; or neither, for a
       LocalCluster of ``workers`` processes (default: one per core).
 

@@ -6,6 +6,7 @@ loop give the same numbers."""
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -23,9 +24,9 @@ CONTACT_FIGURES = (
     "loss_of_contact_percent",
 )
 
-#: Window of the contact statistics (line positions, m) from a point's scenario data, or None for
-#: the default (contact.default_window).
-WindowRule = Callable[[dict], tuple[float, float]]
+#: The contact statistics' window (line positions, m): one for every point, a function of a
+#: point's scenario data, or (a study of cases) one per case label; None: contact.default_window.
+WindowRule = tuple[float, float] | Callable[[dict], tuple[float, float]] | dict[str, tuple[float, float]]
 
 
 def run_point(
@@ -33,7 +34,7 @@ def run_point(
     base_overrides: tuple[tuple[str, str], ...],
     overrides: dict[str, Any],
     series: tuple[str, ...] = (),
-    window: WindowRule | None = None,
+    window: tuple[float, float] | None = None,
 ) -> dict[str, Any]:
     """Simulates one point; never raises for the model's sake: a failure is the result's
     ``status`` ("diverged", "failed") with its ``error``."""
@@ -42,12 +43,16 @@ def run_point(
     from ..simulate import simulate
 
     started = time.perf_counter()
-    out: dict[str, Any] = {"status": "failed", "error": "", "steps": 0, "wall_time_s": 0.0,
+    out: dict[str, Any] = {"status": "failed", "error": "", "warnings": "", "steps": 0, "wall_time_s": 0.0,
                            "step_time_us_median": float("nan"), "maximum_support_uplift_m": float("nan"),
                            "contact": [], "series": {}}
     try:
-        scenario = Scenario(text, base_overrides).with_overrides(overrides)
-        result = simulate(scenario, progress=False, check=False)
+        # The scenario's warnings (a speed near the wave speed) are the point's, kept in the store.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            scenario = Scenario(text, base_overrides).with_overrides(overrides)
+            result = simulate(scenario, progress=False, check=False)
+        out["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
     except CatenaryError as err:
         out["error"] = f"{type(err).__name__}: {err}"
         out["wall_time_s"] = time.perf_counter() - started
@@ -62,7 +67,7 @@ def run_point(
         finite = uplift[np.isfinite(uplift)]
         out["maximum_support_uplift_m"] = float(finite.max()) if finite.size else float("nan")
     if result.complete:
-        statistics = result.pantograph_contact_statistics(window(result.scenario_data()) if window else None)
+        statistics = result.pantograph_contact_statistics(window)
         out["contact"] = [{k: float(s[k]) for k in CONTACT_FIGURES} if "unavailable" not in s else {}
                           for s in statistics]
     out["series"] = {name: np.asarray(result.signals[name], dtype=float) for name in series

@@ -55,6 +55,7 @@ def skeleton(plan: Plan, base_toml: str, pantographs: int, series: dict[str, tup
     data: dict[str, Any] = {
         "status": (dims, np.full(shape, PENDING, dtype=f"<U{STATUS_WIDTH}"), {"long_name": "point status"}),
         "error": (dims, np.full(shape, "", dtype=f"<U{ERROR_WIDTH}"), {"long_name": "why the point failed"}),
+        "warnings": (dims, np.full(shape, "", dtype=f"<U{ERROR_WIDTH}"), {"long_name": "the point's scenario warnings"}),
     }
     for name, (unit, meaning) in POINT_FIGURES.items():
         fill = np.zeros(shape, dtype=np.int64) if name == "steps" else np.full(shape, np.nan)
@@ -131,5 +132,6 @@ def write_point(path: Path, plan: Plan, index: tuple[int, ...], result: dict[str
     xr.Dataset(figures).to_zarr(path, region=region, zarr_format=2)
     error = result["error"][:ERROR_WIDTH]
     xr.Dataset({"error": (dims, np.full(one, error, dtype=f"<U{ERROR_WIDTH}")),
+                "warnings": (dims, np.full(one, result.get("warnings", "")[:ERROR_WIDTH], dtype=f"<U{ERROR_WIDTH}")),
                 "status": (dims, np.full(one, result["status"], dtype=f"<U{STATUS_WIDTH}"))}).to_zarr(
         path, region=region, zarr_format=2)
