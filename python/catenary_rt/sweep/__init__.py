@@ -18,7 +18,7 @@ from ..scenario import Scenario
 from . import plan as plans
 from .plan import Plan, cases, grid, parse_spec, samples
 from .point import WindowRule, run_point
-from .store import StoreMismatchError, create, pending_points, write_point
+from .store import StoreMismatchError, Writer, create, pending_points
 
 __all__ = ["Plan", "StoreMismatchError", "SweepSummary", "cases", "grid", "parse_spec", "run_plan", "samples", "sweep"]
 
@@ -110,6 +110,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
         bar(done, len(plan.points), failed)
     if pending:
         owner = engine if owned else None
+        writer = Writer(store, plan, max(pantographs, 1), shapes)
         try:
             from distributed import as_completed
 
@@ -127,7 +128,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
                               "maximum_support_uplift_m": float("nan"), "contact": [], "series": {}}
                 else:
                     result = future.result()
-                write_point(store, plan, point.index, result, max(pantographs, 1), shapes)
+                writer.write(point.index, result)
                 summary["computed"] += 1
                 done += 1
                 failed += result["status"] != "complete"

@@ -104,34 +104,35 @@ def create(path: Path, plan: Plan, base_toml: str, pantographs: int, series: dic
         skeleton(plan, base_toml, pantographs, series).to_zarr(path, mode="w-", zarr_format=2, consolidated=True)
 
 
-def write_point(path: Path, plan: Plan, index: tuple[int, ...], result: dict[str, Any], pantographs: int,
-                series: dict[str, tuple[int, ...]]) -> None:
-    """Writes one finished point: its figures, then its status."""
-    import xarray as xr
+class Writer:
+    """Writes finished points into an existing store, through zarr directly (each point its own
+    chunks: nothing to merge, nothing rewritten); its figures first, its status last."""
 
-    dims = tuple(plan.dimensions)
-    one = (1,) * len(dims)
-    region = {d: slice(i, i + 1) for d, i in zip(dims, index)}
-    figures: dict[str, Any] = {}
-    for name in POINT_FIGURES:
-        figures[name] = (dims, np.full(one, result[name], dtype=np.int64 if name == "steps" else float))
-    contact = result["contact"]
-    for figure in CONTACT_FIGURES:
-        values = np.full(one + (pantographs,), np.nan)
-        for j, stats in enumerate(contact[:pantographs]):
-            values[..., j] = stats.get(figure, np.nan)
-        figures[figure] = (dims + ("pantograph",), values)
-    for name, sample_shape in series.items():
-        values = np.full(one + sample_shape, np.nan)
-        got = result["series"].get(name)
-        if got is not None:
-            got = got.reshape((got.shape[0],) + sample_shape[1:])[: sample_shape[0]]
-            values[(0,) * len(dims) + (slice(0, got.shape[0]),)] = got
-        extra = tuple(f"{name}_{axis}" for axis in ("sample", "channel")[: len(sample_shape)])
-        figures[f"series_{name}"] = (dims + extra, values)
-    xr.Dataset(figures).to_zarr(path, region=region, zarr_format=2)
-    error = result["error"][:ERROR_WIDTH]
-    xr.Dataset({"error": (dims, np.full(one, error, dtype=f"<U{ERROR_WIDTH}")),
-                "warnings": (dims, np.full(one, result.get("warnings", "")[:ERROR_WIDTH], dtype=f"<U{ERROR_WIDTH}")),
-                "status": (dims, np.full(one, result["status"], dtype=f"<U{STATUS_WIDTH}"))}).to_zarr(
-        path, region=region, zarr_format=2)
+    def __init__(self, path: Path, plan: Plan, pantographs: int, series: dict[str, tuple[int, ...]]) -> None:
+        import zarr
+
+        group = zarr.open_group(str(path), mode="r+", zarr_format=2)
+        # The arrays opened once (each opening reads its metadata).
+        self.arrays = {name: array for name, array in group.arrays()}
+        self.pantographs, self.series = pantographs, series
+
+    def write(self, index: tuple[int, ...], result: dict[str, Any]) -> None:
+        g = self.arrays
+        for name in POINT_FIGURES:
+            g[name][index] = result[name]
+        contact = result["contact"]
+        for figure in CONTACT_FIGURES:
+            values = np.full(self.pantographs, np.nan)
+            for j, stats in enumerate(contact[: self.pantographs]):
+                values[j] = stats.get(figure, np.nan)
+            g[figure][index] = values
+        for name, sample_shape in self.series.items():
+            values = np.full(sample_shape, np.nan)
+            got = result["series"].get(name)
+            if got is not None:
+                got = got.reshape((got.shape[0],) + sample_shape[1:])[: sample_shape[0]]
+                values[: got.shape[0]] = got
+            g[f"series_{name}"][index] = values
+        g["warnings"][index] = result.get("warnings", "")[:ERROR_WIDTH]
+        g["error"][index] = result["error"][:ERROR_WIDTH]
+        g["status"][index] = result["status"]
