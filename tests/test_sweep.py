@@ -191,3 +191,16 @@ def test_the_store_reads_with_xarray_alone(tmp_path):
             "'name = \"paper-linear\"' in ds.attrs['base_scenario'])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "(2, 41) m True"
+
+
+def test_random_samples_through_the_command_line(tmp_path):
+    """--samples: one dimension `sample`, each varied key a coordinate along it, set by the seed."""
+    args = ["catenary-rt", "sweep", "paper-linear", "--set", "integrator.duration=0.05", "--vary", "load.force=80:120",
+            "--vary", "load.speed=50,60", "--samples", "3", "--seed", "11", "--workers", "1", "--quiet"]
+    for name in ("a", "b"):
+        subprocess.run([*args, "-o", str(tmp_path / f"{name}.zarr")], capture_output=True, text=True, check=True)
+    a, b = (xr.open_zarr(tmp_path / f"{n}.zarr", consolidated=True).load() for n in "ab")
+    assert a.sizes["sample"] == 3 and set(a["load.speed"].values) <= {50, 60}
+    assert np.all((a["load.force"].values >= 80) & (a["load.force"].values < 120))
+    assert a["load.force"].values.tobytes() == b["load.force"].values.tobytes(), "the seed sets the samples"
+    assert list(a["status"].values) == ["complete"] * 3

@@ -97,7 +97,7 @@ def main() -> None:
          med("fmu_p999_us", "c")),
         ("C API period: set force, catenary_step, catenary_observe (from C)", med("capi_median_us", "c"),
          med("capi_p999_us", "c")),
-        ("Rust: Simulation::step and Simulation::observe (frame_median observe, no FFI)",
+        ("Rust: Simulation::step and observe_contact_point (frame_median observe, no FFI)",
          med("median_us", "rust_observe"), med("p999_us", "rust_observe")),
         ("Rust: Simulation::step alone (frame_median)", med("median_us", "rust"), med("p999_us", "rust")),
     ]

@@ -2,7 +2,7 @@
 //! for comparing two builds side by side: the same file builds against any commit that has
 //! `run::build` and the `Simulation` trait.
 //! Arguments: built-in name, steps, then `key=value` overrides, and `observe` to time each step
-//! with the observation of every output after it (what a co-simulation period does). Prints one
+//! with the contact point's observation after it (what a co-simulation period reads). Prints one
 //! JSON line.
 use catenary_core::run::build;
 use catenary_core::scenario::builtin;
@@ -32,7 +32,7 @@ fn main() {
         let t0 = std::time::Instant::now();
         sim.step().expect("step");
         if observe {
-            sim.observe(&mut observation);
+            sim.observe_contact_point(&mut observation);
         }
         times.push(t0.elapsed().as_secs_f64() * 1e6);
     }

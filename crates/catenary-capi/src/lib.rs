@@ -247,7 +247,7 @@ pub unsafe extern "C" fn catenary_observe(sim: *mut CatenarySimulation, out: *mu
     guard(|| {
         let s = get_mut(sim, "sim")?;
         let out = get_mut(out, "out")?;
-        s.sim.observe(&mut s.observation);
+        s.sim.observe_contact_point(&mut s.observation);
         let o = &s.observation;
         *out = CatenaryOutputs {
             time: o.time,

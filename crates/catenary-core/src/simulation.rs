@@ -148,6 +148,9 @@ pub trait Simulation: Send + Sync {
     fn output_widths(&self) -> OutputWidths;
     /// Writes the current outputs. Allocates nothing.
     fn observe(&self, out: &mut Observation);
+    /// Writes the current outputs except the droppers' (which `observe` adds): the contact point,
+    /// the supports and the pantographs, what a co-simulation period reads. Allocates nothing.
+    fn observe_contact_point(&self, out: &mut Observation);
     fn active_set(&self) -> ActiveSetStatistics;
     fn describe(&self) -> ModelDescription;
     /// Matrices and integrator of the dynamic system (allocates).

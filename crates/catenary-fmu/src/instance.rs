@@ -350,7 +350,7 @@ impl Instance {
     /// The outputs from the simulation now. Allocates nothing.
     fn observe(&mut self) {
         let Some(b) = self.built.as_mut() else { return };
-        b.sim.observe(&mut b.observation);
+        b.sim.observe_contact_point(&mut b.observation);
         let o = &b.observation;
         self.outputs = Outputs {
             height: o.contact_point_height,

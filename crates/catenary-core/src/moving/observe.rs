@@ -47,10 +47,9 @@ impl Simulation for MovingSimulation {
     fn output_widths(&self) -> OutputWidths {
         OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs: 1 }
     }
-    fn observe(&self, out: &mut Observation) {
+    fn observe_contact_point(&self, out: &mut Observation) {
         let m = &self.model;
         let st = &self.state.dynamics;
-        let ring = &self.state.ring;
         let g = &m.contact_point;
         let x = m.load_position(st.time);
         out.time = st.time;
@@ -69,6 +68,11 @@ impl Simulation for MovingSimulation {
         let mast = mast.clamp(m.mesh.start(), m.mesh.end());
         out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
         out.nearest_support_uplift = out.support_uplift[0];
+        st.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+    }
+    fn observe(&self, out: &mut Observation) {
+        self.observe_contact_point(out);
+        let (m, st, ring) = (&self.model, &self.state.dynamics, &self.state.ring);
         for i in 0..out.dropper_force.len() {
             match self.supports.droppers.get(i) {
                 Some(d) => {
@@ -87,7 +91,6 @@ impl Simulation for MovingSimulation {
                 }
             }
         }
-        st.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
     }
     fn linear_system(&self) -> LinearSystem {
         let m = &self.model;

@@ -16,7 +16,7 @@ impl Simulation for RestingSimulation {
             pantographs: self.state.dynamics.pantographs.len().max(1),
         }
     }
-    fn observe(&self, out: &mut Observation) {
+    fn observe_contact_point(&self, out: &mut Observation) {
         let m = &self.model;
         let (st, dynamics) = (&self.state, &self.state.dynamics);
         let mesh = m.mesh();
@@ -43,12 +43,17 @@ impl Simulation for RestingSimulation {
             *u = dynamics.displacement[mesh.displacement_dof(node, Wire::Contact)];
         }
         out.nearest_support_uplift = out.support_uplift[nearest(&m.structure.mast_positions, x)];
+        dynamics.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+    }
+    fn observe(&self, out: &mut Observation) {
+        self.observe_contact_point(out);
+        let m = &self.model;
+        let (st, dynamics) = (&self.state, &self.state.dynamics);
         for (i, (d, &slack)) in m.droppers.iter().zip(&st.dropper_slack).enumerate() {
             out.dropper_force[i] = d.tension(d.elongation.dot(&dynamics.displacement), slack);
             out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
             out.dropper_position[i] = m.structure.droppers[i].position;
         }
-        dynamics.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
     }
     fn linear_system(&self) -> LinearSystem {
         let m = &self.model;
