@@ -91,8 +91,8 @@ def main() -> None:
         f"Engine cost per task: {1e3 * overhead[1]:.0f} ms with 1 worker, {1e3 * overhead[2]:.0f} ms with 2 "
         f"(against {per_point:.2f} s of work per point here): the wall time {3 * POINTS} more one-step points",
         "add, less their own time, per point and worker (the study's fixed setup and the workers'",
-        "first imports cancel out). It is Dask's scheduling and transfer (a few ms) and writing the",
-        "point's 19 arrays into the store (about 30 ms with zarr-python 3 here, on the client).",
+        "first imports cancel out). It is Dask's scheduling and transfer and the client's writing of",
+        "the point's 19 arrays into the store.",
         "A point's own time grows with 2 workers on 2 cores: the workers share the caches and the",
         "memory bandwidth, and the client (which writes the store) shares the cores with them.",
         "",
