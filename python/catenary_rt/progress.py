@@ -63,6 +63,12 @@ class TerminalProgress:
             text = f"{self.label}: {10 * tenths} % ({done} of {planned} {self.unit})"
         print(text, file=self.stream, flush=True)
 
+    def relabel(self, label: str) -> None:
+        """A new label, shown from the next update on."""
+        self.label = label
+        if self._progress is not None:
+            self._progress.update(self._task, description=label)
+
     def close(self) -> None:
         if self._progress is not None:
             self._progress.stop()
@@ -110,6 +116,10 @@ class NotebookProgress:
         else:
             self._handle.update(_Text(text))
 
+    def relabel(self, label: str) -> None:
+        """A new label, shown from the next update on."""
+        self.label = label
+
     def close(self) -> None:
         pass
 
@@ -145,11 +155,7 @@ class PointsProgress:
     def __call__(self, done: int, total: int, failed: int) -> None:
         if failed != self._failed:
             self._failed = failed
-            self.display.label = f"{self.label} ({failed} failed)"
-            task = getattr(self.display, "_task", None)
-            bar = getattr(self.display, "_progress", None)
-            if bar is not None and task is not None:
-                bar.update(task, description=self.display.label)
+            self.display.relabel(f"{self.label} ({failed} failed)")
         self.display(done, total)
 
     def close(self) -> None:

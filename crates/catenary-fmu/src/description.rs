@@ -36,6 +36,16 @@ fn attribute(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
+/// ` start="..."` for a variable with a start value (parameters and inputs), else nothing.
+fn start_attribute(scenario: &Scenario, v: &Variable) -> String {
+    let start = start_value(scenario, v.value_reference);
+    if start.is_nan() {
+        String::new()
+    } else {
+        format!(" start=\"{start}\"")
+    }
+}
+
 fn unit_definitions(out: &mut String) {
     out.push_str("  <UnitDefinitions>\n");
     for (name, [kg, m, s]) in UNITS {
@@ -115,8 +125,7 @@ pub fn fmi2(scenario: &Scenario, options: &ExportOptions) -> String {
             v.value_reference,
             attribute(v.description)
         );
-        let start = start_value(scenario, v.value_reference);
-        let start = if start.is_nan() { String::new() } else { format!(" start=\"{start}\"") };
+        let start = start_attribute(scenario, v);
         match v.kind {
             Kind::Real => {
                 let _ = write!(out, "<Real unit=\"{}\"{start}/>", v.unit);
@@ -168,8 +177,7 @@ pub fn fmi3(scenario: &Scenario, options: &ExportOptions) -> String {
             Kind::Real => ("Float64", format!(" unit=\"{}\"", v.unit)),
             Kind::Boolean => ("Boolean", String::new()),
         };
-        let start = start_value(scenario, v.value_reference);
-        let start = if start.is_nan() { String::new() } else { format!(" start=\"{start}\"") };
+        let start = start_attribute(scenario, v);
         let _ = writeln!(
             out,
             "    <{element} name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{causality}\" \

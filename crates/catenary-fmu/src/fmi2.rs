@@ -3,10 +3,10 @@
 //! spelled out below. The model-exchange functions are absent: this FMU is co-simulation only.
 #![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc)]
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 
-use crate::guard::{get_values, resource_path_from_uri, set_values, slice, with_instance, Outcome};
-use crate::instance::{Instance, Severity};
+use crate::guard::{get_values, resource_path_from_uri, set_values, slice, status, text, with_instance};
+use crate::instance::Instance;
 use crate::state_exports;
 
 pub type fmi2Component = *mut c_void;
@@ -23,9 +23,6 @@ pub type fmi2Status = c_int;
 pub type fmi2Type = c_int;
 pub type fmi2StatusKind = c_int;
 
-const OK: fmi2Status = 0;
-const ERROR: fmi2Status = 3;
-const FATAL: fmi2Status = 4;
 const CO_SIMULATION: fmi2Type = 1;
 
 pub type fmi2CallbackLogger =
@@ -39,14 +36,6 @@ pub struct fmi2CallbackFunctions {
     pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
     pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
     pub componentEnvironment: fmi2ComponentEnvironment,
-}
-
-fn status(outcome: Outcome) -> fmi2Status {
-    match outcome {
-        Outcome::Ok => OK,
-        Outcome::Error => ERROR,
-        Outcome::Fatal => FATAL,
-    }
 }
 
 /// The importer's logger as the instance's: message passed through "%s", never as a format.
@@ -63,23 +52,12 @@ fn logger(functions: fmi2CallbackFunctions, name: CString) -> crate::instance::L
     Box::new(move |severity, message| {
         let functions = callbacks.get();
         let Some(log) = functions.logger else { return };
-        let (code, category) = match severity {
-            Severity::Warning => (1, c"logStatusWarning"),
-            Severity::Error => (ERROR, c"logStatusError"),
-        };
+        let (code, category) = severity.status_and_category();
         let text = CString::new(message.replace('\0', " ")).expect("no NUL left");
         unsafe {
             log(functions.componentEnvironment, name.as_ptr(), code, category.as_ptr(), c"%s".as_ptr(), text.as_ptr())
         };
     })
-}
-
-unsafe fn text<'a>(s: fmi2String) -> &'a str {
-    if s.is_null() {
-        ""
-    } else {
-        CStr::from_ptr(s).to_str().unwrap_or("")
-    }
 }
 
 #[no_mangle]
@@ -105,34 +83,18 @@ pub unsafe extern "C" fn fmi2Instantiate(
     let Some(functions) = functions.as_ref().copied() else { return std::ptr::null_mut() };
     let name = CString::new(text(instanceName)).unwrap_or_default();
     let log = logger(functions, name.clone());
-    let made = std::panic::catch_unwind(|| {
+    crate::guard::instantiate("fmi2Instantiate", &log, || {
         if fmuType != CO_SIMULATION {
             return Err("this FMU supports co-simulation only (fmuType = fmi2CoSimulation)".to_string());
         }
         let resources = resource_path_from_uri(text(fmuResourceLocation))?;
         Instance::from_resources(&resources, text(fmuGUID), logger(functions, name))
-    });
-    match made {
-        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi2Component,
-        Ok(Err(message)) => {
-            log(Severity::Error, &format!("fmi2Instantiate: {message}"));
-            std::ptr::null_mut()
-        }
-        Err(payload) => {
-            log(
-                Severity::Error,
-                &format!("fmi2Instantiate: internal error: {}", crate::guard::panic_text(payload.as_ref())),
-            );
-            std::ptr::null_mut()
-        }
-    }
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if !c.is_null() {
-        let _ = std::panic::catch_unwind(|| drop(Box::from_raw(c as *mut Instance)));
-    }
+    crate::guard::free(c);
 }
 
 #[no_mangle]

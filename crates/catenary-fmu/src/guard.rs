@@ -6,13 +6,65 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::instance::Instance;
 use crate::phase::{Failure, Severity};
 
-/// How a call ended, before the version maps it to its status enum.
+/// How a call ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outcome {
     Ok,
     Error,
     /// A caught panic: the instance may be inconsistent, only freeing it is safe.
     Fatal,
+}
+
+/// The status code of `outcome`, the same in FMI 2.0 and 3.0 (OK 0, Warning 1, Discard 2,
+/// Error 3, Fatal 4).
+pub fn status(outcome: Outcome) -> i32 {
+    match outcome {
+        Outcome::Ok => 0,
+        Outcome::Error => 3,
+        Outcome::Fatal => 4,
+    }
+}
+
+/// A C string argument as text ("" for NULL or text that is not UTF-8).
+///
+/// # Safety
+/// `s` is NULL or a NUL-terminated string.
+pub unsafe fn text<'a>(s: *const std::ffi::c_char) -> &'a str {
+    if s.is_null() {
+        ""
+    } else {
+        std::ffi::CStr::from_ptr(s).to_str().unwrap_or("")
+    }
+}
+
+/// An instance made by `make` (boxed, as both versions hand it out), or NULL with the reason
+/// logged through `log` (a panic too: it never crosses the boundary).
+pub fn instantiate(
+    what: &str,
+    log: &crate::phase::Logger,
+    make: impl FnOnce() -> Result<Instance, Failure>,
+) -> *mut std::ffi::c_void {
+    match catch_unwind(AssertUnwindSafe(make)) {
+        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as *mut std::ffi::c_void,
+        Ok(Err(message)) => {
+            log(Severity::Error, &format!("{what}: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(payload) => {
+            log(Severity::Error, &format!("{what}: internal error: {}", panic_text(payload.as_ref())));
+            std::ptr::null_mut()
+        }
+    }
+}
+
+/// Frees an instance made by [`instantiate`] (NULL is ignored).
+///
+/// # Safety
+/// `pointer` is NULL or came from [`instantiate`] and is not used afterwards.
+pub unsafe fn free(pointer: *mut std::ffi::c_void) {
+    if !pointer.is_null() {
+        let _ = catch_unwind(|| drop(Box::from_raw(pointer as *mut Instance)));
+    }
 }
 
 /// The panic's text.

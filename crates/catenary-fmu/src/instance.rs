@@ -104,15 +104,8 @@ impl Instance {
         };
     }
 
-    pub fn inputs(&self) -> InputMode {
-        self.options.inputs
-    }
     pub fn phase(&self) -> Phase {
         self.phase
-    }
-    /// The internal (fixed) step, the scenario's time step (s).
-    pub fn time_step(&self) -> f64 {
-        self.scenario.integrator.time_step
     }
 
     pub fn log(&self, severity: Severity, message: &str) {

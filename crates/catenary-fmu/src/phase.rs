@@ -23,5 +23,15 @@ pub enum Severity {
     Error,
 }
 
+impl Severity {
+    /// The FMI status code (both versions) and the log category the description declares.
+    pub fn status_and_category(self) -> (i32, &'static std::ffi::CStr) {
+        match self {
+            Severity::Warning => (1, c"logStatusWarning"),
+            Severity::Error => (3, c"logStatusError"),
+        }
+    }
+}
+
 /// The importer's logger, wrapped by the version's exports.
 pub type Logger = Box<dyn Fn(Severity, &str) + Send>;

@@ -17,7 +17,7 @@ from typing import Any
 from ..scenario import Scenario
 from . import plan as plans
 from .plan import Plan, cases, grid, parse_spec, samples
-from .point import WindowRule, run_point
+from .point import WindowRule, failed_result, run_point
 from .store import StoreMismatchError, Writer, create, pending_points
 
 __all__ = ["Plan", "StoreMismatchError", "SweepSummary", "cases", "grid", "parse_spec", "run_plan", "samples", "sweep"]
@@ -110,7 +110,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
         bar(done, len(plan.points), failed)
     if pending:
         owner = engine if owned else None
-        writer = Writer(store, plan, max(pantographs, 1), shapes)
+        writer = Writer(store, max(pantographs, 1), shapes)
         try:
             from distributed import as_completed
 
@@ -123,9 +123,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
             for future in as_completed(futures):
                 point = futures[future]
                 if future.status == "error":
-                    result = {"status": "failed", "error": f"worker: {future.exception()!r}", "warnings": "", "steps": 0,
-                              "wall_time_s": float("nan"), "step_time_us_median": float("nan"),
-                              "maximum_support_uplift_m": float("nan"), "contact": [], "series": {}}
+                    result = failed_result(f"worker: {future.exception()!r}")
                 else:
                     result = future.result()
                 writer.write(point.index, result)

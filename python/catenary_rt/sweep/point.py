@@ -29,6 +29,13 @@ CONTACT_FIGURES = (
 WindowRule = tuple[float, float] | Callable[[dict], tuple[float, float]] | dict[str, tuple[float, float]]
 
 
+def failed_result(error: str) -> dict[str, Any]:
+    """A point that produced nothing but its error (the start of every point's result)."""
+    return {"status": "failed", "error": error, "warnings": "", "steps": 0, "wall_time_s": float("nan"),
+            "step_time_us_median": float("nan"), "maximum_support_uplift_m": float("nan"), "contact": [],
+            "series": {}}
+
+
 def run_point(
     text: str,
     base_overrides: tuple[tuple[str, str], ...],
@@ -43,9 +50,7 @@ def run_point(
     from ..simulate import simulate
 
     started = time.perf_counter()
-    out: dict[str, Any] = {"status": "failed", "error": "", "warnings": "", "steps": 0, "wall_time_s": 0.0,
-                           "step_time_us_median": float("nan"), "maximum_support_uplift_m": float("nan"),
-                           "contact": [], "series": {}}
+    out = failed_result("")
     try:
         # The scenario's warnings (a speed near the wave speed) are the point's, kept in the store.
         with warnings.catch_warnings(record=True) as caught:

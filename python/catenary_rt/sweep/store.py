@@ -108,7 +108,7 @@ class Writer:
     """Writes finished points into an existing store, through zarr directly (each point its own
     chunks: nothing to merge, nothing rewritten); its figures first, its status last."""
 
-    def __init__(self, path: Path, plan: Plan, pantographs: int, series: dict[str, tuple[int, ...]]) -> None:
+    def __init__(self, path: Path, pantographs: int, series: dict[str, tuple[int, ...]]) -> None:
         import zarr
 
         group = zarr.open_group(str(path), mode="r+", zarr_format=2)

@@ -5,11 +5,11 @@
 //! claim (model exchange, scheduled execution, clocks, derivatives) return fmi3Error.
 #![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CString};
 
 mod unsupported;
 
-use crate::guard::{get_values, panic_text, set_values, with_instance, Outcome};
+use crate::guard::{get_values, set_values, status, text, with_instance};
 use crate::instance::{Instance, Severity};
 use crate::state_exports;
 
@@ -28,10 +28,6 @@ pub type fmi3Status = i32;
 pub type fmi3DependencyKind = i32;
 pub type fmi3IntervalQualifier = i32;
 
-const OK: fmi3Status = 0;
-const ERROR: fmi3Status = 3;
-const FATAL: fmi3Status = 4;
-
 pub type fmi3LogMessageCallback =
     Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
 pub type fmi3IntermediateUpdateCallback = Option<
@@ -49,14 +45,6 @@ pub type fmi3IntermediateUpdateCallback = Option<
 pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
-pub(crate) fn status(outcome: Outcome) -> fmi3Status {
-    match outcome {
-        Outcome::Ok => OK,
-        Outcome::Error => ERROR,
-        Outcome::Fatal => FATAL,
-    }
-}
-
 fn logger(environment: fmi3InstanceEnvironment, log: fmi3LogMessageCallback) -> crate::instance::Logger {
     struct Callback(fmi3InstanceEnvironment, fmi3LogMessageCallback);
     // The importer's environment pointer is only handed back to its own logger.
@@ -70,21 +58,10 @@ fn logger(environment: fmi3InstanceEnvironment, log: fmi3LogMessageCallback) -> 
     Box::new(move |severity, message| {
         let (environment, log) = callback.get();
         let Some(log) = log else { return };
-        let (code, category) = match severity {
-            Severity::Warning => (1, c"logStatusWarning"),
-            Severity::Error => (ERROR, c"logStatusError"),
-        };
+        let (code, category) = severity.status_and_category();
         let text = CString::new(message.replace('\0', " ")).expect("no NUL left");
         unsafe { log(environment, code, category.as_ptr(), text.as_ptr()) };
     })
-}
-
-unsafe fn text<'a>(s: fmi3String) -> &'a str {
-    if s.is_null() {
-        ""
-    } else {
-        CStr::from_ptr(s).to_str().unwrap_or("")
-    }
 }
 
 #[no_mangle]
@@ -119,27 +96,13 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _intermediateUpdate: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
     let log = logger(instanceEnvironment, logMessage);
-    let made = std::panic::catch_unwind(|| {
+    crate::guard::instantiate("fmi3InstantiateCoSimulation", &log, || {
         if eventModeUsed {
             return Err("this FMU has no events: instantiate it with eventModeUsed = false".to_string());
         }
         let resources = std::path::Path::new(text(resourcePath));
         Instance::from_resources(resources, text(instantiationToken), logger(instanceEnvironment, logMessage))
-    });
-    match made {
-        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi3Instance,
-        Ok(Err(message)) => {
-            log(Severity::Error, &format!("fmi3InstantiateCoSimulation: {message}"));
-            std::ptr::null_mut()
-        }
-        Err(payload) => {
-            log(
-                Severity::Error,
-                &format!("fmi3InstantiateCoSimulation: internal error: {}", panic_text(payload.as_ref())),
-            );
-            std::ptr::null_mut()
-        }
-    }
+    })
 }
 
 #[no_mangle]
@@ -175,9 +138,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    if !instance.is_null() {
-        let _ = std::panic::catch_unwind(|| drop(Box::from_raw(instance as *mut Instance)));
-    }
+    crate::guard::free(instance);
 }
 
 #[no_mangle]
