@@ -9,7 +9,6 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +16,7 @@ import pytest
 import xarray as xr
 
 import catenary_rt as crt
-from catenary_rt.sweep import StoreMismatchError, cases, grid, parse_spec, samples, sweep
+from catenary_rt.sweep import StoreMismatchError, cases, grid, parse_spec, run_plan, samples, sweep
 from catenary_rt.sweep.point import CONTACT_FIGURES, run_point
 
 #: What is the same on any machine (the wall and step times are not).
@@ -106,44 +105,65 @@ def dask_cluster():
 
 
 def test_a_cluster_sweep_equals_the_sequential_loop_bit_for_bit(tmp_path, dask_cluster):
-    """Through `--scheduler` to two worker processes; one worker is killed once a point is stored:
-    the scheduler moves its work to the other, and nothing stored is lost."""
-    address, workers = dask_cluster
+    """Through `--scheduler` to two worker processes: the sequential loop's numbers."""
+    address, _ = dask_cluster
     store = tmp_path / "study.zarr"
     vary = VARY + ["--vary", "load.start_position=0,60"]
-    run = subprocess.Popen(["catenary-rt", "sweep", "en50318-2002-moving", *BASE_SET, *vary, "--scheduler", address,
-                            "-o", str(store), "--json", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True)
-    while run.poll() is None:
-        if completed(store) > 0:
-            workers[0].kill()
-            break
-        time.sleep(0.05)
-    out, err = run.communicate(timeout=300)
-    assert run.returncode == 0, err
-    summary = json.loads(out)
+    out = subprocess.run(["catenary-rt", "sweep", "en50318-2002-moving", *BASE_SET, *vary, "--scheduler", address,
+                          "-o", str(store), "--json", "--quiet"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
     assert summary["complete"] == summary["points"] == 8 and summary["failed"] == 0
     plan = grid(dict(parse_spec(v) for v in vary[1::2]))
     assert_store_equals(xr.open_zarr(store, consolidated=True).load(), plan, sequential(base(), plan))
+
+
+def test_a_worker_killed_mid_study_loses_nothing(tmp_path, dask_cluster):
+    """Worker 0 is SIGKILLed when the first point is stored (from the study's own progress
+    callback, so at that event and not after a guessed time): the scheduler moves its work to the
+    other worker, and the study completes with the sequential loop's numbers."""
+    from distributed import Client
+
+    address, workers = dask_cluster
+    plan = grid({"load.speed": [75.0, 77.0, 79.0, 81.0, 83.0, 85.0]})
+
+    def kill_first_worker(done: int, total: int, failed: int) -> None:
+        if done == 1 and workers[0].poll() is None:
+            workers[0].kill()
+
+    with Client(address, timeout=60) as client:
+        summary = run_plan(base(), plan, tmp_path / "study.zarr", client=client, progress=kill_first_worker)
+    assert workers[0].poll() is not None, "the worker was killed"
+    assert summary["complete"] == 6 and summary["failed"] == 0
+    assert_store_equals(xr.open_zarr(tmp_path / "study.zarr", consolidated=True).load(), plan, sequential(base(), plan))
+
+
+#: A study that SIGKILLs its own process group (client, scheduler, workers) once `KILL_AFTER`
+#: points are stored: an interruption at a known point, whatever the machine's speed.
+KILLED_STUDY = """
+import os, signal, sys
+import catenary_rt as crt
+from catenary_rt.sweep import grid, parse_spec, run_plan
+base = crt.Scenario.builtin("en50318-2002-moving").with_overrides({"integrator.duration": 1.6})
+def progress(done, total, failed):
+    if done == int(sys.argv[2]):
+        os.killpg(0, signal.SIGKILL)
+run_plan(base, grid(dict([parse_spec("load.speed=70:84:6")])), sys.argv[1], workers=1, progress=progress)
+"""
+KILL_AFTER = 2
 
 
 def test_an_interrupted_sweep_resumes_with_only_the_missing_points(tmp_path):
     store, whole = tmp_path / "killed.zarr", tmp_path / "whole.zarr"
     vary = ["--vary", "load.speed=70:84:6"]
     command = ["catenary-rt", "sweep", "en50318-2002-moving", *BASE_SET, *vary, "--workers", "1", "--quiet", "--json"]
-    run = subprocess.Popen([*command, "-o", str(store)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           start_new_session=True)
-    stored = 0
-    while run.poll() is None and stored < 2:
-        stored = completed(store)
-        time.sleep(0.05)
-    os.killpg(run.pid, signal.SIGKILL)  # the client, its scheduler and its worker at once
-    run.wait()
-    before = completed(store)
-    assert 2 <= before <= 6
+    killed = subprocess.run([sys.executable, "-c", KILLED_STUDY, str(store), str(KILL_AFTER)], capture_output=True,
+                            start_new_session=True, timeout=300)
+    assert killed.returncode == -signal.SIGKILL, killed.stderr
+    assert completed(store) == KILL_AFTER
     resumed = json.loads(subprocess.run([*command, "-o", str(store)], capture_output=True, text=True,
                                         check=True).stdout)
-    assert (resumed["skipped"], resumed["computed"]) == (before, 6 - before), "only the missing points ran"
+    assert (resumed["skipped"], resumed["computed"]) == (KILL_AFTER, 6 - KILL_AFTER), "only the missing points ran"
     subprocess.run([*command, "-o", str(whole)], capture_output=True, text=True, check=True)
     a, b = xr.open_zarr(store, consolidated=True).load(), xr.open_zarr(whole, consolidated=True).load()
     for name in DETERMINISTIC:
