@@ -143,3 +143,12 @@ def test_ex07_speed_sweep(tmp_path):
     for speed in (200.0, 260.0, 320.0):
         assert rows[(speed, 100.0)]["max_N"] < rows[(speed, 130.0)]["max_N"]
     assert (tmp_path / "speed_sweep.png").exists()
+
+
+def test_ex08_elasticity_matches_the_page(tmp_path):
+    ex08 = load("ex08_elasticity")
+    profiles = ex08.main(figure_dir=tmp_path)
+    # Static solutions, deterministic: the page's last digit.
+    assert_same_table(ex08.markdown(profiles), _generated.published(ex08.PAGE, *ex08.BLOCK),
+                      lambda cell, value: 0.1 if "%" in cell else 0.001 if value < 10 else 0.1)
+    assert (tmp_path / "elasticity.png").exists()

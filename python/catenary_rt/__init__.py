@@ -9,6 +9,7 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from .contact import ContactStatistics, contact_statistics
+from .elasticity import Elasticity, elasticity
 from .errors import (
     CatenaryError,
     CatenaryWarning,
@@ -35,6 +36,7 @@ __all__ = [
     "CatenaryWarning",
     "ContactStatistics",
     "ContactPoint",
+    "Elasticity",
     "InsufficientMemoryError",
     "ModelError",
     "Record",
@@ -47,6 +49,7 @@ __all__ = [
     "StepError",
     "builtin_scenarios",
     "contact_statistics",
+    "elasticity",
     "load_record",
     "simulate",
     "State",

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from .elasticity import Elasticity
     from .result import Result
 
 
@@ -115,3 +116,28 @@ def save_step_time_plot(result: dict, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     return path
+
+
+def plot_elasticity(profile: Elasticity, path: str | Path | None = None):
+    """Elasticity (mm/N) along the spans with the masts marked, and its figures in the title."""
+    fig, axes = _figure(1, to_file=path is not None)
+    ax = axes[0, 0]
+    ax.plot(profile.positions, 1e3 * profile.elasticity, lw=1.2)
+    for x in profile.masts:
+        ax.axvline(x, color="0.5", lw=0.8, ls=":")
+    ax.set_xlabel("position from the first mast (m)")
+    ax.set_ylabel("elasticity (mm/N)")
+    ax.set_ylim(bottom=0.0)
+    ax.set_title(
+        f"{profile.scenario.name or 'scenario'}: static elasticity under {profile.uplift_force:g} N; "
+        f"max {1e3 * profile.maximum:.3f}, min {1e3 * profile.minimum:.3f} mm/N, "
+        f"uniformity {100 * profile.uniformity:.1f} %",
+        fontsize=9,
+    )
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    if path is not None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=120)
+    return fig

@@ -46,6 +46,9 @@ pub enum ModelError {
     /// The static equilibrium could not be found.
     #[error("static equilibrium: {0}")]
     Statics(String),
+    /// An analysis asked for with an argument out of its range (names it, its value, the range).
+    #[error("{what} = {value} is out of range: {range}")]
+    Request { what: String, value: String, range: String },
     /// A system matrix could not be factored.
     #[error("{matrix}: {source}")]
     Factor { matrix: &'static str, source: crate::linalg::FactorError },

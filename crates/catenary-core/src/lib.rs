@@ -22,6 +22,7 @@
 pub mod assemble;
 pub mod divergence;
 pub mod dropper;
+pub mod elasticity;
 pub mod element;
 pub mod error;
 pub mod integrate;

@@ -137,13 +137,24 @@ pub fn dropper_lengths(s: &Structure, catenary: &Catenary) -> Result<Vec<f64>, M
 
 /// Static equilibrium of the section with the given unstretched dropper lengths.
 pub fn solve_statics(s: &Structure, catenary: &Catenary, unstretched: &[f64]) -> Result<StaticSolution, ModelError> {
+    solve_statics_under(s, catenary, unstretched, &s.gravity_load)
+}
+
+/// Static equilibrium under `load` (N; gravity plus any applied force, (n_dofs)), with the given
+/// unstretched dropper lengths.
+pub fn solve_statics_under(
+    s: &Structure,
+    catenary: &Catenary,
+    unstretched: &[f64],
+    load: &[f64],
+) -> Result<StaticSolution, ModelError> {
     let kd = catenary.droppers.stiffness;
     let one_sided = catenary.droppers.kind == DropperKind::OneSided;
     let n_d = s.droppers.len();
     let mut slack = vec![false; n_d];
     for iteration in 1..=MAX_STATIC_ITERATIONS {
         let mut k = s.stiffness.clone();
-        let mut f = s.gravity_load.clone();
+        let mut f = load.to_vec();
         for (i, d) in s.droppers.iter().enumerate() {
             if !slack[i] {
                 let g = &d.elongation;

@@ -38,6 +38,7 @@ pub(crate) fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
         ModelError::Memory { .. } => {
             PyErr::from_type(error_type(py, &MEMORY_ERROR, "InsufficientMemoryError"), e.to_string())
         }
+        ModelError::Request { .. } => pyo3::exceptions::PyValueError::new_err(e.to_string()),
         other => PyErr::from_type(error_type(py, &MODEL_ERROR, "ModelError"), other.to_string()),
     }
 }

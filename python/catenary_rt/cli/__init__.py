@@ -1,5 +1,5 @@
 """Command line: ``catenary-rt scenarios | show | simulate | validate en50318 | bench | serve | rig |
-export-fmu | sweep``.
+export-fmu | sweep | elasticity``.
 
 Exit codes: 0 success, 1 numerical blow-up or a failed run (partial results saved), 2 bad input
 (including output paths checked before the run and runs too large for the memory), 130 interrupted
@@ -16,6 +16,7 @@ from . import hil_commands  # noqa: F401
 from . import validate_commands  # noqa: F401
 from . import fmu_commands  # noqa: F401
 from . import sweep_commands  # noqa: F401
+from . import line_commands  # noqa: F401
 from .common import app
 
 
