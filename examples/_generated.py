@@ -29,3 +29,18 @@ def write(page: Path, script: str, name: str, body: str) -> None:
     text = page.read_text()
     old = published(page, script, name)
     page.write_text(text.replace(old, block(script, name, body)))
+
+
+FIGURES = DOCS / "figures"
+
+
+def command_line(doc: str, main, page: Path) -> None:
+    """The command line of an example with a figure and a generated table: ``--figures DIR`` and
+    ``--write`` (update the table on ``page``); calls ``main(figure_dir, write=...)``."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--figures", type=Path, default=FIGURES, help="where the figure goes")
+    parser.add_argument("--write", action="store_true", help=f"update the generated table of docs/{page.name}")
+    args = parser.parse_args()
+    main(args.figures, write=args.write)

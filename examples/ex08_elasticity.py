@@ -9,19 +9,17 @@ Writes docs/figures/elasticity.png and prints the table of docs/lines.md.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import _generated
 
 import catenary_rt as crt
 
-ROOT = Path(__file__).resolve().parent.parent
-FIGURES = ROOT / "docs" / "figures"
+FIGURES = _generated.FIGURES
 PAGE = _generated.DOCS / "lines.md"
 BLOCK = ("ex08_elasticity.py", "elasticity table")
 #: The lines of the table: built-in scenario and the force they are evaluated with (N).
-LINES = {"paper-linear": 100.0, "en50318-2002-moving": 120.0}
+LINES = {"paper-linear": 100.0, "en50318-2002-moving": 120.0, "simple-55m-moving": 120.0}
 
 
 def markdown(profiles: dict[str, crt.Elasticity]) -> str:
@@ -68,8 +66,4 @@ def main(figure_dir: Path = FIGURES, write: bool = False) -> dict[str, crt.Elast
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--figures", type=Path, default=FIGURES, help="where the figure goes")
-    parser.add_argument("--write", action="store_true", help="update the generated table of docs/lines.md")
-    args = parser.parse_args()
-    main(args.figures, write=args.write)
+    _generated.command_line(__doc__, main, PAGE)

@@ -152,3 +152,17 @@ def test_ex08_elasticity_matches_the_page(tmp_path):
     assert_same_table(ex08.markdown(profiles), _generated.published(ex08.PAGE, *ex08.BLOCK),
                       lambda cell, value: 0.1 if "%" in cell else 0.001 if value < 10 else 0.1)
     assert (tmp_path / "elasticity.png").exists()
+
+
+def test_ex09_line_frames_matches_the_page(tmp_path):
+    ex09 = load("ex09_line_frames")
+    rows = ex09.main(figure_dir=tmp_path)
+    # Deterministic runs: the page's last digit (0.02 N, 0.2 %), rounded differently on another CPU.
+    assert_same_table(ex09.markdown(rows), _generated.published(ex09.PAGE, *ex09.BLOCK),
+                      lambda cell, value: 0.2 if "%" in cell else 0.11)
+    # The bars for a line in both frames: mean within 2 N, sigma within 5 %.
+    for frames in rows.values():
+        (_, resting), (_, moving) = frames["resting"], frames["moving"]
+        assert abs(moving["mean_contact_force_N"] - resting["mean_contact_force_N"]) < 2.0
+        assert abs(moving["standard_deviation_N"] / resting["standard_deviation_N"] - 1.0) < 0.05
+    assert (tmp_path / "line_frames.png").exists()

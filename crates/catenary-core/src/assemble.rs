@@ -142,10 +142,7 @@ impl Structure {
                 SupportKind::SteadyArm { stiffness } => {
                     add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, stiffness)
                 }
-                SupportKind::Mass { mass, wire } => {
-                    add_point(&mut s.mass, &s.mesh, x, wire, mass);
-                    s.add_weight(x, wire, mass * g);
-                }
+                SupportKind::Mass { mass, wire } => s.add_point_mass(x, wire, mass, g),
                 // Kept apart: they switch (slack).
                 SupportKind::Dropper { .. } => {}
             }
@@ -166,9 +163,11 @@ impl Structure {
         s
     }
 
-    fn add_weight(&mut self, x: f64, wire: Wire, weight: f64) {
+    /// Adds a point mass (kg) on `wire` at x, with its weight under `gravity` (m/s^2).
+    pub fn add_point_mass(&mut self, x: f64, wire: Wire, mass: f64, gravity: f64) {
+        add_point(&mut self.mass, &self.mesh, x, wire, mass);
         let g = self.mesh.displacement_at(self.mesh.locate(x), wire);
-        g.scatter_add(-weight, &mut self.gravity_load);
+        g.scatter_add(-mass * gravity, &mut self.gravity_load);
     }
 
     pub fn dof_count(&self) -> usize {

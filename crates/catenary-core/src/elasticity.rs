@@ -9,12 +9,11 @@
 //! scenario) is evaluated on a section of [`PERIODIC_MARGIN_SPANS`] spans either side of the
 //! spans reported, so that the anchored ends do not reach them.
 
-use crate::assemble::Structure;
 use crate::error::ModelError;
 use crate::mesh::Wire;
 use crate::resting::RestingModel;
 use crate::scenario::{Frame, Scenario};
-use crate::statics::{dropper_lengths, solve_statics, solve_statics_under};
+use crate::statics::{solve_statics_under, static_line};
 
 /// Spans added on each side of the reported spans of a periodic line: on the EN 50318 line the
 /// profile then matches a 13-span section's centre span within 0.1 % of its maximum
@@ -124,9 +123,7 @@ pub fn static_elasticity(scenario: &Scenario, request: &ElasticityRequest) -> Re
     check(request, span)?;
     let (section, first_span) = section(scenario, request.spans)?;
     let cat = &section.catenary;
-    let structure = Structure::assemble(cat, RestingModel::mesh_for(&section), section.load.gravity);
-    let lengths = dropper_lengths(&structure, cat)?;
-    let unloaded = solve_statics(&structure, cat, &lengths)?;
+    let (structure, design, unloaded) = static_line(cat, RestingModel::mesh_for(&section), section.load.gravity)?;
     let per_span = (span / request.spacing).round().max(1.0) as usize;
     let origin = first_span as f64 * span;
     let count = per_span * request.spans + 1;
@@ -143,10 +140,10 @@ pub fn static_elasticity(scenario: &Scenario, request: &ElasticityRequest) -> Re
     for k in 0..count {
         let x = k as f64 * span / per_span as f64;
         let g = structure.mesh.displacement_at(structure.mesh.locate(origin + x), Wire::Contact);
-        let mut load = structure.gravity_load.clone();
+        let mut load = vec![0.0; structure.dof_count()];
         g.scatter_add(request.uplift_force, &mut load);
         structure.zero_constrained(&mut load);
-        let loaded = solve_statics_under(&structure, cat, &lengths, &load)?;
+        let loaded = solve_statics_under(&structure, cat, &design, Some(&load))?;
         let uplift = g.dot(&loaded.displacement) - g.dot(&unloaded.displacement);
         profile.positions.push(x);
         profile.uplift.push(uplift);

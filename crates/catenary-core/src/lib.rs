@@ -20,6 +20,7 @@
 //!    ([`memory`]); the batch driver with per-step timing).
 
 pub mod assemble;
+pub mod design;
 pub mod divergence;
 pub mod dropper;
 pub mod elasticity;

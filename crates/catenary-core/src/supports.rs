@@ -27,7 +27,30 @@ pub struct PatternEntry {
     pub kind: SupportKind,
 }
 
-/// The support pattern of one span, ordered by position.
+/// The mass (kg) a dropper of unstretched length `l0` (m) puts on each of its two clamps: half its
+/// own mass.
+pub fn dropper_clamp_share(cat: &Catenary, l0: f64) -> f64 {
+    0.5 * cat.droppers.mass_per_length * l0
+}
+
+/// The support pattern of one span with each dropper's own mass at its clamps, for droppers of
+/// unstretched lengths `lengths` (m, one per dropper of the span): the pattern that travels.
+pub fn pattern_with_dropper_masses(cat: &Catenary, lengths: &[f64]) -> Vec<PatternEntry> {
+    let mut p = pattern(cat);
+    if cat.droppers.mass_per_length > 0.0 {
+        for (&offset, &l0) in cat.droppers.positions.iter().zip(lengths) {
+            let mass = dropper_clamp_share(cat, l0);
+            for wire in Wire::BOTH {
+                p.push(PatternEntry { offset, kind: SupportKind::Mass { mass, wire } });
+            }
+        }
+        p.sort_by(|a, b| a.offset.total_cmp(&b.offset));
+    }
+    p
+}
+
+/// The support pattern of one span, ordered by position (without the droppers' own masses,
+/// which depend on their designed lengths: [`pattern_with_dropper_masses`]).
 pub fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
     let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
     if let Some(arm) = cat.steady_arm {

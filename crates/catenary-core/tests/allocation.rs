@@ -48,6 +48,12 @@ fn pantograph_contact_step_loop_does_not_allocate() {
 }
 
 #[test]
+fn the_55m_line_step_loop_does_not_allocate() {
+    // Per-dropper stiffness (EA / length) and the droppers' own masses travelling with them.
+    assert_no_allocation(&common::scenarios::paper("simple-55m-moving", &[("integrator.duration", "1.0")]));
+}
+
+#[test]
 fn restore_and_reset_do_not_allocate() {
     // Both frames with pantographs and slack droppers: the snapshot allocates (it is a new
     // value), restoring it and resetting copy into the simulation's own buffers.

@@ -15,7 +15,7 @@ use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
 use crate::scenario::{DropperKind, EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
-use crate::supports::{pattern, PatternEntry};
+use crate::supports::{pattern_with_dropper_masses, PatternEntry};
 
 /// Everything fixed during a moving-frame run.
 #[derive(Clone, Debug)]
@@ -38,8 +38,8 @@ pub struct MovingModel {
     pub(crate) pattern: Vec<PatternEntry>,
     /// Positions of a span's droppers within it (m).
     pub(crate) dropper_positions: Vec<f64>,
-    /// Dropper stiffness kd (N/m), and whether droppers carry tension only.
-    pub(crate) dropper_stiffness: f64,
+    /// Dropper stiffness kd per dropper of a span (N/m), and whether droppers carry tension only.
+    pub(crate) dropper_stiffness: Vec<f64>,
     pub(crate) one_sided: bool,
     /// Length over which supports fade in and out at the domain ends (m), and the domain's
     /// length (m).
@@ -130,13 +130,13 @@ impl MovingModel {
             damping,
             stiffness,
             constrained,
-            statics,
             stepping,
             load: LoadPath::of(scenario),
             span_length: cat.span_length,
-            pattern: pattern(cat),
+            pattern: pattern_with_dropper_masses(cat, &statics.unstretched_length),
             dropper_positions: cat.droppers.positions.clone(),
-            dropper_stiffness: cat.droppers.stiffness,
+            dropper_stiffness: statics.stiffness.clone(),
+            statics,
             one_sided: cat.droppers.kind == DropperKind::OneSided,
             fade_length: spec.fade_length,
             domain_length: spec.domain_length(),
@@ -213,7 +213,7 @@ impl MovingModel {
             self.statics.linear_force.clone(),
             self.statics.force.clone(),
             self.statics.slack.clone(),
-            self.dropper_stiffness,
+            self.dropper_stiffness.clone(),
             self.one_sided,
             self.constrained.clone(),
         )

@@ -79,7 +79,8 @@ impl Simulation for MovingSimulation {
                     let slack = ring.slack[d.slot];
                     let e = d.law.elongation.dot(&st.displacement);
                     // The full (unfaded) tension of the dropper at that elongation.
-                    let f = d.law.stiffness / m.dropper_stiffness;
+                    let index = d.id.rem_euclid(m.dropper_stiffness.len() as i64) as usize;
+                    let f = d.law.stiffness / m.dropper_stiffness[index];
                     out.dropper_force[i] = if f > 0.0 { d.law.tension(e, slack) / f } else { f64::NAN };
                     out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
                     out.dropper_position[i] = d.position;

@@ -3,11 +3,10 @@
 //! heights. Two spans of catenary on either side make the central span periodic to round-off
 //! (the masts decouple the spans; measured: dropper forces of spans 2 and 3 of seven differ < 1e-9).
 
-use crate::assemble::Structure;
 use crate::error::ModelError;
 use crate::mesh::{Mesh, Wire};
 use crate::scenario::Catenary;
-use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
+use crate::statics::{static_line, StaticSolution};
 
 /// Spans of the auxiliary section, and the one used.
 const SECTION_SPANS: usize = 5;
@@ -20,11 +19,13 @@ pub struct PeriodicStatics {
     /// Auxiliary section mesh and static solution.
     mesh: Mesh,
     solution: StaticSolution,
-    /// Per dropper of a span: F_lin (N), T_s (N), slack, unstretched length (m), (n_droppers_per_span).
+    /// Per dropper of a span: F_lin (N), T_s (N), slack, unstretched length (m), stiffness (N/m),
+    /// (n_droppers_per_span).
     pub linear_force: Vec<f64>,
     pub force: Vec<f64>,
     pub slack: Vec<bool>,
     pub unstretched_length: Vec<f64>,
+    pub stiffness: Vec<f64>,
 }
 
 impl PeriodicStatics {
@@ -37,9 +38,7 @@ impl PeriodicStatics {
             required.extend(section.droppers.positions.iter().map(|&x| k as f64 * l + x));
         }
         let mesh = Mesh::with_required_nodes(0.0, section.length(), &required, target_element_length);
-        let structure = Structure::assemble(&section, mesh, gravity);
-        let lengths = dropper_lengths(&structure, &section)?;
-        let solution = solve_statics(&structure, &section, &lengths)?;
+        let (structure, _, solution) = static_line(&section, mesh, gravity)?;
         let n = section.droppers.positions.len();
         let span = CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n;
         Ok(PeriodicStatics {
@@ -47,7 +46,8 @@ impl PeriodicStatics {
             linear_force: solution.dropper_linear_force[span.clone()].to_vec(),
             force: solution.dropper_force[span.clone()].to_vec(),
             slack: solution.dropper_slack[span.clone()].to_vec(),
-            unstretched_length: solution.unstretched_length[span].to_vec(),
+            unstretched_length: solution.unstretched_length[span.clone()].to_vec(),
+            stiffness: solution.dropper_stiffness[span].to_vec(),
             mesh: structure.mesh,
             solution,
         })

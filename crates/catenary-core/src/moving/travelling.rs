@@ -101,7 +101,8 @@ pub struct Travelling {
     pub linear_force: Vec<f64>,
     pub static_force: Vec<f64>,
     pub static_slack: Vec<bool>,
-    pub dropper_stiffness: f64,
+    /// Dropper stiffness kd per dropper of a span (N/m).
+    pub dropper_stiffness: Vec<f64>,
     pub one_sided: bool,
     /// The domain's constrained DOFs (the clamped ends), removed from every support ([`Travelling::update`]).
     constrained: Vec<usize>,
@@ -124,7 +125,7 @@ impl Travelling {
         linear_force: Vec<f64>,
         static_force: Vec<f64>,
         static_slack: Vec<bool>,
-        dropper_stiffness: f64,
+        dropper_stiffness: Vec<f64>,
         one_sided: bool,
         constrained: Vec<usize>,
     ) -> Self {
@@ -288,7 +289,7 @@ impl Travelling {
                         }
                         let law = Dropper {
                             elongation: mesh.relative_displacement_at(loc),
-                            stiffness: f * self.dropper_stiffness,
+                            stiffness: f * self.dropper_stiffness[index],
                             linear_static_force: f * self.linear_force[index],
                             static_force: f * self.static_force[index],
                             one_sided: self.one_sided,

@@ -11,7 +11,7 @@ use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
 use crate::scenario::{DropperKind, Scenario};
-use crate::statics::{dropper_lengths, solve_statics, StaticSolution};
+use crate::statics::{static_line, StaticSolution};
 use crate::stepping::{LoadPath, Stepping};
 
 /// Everything fixed during a resting-frame run.
@@ -50,9 +50,7 @@ impl RestingModel {
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
         let mesh = Self::mesh_for(scenario);
-        let structure = Structure::assemble(cat, mesh, scenario.load.gravity);
-        let lengths = dropper_lengths(&structure, cat)?;
-        let statics = solve_statics(&structure, cat, &lengths)?;
+        let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
         let one_sided = cat.droppers.kind == DropperKind::OneSided;
         let droppers: Vec<Dropper> = structure
             .droppers
@@ -60,7 +58,7 @@ impl RestingModel {
             .enumerate()
             .map(|(i, d)| Dropper {
                 elongation: d.elongation,
-                stiffness: cat.droppers.stiffness,
+                stiffness: statics.dropper_stiffness[i],
                 linear_static_force: statics.dropper_linear_force[i],
                 static_force: statics.dropper_force[i],
                 one_sided,

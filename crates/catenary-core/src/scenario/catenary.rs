@@ -70,20 +70,37 @@ pub struct Droppers {
     /// Positions along the span measured from the mast (m), strictly increasing, (n_droppers).
     #[schemars(extend("x-unit" = "m", "x-range" = "strictly increasing, each strictly between 0 and catenary.span_length"))]
     pub positions: Vec<f64>,
-    /// Axial stiffness of one dropper (N/m).
+    /// Axial stiffness of one dropper (N/m), the same for all. Give this or `axial_rigidity`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "N/m", "exclusiveMinimum" = 0.0), range(max = 1.0e10))]
-    pub stiffness: f64,
+    pub stiffness: Option<f64>,
+    /// Axial rigidity EA of the dropper (N): each dropper's stiffness is EA / its unstretched
+    /// length. Give this or `stiffness`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "N", "exclusiveMinimum" = 0.0), range(max = 1.0e10))]
+    pub axial_rigidity: Option<f64>,
     /// Tension-only or linear.
     pub kind: DropperKind,
-    /// Unstretched lengths (m), (n_droppers). Give these or `pre_sag`.
+    /// Unstretched lengths (m), (n_droppers). Give these, `pre_sag` or `pre_sag_at_droppers`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "m", "x-range" = "one per dropper, each 1e-3 ..= 2 × catenary.encumbrance"))]
     pub unstretched_lengths: Option<Vec<f64>>,
-    /// Target contact-wire pre-sag at mid-span (m, positive downwards), parabolic along the span;
-    /// the unstretched lengths are computed from it. Give this or `unstretched_lengths`.
+    /// Target contact-wire pre-sag at mid-span (m, positive downwards), parabolic along the span
+    /// through zero at the masts; the unstretched lengths are computed from it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "m", "x-range" = "-0.1 × catenary.encumbrance ..= 0.9 × catenary.encumbrance"))]
     pub pre_sag: Option<f64>,
+    /// Target contact-wire pre-sag at each dropper (m, positive downwards), (n_droppers): a design
+    /// table, typically zero at the first and last dropper; the unstretched lengths are computed
+    /// from it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "m", "x-range" = "one per dropper, each -0.1 ..= 0.9 × catenary.encumbrance"))]
+    pub pre_sag_at_droppers: Option<Vec<f64>>,
+    /// Mass per length of the dropper itself (kg/m); half of each dropper's mass is carried at
+    /// each of its clamps. Default 0.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "kg/m"), range(min = 0.0, max = 10.0))]
+    pub mass_per_length: f64,
     /// Clamp mass on the carrier wire at each dropper (kg).
     #[serde(default)]
     #[schemars(extend("x-unit" = "kg"), range(min = 0.0))]
@@ -94,8 +111,50 @@ pub struct Droppers {
     pub clamp_mass_contact: f64,
 }
 
+impl Droppers {
+    /// Axial stiffness (N/m) of a dropper of unstretched length `l0` (m).
+    pub fn stiffness_at_length(&self, l0: f64) -> f64 {
+        match (self.stiffness, self.axial_rigidity) {
+            (Some(k), _) => k,
+            (None, Some(ea)) => ea / l0,
+            (None, None) => unreachable!("validated: stiffness or axial_rigidity"),
+        }
+    }
+
+    /// The design target of the contact-wire pre-sag (m, positive downwards), if the lengths are
+    /// designed rather than given.
+    pub fn pre_sag_design(&self) -> Option<PreSagDesign<'_>> {
+        match (self.pre_sag, &self.pre_sag_at_droppers) {
+            (Some(mid_span), _) => Some(PreSagDesign::MidSpan(mid_span)),
+            (None, Some(table)) => Some(PreSagDesign::AtDroppers(table)),
+            (None, None) => None,
+        }
+    }
+}
+
+/// How the contact wire's design height is given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PreSagDesign<'a> {
+    /// A parabola through zero at the masts with this pre-sag at mid-span (m, positive down).
+    MidSpan(f64),
+    /// One pre-sag per dropper (m, positive down).
+    AtDroppers(&'a [f64]),
+}
+
+/// What a steady-arm spring carries in the static state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SteadyArmPreload {
+    /// Unloaded at the contact wire's reference height (height 0).
+    #[default]
+    None,
+    /// Preloaded so that the static state holds the contact wire at its design height (0) at the
+    /// support: the force the designed line needs there (needs a pre-sag design).
+    DesignHeight,
+}
+
 /// Steady arm (registration) at every mast: a lumped mass on the contact wire and a vertical
-/// spring to the mast, unloaded at the contact wire's reference height.
+/// spring to the mast.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SteadyArm {
@@ -105,6 +164,9 @@ pub struct SteadyArm {
     /// Vertical stiffness (N/m).
     #[schemars(extend("x-unit" = "N/m"), range(min = 0.0, max = 1.0e10))]
     pub stiffness: f64,
+    /// The spring's static force: none at the reference height, or what holds the design height.
+    #[serde(default)]
+    pub preload: SteadyArmPreload,
 }
 
 /// The catenary: identical spans between masts; `spans` of them in the resting frame, an endless

@@ -17,7 +17,7 @@ pub mod validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-pub use catenary::{Catenary, DropperKind, Droppers, Masts, SteadyArm, WireSpec};
+pub use catenary::{Catenary, DropperKind, Droppers, Masts, PreSagDesign, SteadyArm, SteadyArmPreload, WireSpec};
 pub use integrator::{Integrator, Scheme};
 pub use load::Load;
 pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};

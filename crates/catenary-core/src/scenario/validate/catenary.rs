@@ -91,44 +91,91 @@ pub(super) fn droppers(s: &Scenario) -> Check {
             ));
         }
     }
-    positive_at_most("catenary.droppers.stiffness", d.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
+    if let Some(k) = d.stiffness {
+        positive_at_most("catenary.droppers.stiffness", k, MAX_SUPPORT_STIFFNESS, "N/m")?;
+    }
+    if let Some(ea) = d.axial_rigidity {
+        positive_at_most("catenary.droppers.axial_rigidity", ea, MAX_SUPPORT_STIFFNESS, "N")?;
+    }
+    match (d.stiffness, d.axial_rigidity) {
+        (Some(_), None) | (None, Some(_)) => {}
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers",
+                "give either `stiffness` (N/m, every dropper) or `axial_rigidity` (EA in N, stiffness EA / length), not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers",
+                "missing `stiffness` (N/m, every dropper) or `axial_rigidity` (EA in N, stiffness EA / length)",
+            ))
+        }
+    }
+    within("catenary.droppers.mass_per_length", d.mass_per_length, 0.0, 10.0, "kg/m")?;
     non_negative("catenary.droppers.clamp_mass_carrier", d.clamp_mass_carrier, "kg")?;
     non_negative("catenary.droppers.clamp_mass_contact", d.clamp_mass_contact, "kg")?;
-    match (&d.unstretched_lengths, d.pre_sag) {
-        (Some(_), Some(_)) => Err(ScenarioError::inconsistent(
-            "catenary.droppers",
-            "give either `unstretched_lengths` or `pre_sag` (the lengths are then computed), not both",
-        )),
-        (None, None) => Err(ScenarioError::inconsistent(
-            "catenary.droppers",
-            "missing `unstretched_lengths` (m, one per dropper) or `pre_sag` (m, target contact-wire sag at mid-span)",
-        )),
-        (Some(lengths), None) => {
-            if lengths.len() != d.positions.len() {
-                return Err(ScenarioError::inconsistent(
-                    "catenary.droppers.unstretched_lengths",
-                    format!("has {} entries, but there are {} dropper positions", lengths.len(), d.positions.len()),
-                ));
-            }
-            for (i, &l) in lengths.iter().enumerate() {
-                within(
-                    &format!("catenary.droppers.unstretched_lengths[{i}]"),
-                    l,
-                    1e-3,
-                    2.0 * c.encumbrance,
-                    "m (up to twice the encumbrance)",
-                )?;
-            }
-            Ok(())
-        }
-        (None, Some(pre_sag)) => within(
-            "catenary.droppers.pre_sag",
-            pre_sag,
-            -0.1 * c.encumbrance,
-            0.9 * c.encumbrance,
-            "m (from -0.1 to 0.9 times the encumbrance)",
-        ),
+    dropper_lengths(c)
+}
+
+/// One per dropper: `values` has as many entries as there are dropper positions.
+fn one_per_dropper(key: &str, values: &[f64], droppers: usize) -> Check {
+    if values.len() != droppers {
+        return Err(ScenarioError::inconsistent(
+            key,
+            format!("has {} entries, but there are {droppers} dropper positions", values.len()),
+        ));
     }
+    Ok(())
+}
+
+/// Exactly one of the given lengths and the two pre-sag designs, each in its range.
+fn dropper_lengths(c: &crate::scenario::Catenary) -> Check {
+    let d = &c.droppers;
+    let given = [d.unstretched_lengths.is_some(), d.pre_sag.is_some(), d.pre_sag_at_droppers.is_some()];
+    match given.iter().filter(|&&g| g).count() {
+        0 => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers",
+                "missing `unstretched_lengths` (m, one per dropper), `pre_sag` (m, target contact-wire sag at mid-span) \
+                 or `pre_sag_at_droppers` (m, one target per dropper)",
+            ))
+        }
+        1 => {}
+        _ => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers",
+                "give one of `unstretched_lengths`, `pre_sag` and `pre_sag_at_droppers` (the lengths are computed from a pre-sag)",
+            ))
+        }
+    }
+    let n = d.positions.len();
+    let sag_range = (-0.1 * c.encumbrance, 0.9 * c.encumbrance, "m (from -0.1 to 0.9 times the encumbrance)");
+    if let Some(lengths) = &d.unstretched_lengths {
+        one_per_dropper("catenary.droppers.unstretched_lengths", lengths, n)?;
+        for (i, &l) in lengths.iter().enumerate() {
+            let key = format!("catenary.droppers.unstretched_lengths[{i}]");
+            within(&key, l, 1e-3, 2.0 * c.encumbrance, "m (up to twice the encumbrance)")?;
+        }
+    }
+    if let Some(pre_sag) = d.pre_sag {
+        within("catenary.droppers.pre_sag", pre_sag, sag_range.0, sag_range.1, sag_range.2)?;
+    }
+    if let Some(table) = &d.pre_sag_at_droppers {
+        one_per_dropper("catenary.droppers.pre_sag_at_droppers", table, n)?;
+        for (i, &y) in table.iter().enumerate() {
+            within(&format!("catenary.droppers.pre_sag_at_droppers[{i}]"), y, sag_range.0, sag_range.1, sag_range.2)?;
+        }
+    }
+    if let Some(arm) = &c.steady_arm {
+        if arm.preload == crate::scenario::SteadyArmPreload::DesignHeight && d.pre_sag_design().is_none() {
+            return Err(ScenarioError::inconsistent(
+                "catenary.steady_arm.preload",
+                "\"design_height\" needs the dropper lengths designed from `pre_sag` or `pre_sag_at_droppers`, not given",
+            ));
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn mesh(s: &Scenario) -> Check {

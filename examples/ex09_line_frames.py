@@ -1,0 +1,95 @@
+"""Contact-force statistics of the built-in lines with the EN 50318 pantograph in both frames: the
+resting-frame section (reference) and the real-time moving frame, over the same line positions
+(two central spans), with a figure of the contact force along them.
+
+Writes docs/figures/line_frames.png and prints the table of docs/lines.md.
+
+    python examples/ex09_line_frames.py            # table and figure
+    python examples/ex09_line_frames.py --write    # ... and update docs/lines.md's table
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import _generated
+import numpy as np
+
+import catenary_rt as crt
+from catenary_rt.contact import lowpass
+
+FIGURES = _generated.FIGURES
+PAGE = _generated.DOCS / "lines.md"
+BLOCK = ("ex09_line_frames.py", "frames table")
+#: Line: (resting preset, moving preset, evaluated line positions (m): two central spans).
+LINES = {
+    "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0)),
+    "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0)),
+}
+
+
+def run(name: str, window: tuple[float, float]) -> tuple[crt.Result, dict]:
+    result = crt.simulate(crt.Scenario.builtin(name), progress=False)
+    return result, crt.contact_statistics(result, window).as_dict()
+
+
+def markdown(rows: dict) -> str:
+    lines = [
+        "| line | frame | DOF | mean (N) | σ (N) | max (N) | min (N) | support uplift max (mm) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for line, frames in rows.items():
+        for frame, (dof, s) in frames.items():
+            lines.append(
+                f"| {line} | {frame} | {dof} | {s['mean_contact_force_N']:.1f} | {s['standard_deviation_N']:.2f} "
+                f"| {s['actual_maximum_N']:.1f} | {s['actual_minimum_N']:.1f} | {s['maximum_support_uplift_mm']:.1f} |"
+            )
+        (_, r), (_, m) = frames["resting"], frames["moving"]
+        lines.append(
+            f"| {line} | moving − resting | | {m['mean_contact_force_N'] - r['mean_contact_force_N']:+.2f} "
+            f"| {100 * (m['standard_deviation_N'] / r['standard_deviation_N'] - 1):+.1f} % | | | |"
+        )
+    return "\n".join(lines)
+
+
+def figure(results: dict, path: Path) -> Path:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(9, 3.2 * len(results)))
+    axes = fig.subplots(len(results), 1, squeeze=False)[:, 0]
+    for ax, (line, (window, frames)) in zip(axes, results.items()):
+        for frame, result in frames.items():
+            x = np.asarray(result.pantograph_position)
+            force = lowpass(np.asarray(result.contact_force, dtype=float).reshape(len(x), -1)[:, 0],
+                            float(result.time[1] - result.time[0]))
+            inside = (x >= window[0]) & (x <= window[1])
+            ax.plot(x[inside], force[inside], lw=1.0, label=f"{frame} frame")
+        ax.set_title(f"{line}: contact force, 20 Hz low-pass", fontsize=9)
+        ax.set_ylabel("contact force (N)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1].set_xlabel("line position (m)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def main(figure_dir: Path = FIGURES, write: bool = False) -> dict:
+    rows, results = {}, {}
+    for line, (resting, moving, window) in LINES.items():
+        rows[line], results[line] = {}, (window, {})
+        for frame, name in (("resting", resting), ("moving", moving)):
+            result, stats = run(name, window)
+            rows[line][frame] = (int(result.statistics["dof"]), stats)
+            results[line][1][frame] = result
+    table = markdown(rows)
+    print(table)
+    figure(results, figure_dir / "line_frames.png")
+    if write:
+        _generated.write(PAGE, *BLOCK, table)
+    return rows
+
+
+if __name__ == "__main__":
+    _generated.command_line(__doc__, main, PAGE)
