@@ -120,7 +120,9 @@ def test_overrides_take_python_values_including_tables():
     assert s.name == "a name, with = and \"quotes\" and é"
     assert s.data["integrator"]["scheme"] == "damped" and "spectral_radius" not in s.data["integrator"]
     assert s.data["outputs"]["signals"] == ["contact_force"]
-    assert s.data["catenary"]["steady_arm"] == {"mass": 0.5, "stiffness": 0.0, "preload": "none"}
+    assert s.data["catenary"]["steady_arm"] == {
+        "mass": 0.5, "stiffness": 0.0, "preload": "none", "damping": 0.0, "arm_mass_per_length": 0.0, "arm_clamp_mass": 0.0
+    }
     assert s.data["pantograph"]["stages"] == stages
     assert s.data["load"]["speed"] == 70.0
     assert s.data["catenary"]["droppers"]["positions"] == [5.0, 15.0, 25.0, 35.0, 45.0, 55.0]

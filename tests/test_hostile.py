@@ -290,8 +290,8 @@ def test_ctrl_c_interrupts_a_long_python_step():
         "import catenary_rt as crt\n"
         "sim = crt.Simulation('paper-linear')\n"
         "sim.step(steps=100)\n"
-        "print('stepping', flush=True)\n"
-        "try:\n"
+        "try:\n"  # the signal may land as soon as the line is out: inside the try
+        "    print('stepping', flush=True)\n"
         "    sim.step(steps=10**9)\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted at', sim.time, flush=True)\n"

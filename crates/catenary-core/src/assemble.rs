@@ -143,6 +143,11 @@ impl Structure {
                     add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, stiffness)
                 }
                 SupportKind::Mass { mass, wire } => s.add_point_mass(x, wire, mass, g),
+                SupportKind::Weight { mass, wire } => {
+                    let at = s.mesh.displacement_at(s.mesh.locate(x), wire);
+                    at.scatter_add(-mass * g, &mut s.gravity_load);
+                }
+                SupportKind::Damper { damping, wire } => add_point(&mut s.damping, &s.mesh, x, wire, damping),
                 // Kept apart: they switch (slack).
                 SupportKind::Dropper { .. } => {}
             }

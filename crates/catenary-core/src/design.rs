@@ -111,7 +111,7 @@ fn design(s: &Structure, catenary: &Catenary, design: PreSagDesign<'_>) -> Resul
     // K Q = F + R: R = K Q - F is the force the support puts on the contact wire, upwards, which
     // is the tension of the dropper that replaces the support.
     let tensions = &reactions[..s.droppers.len()];
-    if catenary.droppers.kind == DropperKind::OneSided {
+    if catenary.droppers.kind != DropperKind::TwoSided {
         if let Some((i, t)) = tensions.iter().enumerate().find(|(_, &t)| t <= 0.0) {
             return Err(ModelError::Statics(format!(
                 "catenary.droppers: dropper {i} at {:.3} m would have to push ({t:.3} N) to hold the design pre-sag",

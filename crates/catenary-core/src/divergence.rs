@@ -6,9 +6,12 @@
 //! - any dynamic displacement (wire, pantograph) beyond the encumbrance: the contact wire would
 //!   have passed the carrier's support height, where the model's geometry no longer holds;
 //! - any dropper tension or contact force beyond `integrator.divergence_force_factor` times the
-//!   reference force `F_ref = max(largest static dropper tension, static contact force)`: the
-//!   dynamic forces of a catenary are driven by the contact force and the weights the droppers
-//!   carry; the built-in scenarios stay below 2.6 F_ref, the EN 50318 runs included;
+//!   reference force `F_ref = max(largest static dropper tension, static contact force, the
+//!   contact wire's weight between two droppers under standard gravity)`: the dynamic forces of
+//!   a catenary are driven by the contact force and the weights the droppers carry; the built-in
+//!   scenarios stay below 2.6 F_ref, the EN 50318 runs included. The weight term is the line's
+//!   force scale when gravity is off and the force comes from outside (a rig, a co-simulation,
+//!   a wave test), which would otherwise leave F_ref = 0 and every force a "blow-up";
 //! - and, as before, a non-finite state or a displacement beyond `integrator.divergence_limit`.
 //!
 //! The check is a few comparisons per step; it formats a message only on failure.
@@ -49,7 +52,10 @@ impl PhysicalBounds {
             Some(p) => p.total_uplift(scenario.load.speed).abs(),
             None => scenario.load.force.unwrap_or(0.0).abs(),
         };
-        let reference = largest_static_dropper_force.abs().max(static_contact);
+        let c = &scenario.catenary;
+        let between_droppers = c.span_length / (c.droppers.positions.len() + 1) as f64;
+        let line_scale = c.contact_wire.mass_per_length * crate::scenario::load::GRAVITY * between_droppers;
+        let reference = largest_static_dropper_force.abs().max(static_contact).max(line_scale);
         PhysicalBounds {
             divergence_limit_m: scenario.integrator.divergence_limit,
             encumbrance_m: scenario.catenary.encumbrance,

@@ -1,15 +1,17 @@
 //! Dropper law for the dynamic part (docs/theory.md section 1).
 //!
-//! With `F_lin = kd (l_s - l0)` the static linear-spring force and `T_s` the static tension
-//! (`F_lin`, or 0 for a statically slack one-sided dropper), the dynamic elongation `e = g . q`
-//! gives the tension `F_lin + kd e` while taut and 0 while slack. Relative to the static state the
-//! dropper therefore adds to the dynamic system
+//! With `F_lin = kd (l_s - l0)` the static linear-spring force and `T_s` the static tension, the
+//! dynamic elongation `e = g . q` gives the tension `F_lin + kd e` while taut and
+//! `r (F_lin + kd e)` while compressed, r being the compression stiffness over kd (0 for a
+//! one-sided dropper, which goes slack; a bilinear one keeps `r kd`). Both branches meet at the
+//! unstretched length, where `F_lin + kd e = 0`, so the law is continuous and has a potential.
+//! Relative to the static state the dropper adds to the dynamic system
 //! ```text
-//! taut:  stiffness kd g g^T   and load -(F_lin - T_s) g      (zero for a statically taut dropper)
-//! slack: no stiffness         and load +T_s g                 (the released static pull)
+//! taut:        stiffness kd g g^T     and load -(F_lin - T_s) g
+//! compressed:  stiffness r kd g g^T   and load -(r F_lin - T_s) g
 //! ```
 //! (the load on the DOFs of a tension T is `-T g`: down on the carrier, up on the contact wire).
-//! A one-sided dropper is taut exactly when `F_lin + kd e > 0`.
+//! A switching dropper is taut exactly when `F_lin + kd e > 0`. "Slack" below means compressed.
 
 use crate::mesh::SparseVector;
 
@@ -18,41 +20,57 @@ use crate::mesh::SparseVector;
 pub struct Dropper {
     /// Dynamic elongation `e = g . q` (m).
     pub elongation: SparseVector,
-    /// Axial stiffness kd (N/m).
+    /// Axial stiffness in tension kd (N/m).
     pub stiffness: f64,
     /// Static linear-spring force F_lin (N).
     pub linear_static_force: f64,
     /// Static tension T_s (N).
     pub static_force: f64,
-    /// Tension only.
-    pub one_sided: bool,
+    /// Stiffness in compression over kd (1): `None` for a linear (two-sided) dropper, which never
+    /// switches; 0 for a one-sided one.
+    pub compression_ratio: Option<f64>,
 }
 
 impl Dropper {
-    /// Total tension (N) at dynamic elongation `e` in the given state.
+    /// The factor of the linear law in the given state: 1 taut, r compressed.
     #[inline]
-    pub fn tension(&self, e: f64, slack: bool) -> f64 {
+    pub fn branch_factor(&self, slack: bool) -> f64 {
         if slack {
-            0.0
+            self.compression_ratio.unwrap_or(1.0)
         } else {
-            self.linear_static_force + self.stiffness * e
+            1.0
         }
     }
 
-    /// Whether the dropper is slack at dynamic elongation `e` (never for two-sided droppers).
+    /// Stiffness (N/m) in the given state: kd taut, r kd compressed.
     #[inline]
-    pub fn is_slack_at(&self, e: f64) -> bool {
-        self.one_sided && self.linear_static_force + self.stiffness * e <= 0.0
+    pub fn stiffness_in(&self, slack: bool) -> f64 {
+        self.branch_factor(slack) * self.stiffness
     }
 
-    /// Adds `scale` times the dropper's dynamic load at displacement `u` to `rhs`:
-    /// taut `-(F_lin - T_s) g - kd g (g . u)`, slack `+T_s g`.
+    /// Total tension (N) at dynamic elongation `e` in the given state.
+    #[inline]
+    pub fn tension(&self, e: f64, slack: bool) -> f64 {
+        self.branch_factor(slack) * (self.linear_static_force + self.stiffness * e)
+    }
+
+    /// Whether the dropper is compressed (slack) at dynamic elongation `e` (never for two-sided
+    /// droppers).
+    #[inline]
+    pub fn is_slack_at(&self, e: f64) -> bool {
+        self.compression_ratio.is_some() && self.linear_static_force + self.stiffness * e <= 0.0
+    }
+
+    /// Adds `scale` times the dropper's dynamic load at displacement `u` to `rhs`: the tension at
+    /// `u` in the given state, less the static tension.
     #[inline]
     pub fn add_load(&self, u: &[f64], slack: bool, scale: f64, rhs: &mut [f64]) {
+        let e = self.elongation.dot(u);
+        // Taut: grouped as (F_lin - T_s) + kd e, which is zero-free for a statically taut dropper.
         let t = if slack {
-            -self.static_force
+            self.tension(e, true) - self.static_force
         } else {
-            self.linear_static_force - self.static_force + self.stiffness * self.elongation.dot(u)
+            self.linear_static_force - self.static_force + self.stiffness * e
         };
         self.elongation.scatter_add(-scale * t, rhs);
     }
@@ -71,7 +89,7 @@ pub fn update_slack<'a>(
 ) -> bool {
     let mut changed = false;
     for (d, s) in droppers.zip(slack.iter_mut()) {
-        if d.one_sided {
+        if d.compression_ratio.is_some() {
             let now = d.is_slack_at(d.elongation.dot(u_pred) + du_da * d.elongation.dot(acceleration));
             if now != *s {
                 *s = now;

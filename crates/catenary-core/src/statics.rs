@@ -15,7 +15,7 @@ use crate::design::{line_design, LineDesign};
 use crate::error::ModelError;
 use crate::linalg::BandedLu;
 use crate::mesh::{Mesh, Wire};
-use crate::scenario::{load::GRAVITY, Catenary, DropperKind};
+use crate::scenario::{load::GRAVITY, Catenary};
 use crate::supports::dropper_clamp_share;
 
 /// The static state of the catenary.
@@ -81,8 +81,9 @@ pub fn solve_statics_under(
     design: &LineDesign,
     extra: Option<&[f64]>,
 ) -> Result<StaticSolution, ModelError> {
-    let one_sided = catenary.droppers.kind == DropperKind::OneSided;
     let (unstretched, kd) = (&design.unstretched_length, &design.dropper_stiffness);
+    // Stiffness in compression over kd per dropper: None for linear droppers, which never switch.
+    let ratio: Vec<Option<f64>> = kd.iter().map(|&k| catenary.droppers.compression_ratio(k)).collect();
     let mut load: Vec<f64> = s.gravity_load.iter().zip(&design.preload).map(|(g, p)| g + p).collect();
     if let Some(extra) = extra {
         load.iter_mut().zip(extra).for_each(|(l, e)| *l += e);
@@ -93,10 +94,12 @@ pub fn solve_statics_under(
         let mut k = s.stiffness.clone();
         let mut f = load.clone();
         for (i, d) in s.droppers.iter().enumerate() {
-            if !slack[i] {
+            // Taut kd, compressed r kd (0: slack), both about the unstretched length.
+            let stiffness = if slack[i] { kd[i] * ratio[i].unwrap_or(1.0) } else { kd[i] };
+            if stiffness > 0.0 {
                 let g = &d.elongation;
-                k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), kd[i]);
-                g.scatter_add(-kd[i] * (catenary.encumbrance - unstretched[i]), &mut f);
+                k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), stiffness);
+                g.scatter_add(-stiffness * (catenary.encumbrance - unstretched[i]), &mut f);
             }
         }
         s.zero_constrained(&mut f);
@@ -109,9 +112,14 @@ pub fn solve_statics_under(
             .enumerate()
             .map(|(i, d)| kd[i] * (catenary.encumbrance + d.elongation.dot(&q) - unstretched[i]))
             .collect();
-        let new_slack: Vec<bool> = linear.iter().map(|&t| one_sided && t <= 0.0).collect();
+        let new_slack: Vec<bool> = linear.iter().zip(&ratio).map(|(&t, r)| r.is_some() && t <= 0.0).collect();
         if new_slack == slack {
-            let force = linear.iter().zip(&slack).map(|(&t, &sl)| if sl { 0.0 } else { t }).collect();
+            let force = linear
+                .iter()
+                .zip(&slack)
+                .zip(&ratio)
+                .map(|((&t, &sl), r)| if sl { r.unwrap_or(1.0) * t } else { t })
+                .collect();
             return Ok(StaticSolution {
                 displacement: q,
                 unstretched_length: unstretched.to_vec(),

@@ -16,8 +16,13 @@ pub enum SupportKind {
     SteadyArm { stiffness: f64 },
     /// Dropper `index` of the span.
     Dropper { index: usize },
-    /// Point mass (kg) on `wire` (a dropper clamp or a steady arm).
+    /// Point mass (kg) on `wire` (a dropper clamp or a steady arm), with its weight.
     Mass { mass: f64, wire: Wire },
+    /// A static weight on `wire` of `mass` (kg) times gravity, without inertia: what a hinged
+    /// steady arm hangs on the wire beyond the mass it moves with (statics only).
+    Weight { mass: f64, wire: Wire },
+    /// Point damper (N s/m) from `wire` to the ground (a mast's or a steady arm's).
+    Damper { damping: f64, wire: Wire },
 }
 
 /// A support of the periodic pattern: position within the span (m) and kind.
@@ -53,10 +58,21 @@ pub fn pattern_with_dropper_masses(cat: &Catenary, lengths: &[f64]) -> Vec<Patte
 /// which depend on their designed lengths: [`pattern_with_dropper_masses`]).
 pub fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
     let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
+    let at_mast = |kind| PatternEntry { offset: 0.0, kind };
+    if cat.masts.damping > 0.0 {
+        p.push(at_mast(SupportKind::Damper { damping: cat.masts.damping, wire: Wire::Carrier }));
+    }
     if let Some(arm) = cat.steady_arm {
-        p.push(PatternEntry { offset: 0.0, kind: SupportKind::SteadyArm { stiffness: arm.stiffness } });
-        if arm.mass > 0.0 {
-            p.push(PatternEntry { offset: 0.0, kind: SupportKind::Mass { mass: arm.mass, wire: Wire::Contact } });
+        p.push(at_mast(SupportKind::SteadyArm { stiffness: arm.stiffness }));
+        let (inertial, supported) = (arm.inertial_mass(), arm.supported_mass());
+        if inertial > 0.0 {
+            p.push(at_mast(SupportKind::Mass { mass: inertial, wire: Wire::Contact }));
+        }
+        if supported > inertial {
+            p.push(at_mast(SupportKind::Weight { mass: supported - inertial, wire: Wire::Contact }));
+        }
+        if arm.damping > 0.0 {
+            p.push(at_mast(SupportKind::Damper { damping: arm.damping, wire: Wire::Contact }));
         }
     }
     let d = &cat.droppers;

@@ -53,6 +53,9 @@ fn parent_mut<'v>(root: &'v mut Value, key: &str) -> Option<(&'v mut serde_json:
 
 /// Settings a key is only read with (validation rejects it otherwise).
 fn prepare(scenario: &mut Value, key: &str) {
+    if key == "catenary.droppers.compression_stiffness" {
+        scenario["catenary"]["droppers"]["kind"] = "bilinear".into();
+    }
     if key == "integrator.gamma" || key == "integrator.beta" {
         let integrator = scenario["integrator"].as_object_mut().unwrap();
         integrator.remove("spectral_radius");

@@ -163,14 +163,15 @@ impl LowRank {
         Ok(())
     }
 
-    /// Factors the capacitance matrix for the droppers' `slack` flags (in the travelling order).
-    pub fn factor(&mut self, slack: &[bool]) -> Result<(), FactorError> {
+    /// Factors the capacitance matrix for the droppers' branches: `branch(d)` is the factor of
+    /// travelling dropper d's stiffness in its state (1 taut, r compressed, 0 slack).
+    pub fn factor(&mut self, branch: impl Fn(usize) -> f64) -> Result<(), FactorError> {
         let m = self.couplings.len();
         let size = self.scale.len();
         for (j, c) in self.couplings.iter().enumerate() {
             self.scale[j] = match c.term.dropper {
-                Some(d) if slack[d] => 0.0,
-                _ => c.term.coefficient,
+                Some(d) => branch(d) * c.term.coefficient,
+                None => c.term.coefficient,
             };
         }
         self.scale[m..].fill(0.0);

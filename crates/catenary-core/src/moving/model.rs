@@ -13,7 +13,7 @@ use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{DropperKind, EndCondition, Scenario, WireSpec};
+use crate::scenario::{EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
 use crate::supports::{pattern_with_dropper_masses, PatternEntry};
 
@@ -40,7 +40,7 @@ pub struct MovingModel {
     pub(crate) dropper_positions: Vec<f64>,
     /// Dropper stiffness kd per dropper of a span (N/m), and whether droppers carry tension only.
     pub(crate) dropper_stiffness: Vec<f64>,
-    pub(crate) one_sided: bool,
+    pub(crate) compression_ratio: Vec<Option<f64>>,
     /// Length over which supports fade in and out at the domain ends (m), and the domain's
     /// length (m).
     pub(crate) fade_length: f64,
@@ -121,6 +121,7 @@ impl MovingModel {
         let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
+        let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
         Ok(MovingModel {
             bounds: PhysicalBounds::new(scenario, &statics.force),
             pantograph_model,
@@ -137,7 +138,7 @@ impl MovingModel {
             dropper_positions: cat.droppers.positions.clone(),
             dropper_stiffness: statics.stiffness.clone(),
             statics,
-            one_sided: cat.droppers.kind == DropperKind::OneSided,
+            compression_ratio,
             fade_length: spec.fade_length,
             domain_length: spec.domain_length(),
             effective_base,
@@ -214,7 +215,7 @@ impl MovingModel {
             self.statics.force.clone(),
             self.statics.slack.clone(),
             self.dropper_stiffness.clone(),
-            self.one_sided,
+            self.compression_ratio.clone(),
             self.constrained.clone(),
         )
     }

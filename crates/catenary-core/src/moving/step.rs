@@ -28,7 +28,8 @@ struct MovingFrameSolver<'a> {
 impl FrameSolver for MovingFrameSolver<'_> {
     fn factor_and_solve(&mut self, slack: &[bool], rhs: &mut [f64]) -> Result<bool, FactorError> {
         if let Some(lr) = &mut self.low_rank {
-            lr.factor(slack)?;
+            let droppers = &self.supports.droppers;
+            lr.factor(|d| droppers[d].law.branch_factor(slack[d]))?;
             lr.solve(rhs);
             return Ok(true);
         }
@@ -37,8 +38,10 @@ impl FrameSolver for MovingFrameSolver<'_> {
             self.base,
             |k| {
                 supports.for_each_term(coefficients, |t| {
-                    if !t.dropper.is_some_and(|d| slack[d]) {
-                        k.add_outer(t.u.dofs(), t.u.coefs(), t.v.dofs(), t.v.coefs(), t.coefficient);
+                    // A dropper's term scaled to its branch: 1 taut, r compressed (0 slack).
+                    let branch = t.dropper.map_or(1.0, |d| supports.droppers[d].law.branch_factor(slack[d]));
+                    if branch != 0.0 {
+                        k.add_outer(t.u.dofs(), t.u.coefs(), t.v.dofs(), t.v.coefs(), branch * t.coefficient);
                     }
                 })
             },
@@ -68,8 +71,11 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
         sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
     }
     for pm in &supports.masses {
-        let (_, damping, stiffness) = pm.inertia_terms(m.load.speed);
-        let f = damping * pm.slope.dot(&w.v_pred) + stiffness * pm.curvature.dot(&w.u_pred);
+        let t = pm.terms(m.load.speed);
+        let f = t.damping * pm.g.dot(&w.v_pred)
+            + t.damping_slope * pm.slope.dot(&w.v_pred)
+            + t.stiffness_slope * pm.slope.dot(&w.u_pred)
+            + t.stiffness_curvature * pm.curvature.dot(&w.u_pred);
         pm.g.scatter_add(-weight * f, &mut w.rhs_base);
     }
 }

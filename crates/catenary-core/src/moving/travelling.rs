@@ -12,7 +12,11 @@
 //! ```text
 //! M += m g g^T      C += -2 v m g g'^T      K += v^2 m g g''^T
 //! ```
-//! with g, g', g'' the displacement, slope and curvature vectors there (a moving-mass term).
+//! with g, g', g'' the displacement, slope and curvature vectors there (a moving-mass term). A
+//! damper c from a material point to the ground resists `Dw/Dt = w_t - v w'`:
+//! ```text
+//! C += c g g^T      K += -v c g g'^T
+//! ```
 
 use crate::dropper::Dropper;
 use crate::mesh::SparseVector;
@@ -29,22 +33,41 @@ pub struct SpringCoupling {
     pub stiffness: f64,
 }
 
-/// A point mass currently in the domain.
+/// A point mass or damper, fixed to the wire at a material point, currently in the domain.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MassCoupling {
-    /// Displacement, slope and curvature vectors at the mass.
+    /// Displacement, slope and curvature vectors at the point.
     pub g: SparseVector,
     pub slope: SparseVector,
     pub curvature: SparseVector,
     /// Faded mass (kg).
     pub mass: f64,
+    /// Faded damping to the ground (N s/m).
+    pub damping: f64,
+}
+
+/// A material point's terms at speed v: `M += mass g g^T`, `C += g (damping g + damping_slope
+/// g')^T`, `K += g (stiffness_slope g' + stiffness_curvature g'')^T`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaterialTerms {
+    pub mass: f64,
+    pub damping: f64,
+    pub damping_slope: f64,
+    pub stiffness_slope: f64,
+    pub stiffness_curvature: f64,
 }
 
 impl MassCoupling {
-    /// Coefficients (of g g^T, g g'^T, g g''^T) of the mass's inertia m D^2/Dt^2 at speed v.
+    /// The terms of the point's inertia m D^2/Dt^2 and damping c D/Dt at speed v.
     #[inline]
-    pub fn inertia_terms(&self, speed: f64) -> (f64, f64, f64) {
-        (self.mass, -2.0 * speed * self.mass, speed * speed * self.mass)
+    pub fn terms(&self, speed: f64) -> MaterialTerms {
+        MaterialTerms {
+            mass: self.mass,
+            damping: self.damping,
+            damping_slope: -2.0 * speed * self.mass,
+            stiffness_slope: -speed * self.damping,
+            stiffness_curvature: speed * speed * self.mass,
+        }
     }
 }
 
@@ -101,9 +124,10 @@ pub struct Travelling {
     pub linear_force: Vec<f64>,
     pub static_force: Vec<f64>,
     pub static_slack: Vec<bool>,
-    /// Dropper stiffness kd per dropper of a span (N/m).
+    /// Dropper stiffness kd per dropper of a span (N/m), and its compression stiffness over kd
+    /// (None: linear droppers).
     pub dropper_stiffness: Vec<f64>,
-    pub one_sided: bool,
+    pub compression_ratio: Vec<Option<f64>>,
     /// The domain's constrained DOFs (the clamped ends), removed from every support ([`Travelling::update`]).
     constrained: Vec<usize>,
     /// Supports in the domain now (capacity fixed at build).
@@ -126,13 +150,14 @@ impl Travelling {
         static_force: Vec<f64>,
         static_slack: Vec<bool>,
         dropper_stiffness: Vec<f64>,
-        one_sided: bool,
+        compression_ratio: Vec<Option<f64>>,
         constrained: Vec<usize>,
     ) -> Self {
         let droppers_per_span = linear_force.len();
         let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
-        let masses_per_span = pattern.iter().filter(|p| matches!(p.kind, SupportKind::Mass { .. })).count();
-        let springs_per_span = pattern.len() - droppers_per_span - masses_per_span;
+        let count = |f: fn(&SupportKind) -> bool| pattern.iter().filter(|p| f(&p.kind)).count();
+        let masses_per_span = count(|k| matches!(k, SupportKind::Mass { .. } | SupportKind::Damper { .. }));
+        let springs_per_span = count(|k| matches!(k, SupportKind::Mast { .. } | SupportKind::SteadyArm { .. }));
         let max_droppers = spans_in_domain * droppers_per_span;
         let ring = max_droppers + droppers_per_span + 1;
         Travelling {
@@ -145,7 +170,7 @@ impl Travelling {
             static_force,
             static_slack,
             dropper_stiffness,
-            one_sided,
+            compression_ratio,
             constrained,
             springs: Vec::with_capacity(spans_in_domain * springs_per_span),
             masses: Vec::with_capacity(spans_in_domain * masses_per_span),
@@ -216,13 +241,13 @@ impl Travelling {
                 let pm = &masses[b];
                 b += 1;
                 nb = mass_node(b);
-                let (mass, damping, stiffness) = pm.inertia_terms(self.speed);
+                let t = pm.terms(self.speed);
                 // g, g' and g'' share the element's DOFs (mesh.rs).
                 let mut v = pm.g;
                 for k in 0..v.len {
-                    v.coef[k] = cm * mass * pm.g.coef[k]
-                        + cc * damping * pm.slope.coef[k]
-                        + ck * stiffness * pm.curvature.coef[k];
+                    v.coef[k] = (cm * t.mass + cc * t.damping) * pm.g.coef[k]
+                        + (cc * t.damping_slope + ck * t.stiffness_slope) * pm.slope.coef[k]
+                        + ck * t.stiffness_curvature * pm.curvature.coef[k];
                 }
                 SupportTerm { u: pm.g, v, coefficient: 1.0, dropper: None }
             } else {
@@ -278,7 +303,17 @@ impl Travelling {
                         slope: mesh.slope_at(loc, wire),
                         curvature: mesh.curvature_at(loc, wire),
                         mass: f * mass,
+                        damping: 0.0,
                     }),
+                    SupportKind::Damper { damping, wire } => self.masses.push(MassCoupling {
+                        g: mesh.displacement_at(loc, wire),
+                        slope: mesh.slope_at(loc, wire),
+                        curvature: mesh.curvature_at(loc, wire),
+                        mass: 0.0,
+                        damping: f * damping,
+                    }),
+                    // Static only: in the periodic statics, not the dynamics about them.
+                    SupportKind::Weight { .. } => {}
                     SupportKind::Dropper { index } => {
                         let id = j * self.droppers_per_span as i64 + index as i64;
                         let slot = id.rem_euclid(ring.id.len() as i64) as usize;
@@ -292,7 +327,7 @@ impl Travelling {
                             stiffness: f * self.dropper_stiffness[index],
                             linear_static_force: f * self.linear_force[index],
                             static_force: f * self.static_force[index],
-                            one_sided: self.one_sided,
+                            compression_ratio: self.compression_ratio[index],
                         };
                         self.droppers.push(ActiveDropper { law, id, slot, position: x });
                     }

@@ -10,7 +10,7 @@ use crate::linalg::{BandedLu, BandedMatrix, FactorError};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{DropperKind, Scenario};
+use crate::scenario::Scenario;
 use crate::statics::{static_line, StaticSolution};
 use crate::stepping::{LoadPath, Stepping};
 
@@ -51,7 +51,6 @@ impl RestingModel {
         let cat = &scenario.catenary;
         let mesh = Self::mesh_for(scenario);
         let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
-        let one_sided = cat.droppers.kind == DropperKind::OneSided;
         let droppers: Vec<Dropper> = structure
             .droppers
             .iter()
@@ -61,7 +60,7 @@ impl RestingModel {
                 stiffness: statics.dropper_stiffness[i],
                 linear_static_force: statics.dropper_linear_force[i],
                 static_force: statics.dropper_force[i],
-                one_sided,
+                compression_ratio: cat.droppers.compression_ratio(statics.dropper_stiffness[i]),
             })
             .collect();
         let stepping = Stepping::of(scenario);
@@ -154,16 +153,18 @@ impl RestingModel {
         let (_, _, ck) = self.stepping.scheme.effective_coefficients(self.stepping.time_step);
         for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| s) {
             let g = &d.elongation;
-            out.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), -ck * d.stiffness);
+            out.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), -ck * (d.stiffness - d.stiffness_in(true)));
         }
     }
 
     /// Stiffness of the dynamic system for a slack set (allocates; for analysis and tests).
     pub fn stiffness_with_droppers(&self, slack: &[bool]) -> BandedMatrix {
         let mut k = self.structure.stiffness.clone();
-        for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| !s) {
+        for (d, &s) in self.droppers.iter().zip(slack) {
             let g = &d.elongation;
-            k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), d.stiffness);
+            if d.stiffness_in(s) > 0.0 {
+                k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), d.stiffness_in(s));
+            }
         }
         k
     }

@@ -51,6 +51,10 @@ pub struct Masts {
     /// Vertical stiffness of the carrier-wire support (N/m).
     #[schemars(extend("x-unit" = "N/m", "exclusiveMinimum" = 0.0), range(max = 1.0e10))]
     pub stiffness: f64,
+    /// Vertical damping of the carrier-wire support (N s/m). Default 0.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "N s/m"), range(min = 0.0, max = 1.0e6))]
+    pub damping: f64,
 }
 
 /// How a dropper carries load.
@@ -61,6 +65,8 @@ pub enum DropperKind {
     TwoSided,
     /// Tension only: slack, carrying nothing, when compressed.
     OneSided,
+    /// Its own stiffness in compression, `compression_stiffness` (the EN 50318:2018 form).
+    Bilinear,
 }
 
 /// Droppers of one span (the same in every span).
@@ -79,8 +85,12 @@ pub struct Droppers {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "N", "exclusiveMinimum" = 0.0), range(max = 1.0e10))]
     pub axial_rigidity: Option<f64>,
-    /// Tension-only or linear.
+    /// Tension-only, linear, or bilinear (another stiffness in compression).
     pub kind: DropperKind,
+    /// Stiffness of a compressed dropper (N/m), `kind = "bilinear"` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "N/m", "x-range" = "catenary.droppers.kind = \"bilinear\" only"), range(min = 0.0, max = 1.0e10))]
+    pub compression_stiffness: Option<f64>,
     /// Unstretched lengths (m), (n_droppers). Give these, `pre_sag` or `pre_sag_at_droppers`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "m", "x-range" = "one per dropper, each 1e-3 ..= 2 × catenary.encumbrance"))]
@@ -121,6 +131,16 @@ impl Droppers {
         }
     }
 
+    /// A dropper's stiffness in compression over its stiffness in tension `kd` (1): `None` if it
+    /// does not switch (two-sided, linear), 0 if it goes slack (one-sided).
+    pub fn compression_ratio(&self, kd: f64) -> Option<f64> {
+        match self.kind {
+            DropperKind::TwoSided => None,
+            DropperKind::OneSided => Some(0.0),
+            DropperKind::Bilinear => Some(self.compression_stiffness.expect("validated: bilinear has it") / kd),
+        }
+    }
+
     /// The design target of the contact-wire pre-sag (m, positive downwards), if the lengths are
     /// designed rather than given.
     pub fn pre_sag_design(&self) -> Option<PreSagDesign<'_>> {
@@ -153,20 +173,54 @@ pub enum SteadyArmPreload {
     DesignHeight,
 }
 
-/// Steady arm (registration) at every mast: a lumped mass on the contact wire and a vertical
-/// spring to the mast.
+/// Steady arm (registration) at every mast: a mass on the contact wire (lumped, or a bar hinged at
+/// the mast whose tip holds the wire), a vertical spring and damper to the mast.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SteadyArm {
-    /// Lumped mass on the contact wire (kg).
+    /// Lumped mass on the contact wire (kg); with an arm's moment of inertia J about its hinge and
+    /// its length l this is J / l^2. Default 0.
+    #[serde(default)]
     #[schemars(extend("x-unit" = "kg"), range(min = 0.0))]
     pub mass: f64,
+    /// Length of a hinged arm, hinge to the contact wire (m); with it, the arm's own mass per
+    /// length and clamp mass add inertia and weight (docs/theory.md section 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "m"), range(min = 0.05, max = 10.0))]
+    pub arm_length: Option<f64>,
+    /// Mass per length of the hinged arm (kg/m); needs `arm_length`. Default 0.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "kg/m"), range(min = 0.0, max = 100.0))]
+    pub arm_mass_per_length: f64,
+    /// Clamp mass at the arm's tip, on the contact wire (kg); needs `arm_length`. Default 0.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "kg"), range(min = 0.0, max = 100.0))]
+    pub arm_clamp_mass: f64,
     /// Vertical stiffness (N/m).
     #[schemars(extend("x-unit" = "N/m"), range(min = 0.0, max = 1.0e10))]
     pub stiffness: f64,
+    /// Vertical damping (N s/m). Default 0.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "N s/m"), range(min = 0.0, max = 1.0e6))]
+    pub damping: f64,
     /// The spring's static force: none at the reference height, or what holds the design height.
     #[serde(default)]
     pub preload: SteadyArmPreload,
+}
+
+impl SteadyArm {
+    /// Mass the contact wire moves with at the support (kg): the lumped mass and, for an arm of
+    /// length l hinged at the mast, mass per length mu and tip clamp m_c, its moment of inertia
+    /// over l^2 (the tip's vertical velocity w' turns it at w' / l): `mu l / 3 + m_c`.
+    pub fn inertial_mass(&self) -> f64 {
+        self.mass + self.arm_length.map_or(0.0, |l| self.arm_mass_per_length * l / 3.0 + self.arm_clamp_mass)
+    }
+
+    /// Mass whose weight the contact wire carries at the support (kg): the lumped mass and the
+    /// arm's moment of weight about its hinge over l, `mu l / 2 + m_c` (the hinge takes the rest).
+    pub fn supported_mass(&self) -> f64 {
+        self.mass + self.arm_length.map_or(0.0, |l| self.arm_mass_per_length * l / 2.0 + self.arm_clamp_mass)
+    }
 }
 
 /// The catenary: identical spans between masts; `spans` of them in the resting frame, an endless

@@ -1,6 +1,7 @@
 //! The catenary's checks: wires, droppers, the frame's domain, the mesh.
 
 use super::{non_negative, positive, positive_at_most, within, Check, MAX_SUPPORT_STIFFNESS};
+use crate::scenario::SteadyArm;
 use crate::scenario::{Frame, Scenario, WireSpec};
 use crate::ScenarioError;
 
@@ -113,6 +114,25 @@ pub(super) fn droppers(s: &Scenario) -> Check {
         }
     }
     within("catenary.droppers.mass_per_length", d.mass_per_length, 0.0, 10.0, "kg/m")?;
+    if let Some(kc) = d.compression_stiffness {
+        within("catenary.droppers.compression_stiffness", kc, 0.0, MAX_SUPPORT_STIFFNESS, "N/m")?;
+    }
+    match (d.kind, d.compression_stiffness) {
+        (crate::scenario::DropperKind::Bilinear, Some(_)) => {}
+        (crate::scenario::DropperKind::Bilinear, None) => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers.compression_stiffness",
+                "missing: a bilinear dropper needs its stiffness in compression (N/m; 0 is a one-sided dropper)",
+            ))
+        }
+        (_, Some(_)) => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.droppers.compression_stiffness",
+                "is for kind = \"bilinear\" only (one_sided: none in compression; two_sided: the same as in tension)",
+            ))
+        }
+        (_, None) => {}
+    }
     non_negative("catenary.droppers.clamp_mass_carrier", d.clamp_mass_carrier, "kg")?;
     non_negative("catenary.droppers.clamp_mass_contact", d.clamp_mass_contact, "kg")?;
     dropper_lengths(c)
@@ -176,6 +196,20 @@ fn dropper_lengths(c: &crate::scenario::Catenary) -> Check {
         }
     }
     Ok(())
+}
+
+/// A hinged steady arm: its length in range, its mass per length and clamp mass only with it.
+pub(super) fn steady_arm_bar(arm: &SteadyArm) -> Check {
+    within("catenary.steady_arm.arm_mass_per_length", arm.arm_mass_per_length, 0.0, 100.0, "kg/m")?;
+    within("catenary.steady_arm.arm_clamp_mass", arm.arm_clamp_mass, 0.0, 100.0, "kg")?;
+    match arm.arm_length {
+        Some(l) => within("catenary.steady_arm.arm_length", l, 0.05, 10.0, "m"),
+        None if arm.arm_mass_per_length > 0.0 || arm.arm_clamp_mass > 0.0 => Err(ScenarioError::inconsistent(
+            "catenary.steady_arm.arm_length",
+            "missing: an arm's mass per length and clamp mass need its length (hinge to the contact wire, m)",
+        )),
+        None => Ok(()),
+    }
 }
 
 pub(super) fn mesh(s: &Scenario) -> Check {

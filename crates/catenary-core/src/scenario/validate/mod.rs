@@ -55,6 +55,9 @@ fn positive_at_most(key: &str, value: f64, hi: f64, unit: &str) -> Check {
 
 /// Largest support stiffness accepted (N/m).
 const MAX_SUPPORT_STIFFNESS: f64 = 1.0e10;
+/// Largest support damping (N s/m): critical damping of a 1e10 N/m spring on a 100 kg clamp is
+/// 2e6 N s/m; 1e6 is far beyond any support and keeps the effective matrix well conditioned.
+pub(super) const MAX_SUPPORT_DAMPING: f64 = 1.0e6;
 
 /// The name goes into file attributes and messages: printable text of a sensible length.
 fn name(s: &Scenario) -> Check {
@@ -89,12 +92,15 @@ pub fn validate(s: &Scenario) -> Check {
     // of the built-in lines; near 1e12 N/m the effective matrix loses the wires' ~1e4 N/m to
     // round-off and can no longer be factored.
     positive_at_most("catenary.masts.stiffness", c.masts.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
+    within("catenary.masts.damping", c.masts.damping, 0.0, MAX_SUPPORT_DAMPING, "N s/m")?;
     catenary::droppers(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
         // Zero is allowed: a hinged steady arm registers the wire laterally and adds its mass only.
         within("catenary.steady_arm.stiffness", arm.stiffness, 0.0, MAX_SUPPORT_STIFFNESS, "N/m")?;
+        within("catenary.steady_arm.damping", arm.damping, 0.0, MAX_SUPPORT_DAMPING, "N s/m")?;
+        catenary::steady_arm_bar(arm)?;
     }
     catenary::mesh(s)?;
     run::load(s)?;
