@@ -1,8 +1,9 @@
 """Contact-force statistics of the built-in lines with the EN 50318 pantograph in both frames: the
 resting-frame section (reference) and the real-time moving frame, over the same line positions
-(two central spans), with a figure of the contact force along them.
+(two central spans), with a figure of the contact force along them; and the 55 m line's
+convergence: the same statistics with the element length and the time step halved.
 
-Writes docs/figures/line_frames.png and prints the table of docs/lines.md.
+Writes docs/figures/line_frames.png and prints the tables of docs/lines.md.
 
     python examples/ex09_line_frames.py            # table and figure
     python examples/ex09_line_frames.py --write    # ... and update docs/lines.md's table
@@ -21,6 +22,9 @@ from catenary_rt.contact import lowpass
 FIGURES = _generated.FIGURES
 PAGE = _generated.DOCS / "lines.md"
 BLOCK = ("ex09_line_frames.py", "frames table")
+CONVERGENCE_BLOCK = ("ex09_line_frames.py", "convergence table")
+#: Halved element length (m) and time step (s) of the 55 m presets (0.25 m, 0.5 ms).
+REFINED = {"mesh.target_element_length": 0.125, "integrator.time_step": 0.00025}
 #: Line: (resting preset, moving preset, evaluated line positions (m): two central spans).
 LINES = {
     "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0)),
@@ -28,8 +32,8 @@ LINES = {
 }
 
 
-def run(name: str, window: tuple[float, float]) -> tuple[crt.Result, dict]:
-    result = crt.simulate(crt.Scenario.builtin(name), progress=False)
+def run(name: str, window: tuple[float, float], overrides: dict | None = None) -> tuple[crt.Result, dict]:
+    result = crt.simulate(crt.Scenario.builtin(name).with_overrides(overrides or {}), progress=False)
     return result, crt.contact_statistics(result, window).as_dict()
 
 
@@ -50,6 +54,26 @@ def markdown(rows: dict) -> str:
             f"| {100 * (m['standard_deviation_N'] / r['standard_deviation_N'] - 1):+.1f} % | | | |"
         )
     return "\n".join(lines)
+
+
+FIGURES_OF = (("mean_contact_force_N", "mean"), ("standard_deviation_N", "σ"), ("actual_maximum_N", "max"),
+              ("actual_minimum_N", "min"))
+
+
+def convergence_markdown(rows: dict) -> str:
+    lines = ["| frame | " + " | ".join(f"{label} (N): base, refined, change" for _, label in FIGURES_OF) + " |",
+             "|---|" + "---|" * len(FIGURES_OF)]
+    for frame, (base, refined) in rows.items():
+        cells = [f"{base[k]:.2f}, {refined[k]:.2f}, {100 * (refined[k] / base[k] - 1):+.2f} %" for k, _ in FIGURES_OF]
+        lines.append(f"| {frame} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def convergence() -> dict:
+    """The 55 m presets at their mesh and step, and with both halved."""
+    _, _, window = LINES["simple 55 m"]
+    return {frame: (run(name, window)[1], run(name, window, REFINED)[1])
+            for frame, name in (("resting", "simple-55m"), ("moving", "simple-55m-moving"))}
 
 
 def figure(results: dict, path: Path) -> Path:
@@ -86,9 +110,13 @@ def main(figure_dir: Path = FIGURES, write: bool = False) -> dict:
     table = markdown(rows)
     print(table)
     figure(results, figure_dir / "line_frames.png")
+    refinement = convergence()
+    refined_table = convergence_markdown(refinement)
+    print(refined_table)
     if write:
         _generated.write(PAGE, *BLOCK, table)
-    return rows
+        _generated.write(PAGE, *CONVERGENCE_BLOCK, refined_table)
+    return {"frames": rows, "convergence": refinement}
 
 
 if __name__ == "__main__":

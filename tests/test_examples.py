@@ -156,13 +156,20 @@ def test_ex08_elasticity_matches_the_page(tmp_path):
 
 def test_ex09_line_frames_matches_the_page(tmp_path):
     ex09 = load("ex09_line_frames")
-    rows = ex09.main(figure_dir=tmp_path)
+    out = ex09.main(figure_dir=tmp_path)
+    rows = out["frames"]
     # Deterministic runs: the page's last digit (0.02 N, 0.2 %), rounded differently on another CPU.
     assert_same_table(ex09.markdown(rows), _generated.published(ex09.PAGE, *ex09.BLOCK),
                       lambda cell, value: 0.2 if "%" in cell else 0.11)
+    assert_same_table(ex09.convergence_markdown(out["convergence"]),
+                      _generated.published(ex09.PAGE, *ex09.CONVERGENCE_BLOCK), lambda cell, value: 0.11)
     # The bars for a line in both frames: mean within 2 N, sigma within 5 %.
     for frames in rows.values():
         (_, resting), (_, moving) = frames["resting"], frames["moving"]
         assert abs(moving["mean_contact_force_N"] - resting["mean_contact_force_N"]) < 2.0
         assert abs(moving["standard_deviation_N"] / resting["standard_deviation_N"] - 1.0) < 0.05
+    # Converged: halving the element length and the step moves mean, sigma and maximum by under 1 %.
+    for base, refined in out["convergence"].values():
+        for key in ("mean_contact_force_N", "standard_deviation_N", "actual_maximum_N"):
+            assert abs(refined[key] / base[key] - 1.0) < 0.01, key
     assert (tmp_path / "line_frames.png").exists()

@@ -55,8 +55,13 @@ class Scenario:
     @classmethod
     def load(cls, path: str | Path) -> Scenario:
         """A scenario TOML file (UTF-8), validated; its keys: docs/scenario-reference.md."""
+        from .profile import profile_overrides
+
         path = Path(path)
-        return cls(path.read_text(encoding="utf-8"), source=str(path))
+        text = path.read_text(encoding="utf-8")
+        inline = profile_overrides(text, path.parent)  # an irregularity profile file, read here
+        extra = tuple((k, "" if v is None else _toml_value(k, v)) for k, v in inline.items())
+        return cls(text, extra, source=str(path))
 
     @classmethod
     def from_toml(cls, text: str) -> Scenario:

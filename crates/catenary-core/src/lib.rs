@@ -27,6 +27,7 @@ pub mod elasticity;
 pub mod element;
 pub mod error;
 pub mod integrate;
+pub mod irregularity;
 pub mod linalg;
 pub mod memory;
 pub mod mesh;

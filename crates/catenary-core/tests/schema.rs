@@ -53,6 +53,12 @@ fn parent_mut<'v>(root: &'v mut Value, key: &str) -> Option<(&'v mut serde_json:
 
 /// Settings a key is only read with (validation rejects it otherwise).
 fn prepare(scenario: &mut Value, key: &str) {
+    if key.starts_with("catenary.irregularity.") {
+        scenario["catenary"]["irregularity"] = serde_json::json!({
+            "spectrum": { "wavelengths": [50.0, 2.0], "densities": [1e-5, 1e-5], "seed": 1 },
+            "hard_spots": [{ "position": 100.0, "mass": 1.0 }],
+        });
+    }
     if key == "catenary.droppers.compression_stiffness" {
         scenario["catenary"]["droppers"]["kind"] = "bilinear".into();
     }
@@ -96,7 +102,8 @@ fn rejected_for(result: &Result<Scenario, ScenarioError>, key: &str) -> bool {
         }
         out
     };
-    matches!(result, Err(ScenarioError::OutOfRange { key: k, .. }) if strip(k) == key)
+    // Out of range, or (an integer below an unsigned type's 0) refused by the parser, naming the key.
+    matches!(result, Err(ScenarioError::OutOfRange { key: k, .. } | ScenarioError::Invalid { key: k, .. }) if strip(k) == key)
 }
 
 fn numeric(row: &KeyReference) -> bool {

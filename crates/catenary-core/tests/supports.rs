@@ -18,6 +18,11 @@ const FORCE: f64 = 50.0;
 /// Two 700 m spans: the steady arm under test at the middle mast (700 m), the contact wire a free
 /// string elsewhere (droppers of 1e-9 N/m, no gravity, bending stiffness 0.01 N m^2), undamped.
 fn string_line(steady_arm: &str) -> Scenario {
+    string_line_with(steady_arm, "")
+}
+
+/// The same line with `irregularity` (TOML of `[catenary.irregularity]`'s keys) too.
+fn string_line_with(steady_arm: &str, irregularity: &str) -> Scenario {
     let text = format!(
         r#"
 name = "string"
@@ -31,6 +36,7 @@ contact_wire = {{ mass_per_length = {MASS_PER_LENGTH}, bending_stiffness = 0.01,
 masts = {{ stiffness = 1.0e6 }}
 steady_arm = {{ {steady_arm} }}
 droppers = {{ positions = [350.0], stiffness = 1.0e-9, kind = "two_sided", unstretched_lengths = [1.0] }}
+irregularity = {{ {irregularity} }}
 [mesh]
 target_element_length = 0.5
 [load]
@@ -50,8 +56,11 @@ duration = 6.0
 /// ramped in over the first second), fitted over 3-6 s: after the transient has passed the probe
 /// and before the first reflection from the anchored ends (11 s) arrives.
 fn transmitted_amplitude(steady_arm: &str) -> f64 {
-    let s = string_line(steady_arm);
-    let mut sim = RestingSimulation::from_scenario(&s).unwrap();
+    amplitude_at_probe(&string_line(steady_arm))
+}
+
+fn amplitude_at_probe(s: &Scenario) -> f64 {
+    let mut sim = RestingSimulation::from_scenario(s).unwrap();
     let omega = 2.0 * PI * FREQUENCY;
     let probe = {
         let mesh = sim.model().mesh();
@@ -96,8 +105,12 @@ fn a_wave_through_a_steady_arm_and_a_damper_meets_the_string_closed_forms() {
     let hinged = transmitted_amplitude(&bar) / free;
     // Dashpot c = 2Z: |t| = 2Z / (2Z + c) = 1/2.
     let dashpot = transmitted_amplitude(&format!("mass = 0.0, stiffness = 0.0, damping = {}", 2.0 * z)) / free;
+    // A hard spot of the same mass at the same place, on a line without steady arms there.
+    let spot = format!("hard_spots = [{{ position = 700.0, mass = {mass} }}]");
+    let hard_spot = amplitude_at_probe(&string_line_with("mass = 0.0, stiffness = 0.0", &spot)) / free;
     eprintln!(
-        "transmission: mass {lumped:.4} (closed form {expected:.4}), hinged bar {hinged:.4}, damper {dashpot:.4} (0.5)"
+        "transmission: mass {lumped:.4} (closed form {expected:.4}), hinged bar {hinged:.4}, hard spot {hard_spot:.4}, \
+         damper {dashpot:.4} (0.5)"
     );
     // Tolerance 1 %: the mass's transmission is first order in the element length (the C1
     // elements round the string's kink at the mass): +0.75 % at 0.5 m, +0.37 % at 0.25 m
@@ -105,6 +118,7 @@ fn a_wave_through_a_steady_arm_and_a_damper_meets_the_string_closed_forms() {
     // 1e-4; the step (200 per period) and the fit over 15 periods add ~1e-4.
     assert!((lumped - expected).abs() < 0.01 * expected);
     assert!((hinged - lumped).abs() < 1e-9 * lumped, "the bar is its equivalent mass");
+    assert!((hard_spot - lumped).abs() < 1e-9 * lumped, "a hard spot is a point mass on the wire");
     assert!((dashpot - 0.5).abs() < 0.01 * 0.5);
 }
 

@@ -167,6 +167,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(toml_value_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(beam_element_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(statics::static_elasticity, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::contact_wire_deviation, m)?)?;
     m.add_function(wrap_pyfunction!(hil::serve, m)?)?;
     m.add_function(wrap_pyfunction!(hil::rig, m)?)?;
     m.add_class::<PyRun>()?;

@@ -33,3 +33,25 @@ pub(crate) fn static_elasticity<'py>(
     d.set_item("first_span", profile.first_span)?;
     Ok(d)
 }
+
+/// One array of values along the line.
+type Column<'py> = Bound<'py, numpy::PyArray1<f64>>;
+
+/// The contact wire's height deviation of scenario TOML `text` at line positions `positions` (m):
+/// (deviation (m), slope (1), curvature (1/m)), zeros without an irregularity. A spectrum is
+/// sampled over the positions' range.
+#[pyfunction]
+pub(crate) fn contact_wire_deviation<'py>(
+    py: Python<'py>,
+    text: &str,
+    positions: Vec<f64>,
+) -> PyResult<(Column<'py>, Column<'py>, Column<'py>)> {
+    use catenary_core::irregularity::HeightDeviation;
+    let scenario = parse(py, text, Vec::new())?;
+    let range = positions.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let table = scenario.catenary.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, range));
+    let values: Vec<(f64, f64, f64)> =
+        py.detach(|| positions.iter().map(|&x| table.as_ref().map_or((0.0, 0.0, 0.0), |t| t.at(x))).collect());
+    let column = |k: usize| -> Vec<f64> { values.iter().map(|v| [v.0, v.1, v.2][k]).collect() };
+    Ok((array(py, &column(0)), array(py, &column(1)), array(py, &column(2))))
+}

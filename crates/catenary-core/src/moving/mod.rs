@@ -29,7 +29,6 @@ use crate::error::ModelError;
 use crate::integrate::active_set::StepBuffers;
 use crate::integrate::AlphaHistory;
 use crate::linalg::{BandedLu, BlockLu};
-use crate::mesh::Wire;
 use crate::pantograph::contact::{contact_load, Contacts};
 use crate::scenario::Scenario;
 use crate::state::{Dynamics, MovingState, State, StateError};
@@ -79,7 +78,7 @@ impl MovingSimulation {
         // statically slack droppers, which carry no static force) act.
         // With a pantograph the contact force is internal to the coupled system: f_int,0 = -g F_u.
         let force = model.load.initial_force;
-        let height = model.statics.displacement(Wire::Contact, model.pantograph);
+        let height = model.static_contact_height(model.pantograph);
         let pantographs: Vec<_> = model.pantograph_model.iter().map(|p| p.at_rest(height)).collect();
         let contacts = model.pantograph_model.as_ref().map(|p| {
             let mut c = Contacts::new(p.uplift, &[height], n);

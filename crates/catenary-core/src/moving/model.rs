@@ -9,6 +9,7 @@ use crate::assemble::beam_matrices;
 use crate::divergence::PhysicalBounds;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
+use crate::irregularity::HeightDeviation;
 use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
@@ -58,6 +59,8 @@ pub struct MovingModel {
     pub(crate) pantograph_model: Option<PantographModel>,
     /// What a physically sound step stays within.
     pub(crate) bounds: PhysicalBounds,
+    /// The contact wire's height deviation along the line positions the run covers, if any.
+    pub(crate) irregularity: Option<HeightDeviation>,
 }
 
 impl MovingModel {
@@ -122,7 +125,11 @@ impl MovingModel {
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
         let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
+        // The line positions the domain passes over during the run.
+        let covered = (mesh.start(), mesh.end() + scenario.load.speed * scenario.integrator.duration);
+        let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, covered));
         Ok(MovingModel {
+            irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.force),
             pantograph_model,
             mesh,
@@ -195,6 +202,19 @@ impl MovingModel {
     /// Displacement vector of the contact wire at the pantograph's fixed point.
     pub fn contact_point(&self) -> &SparseVector {
         &self.contact_point
+    }
+
+    /// The contact wire's height deviation at line position x: (m, 1, 1/m); zero without one.
+    #[inline]
+    pub fn deviation(&self, x: f64) -> (f64, f64, f64) {
+        self.irregularity.as_ref().map_or((0.0, 0.0, 0.0), |d| d.at(x))
+    }
+
+    /// The contact wire's static height at line position x (m): the periodic sag and any
+    /// irregularity.
+    #[inline]
+    pub fn static_contact_height(&self, x: f64) -> f64 {
+        self.statics.displacement(Wire::Contact, x) + self.deviation(x).0
     }
 
     /// Line position of the pantograph at time t (m).

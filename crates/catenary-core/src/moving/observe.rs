@@ -37,8 +37,13 @@ impl MovingSimulation {
         let m = &self.model;
         let x = m.load_position(self.state.dynamics.time);
         let (sag, slope, curvature) = m.statics.profile(Wire::Contact, x);
+        let (d, d_slope, d_curvature) = m.deviation(x);
         let v = m.load.speed;
-        ContactWireMotion { height: sag, velocity: v * slope, acceleration: v * v * curvature }
+        ContactWireMotion {
+            height: sag + d,
+            velocity: v * (slope + d_slope),
+            acceleration: v * v * (curvature + d_curvature),
+        }
     }
 }
 
@@ -56,7 +61,7 @@ impl Simulation for MovingSimulation {
         out.pantograph_position = x;
         // zeta_p is fixed: the frame time derivatives are the rates along the load path.
         out.contact_point_displacement = g.dot(&st.displacement);
-        out.contact_point_height = out.contact_point_displacement + m.statics.displacement(Wire::Contact, x);
+        out.contact_point_height = out.contact_point_displacement + m.static_contact_height(x);
         out.contact_point_velocity = g.dot(&st.velocity);
         out.contact_point_acceleration = g.dot(&st.acceleration);
         let motion = self.contact_wire_motion();

@@ -9,7 +9,6 @@ use crate::dropper::largest_tension;
 use crate::error::StepError;
 use crate::integrate::active_set::{commit_slack, solve_step, FrameSolver, StepBuffers, StepContext};
 use crate::linalg::{BlockLu, BlockTridiagonal, FactorError, LocalSolve};
-use crate::mesh::Wire;
 use crate::pantograph::contact::largest_contact_force;
 use crate::state::MovingState;
 
@@ -103,7 +102,7 @@ impl MovingSimulation {
         w.trial_slack.clear();
         w.trial_slack.extend(supports.droppers.iter().map(|d| st.ring.slack[d.slot]));
         if let Some(c) = &mut w.contacts {
-            c.static_height[0] = m.statics.displacement(Wire::Contact, m.load_position(t_new));
+            c.static_height[0] = m.static_contact_height(m.load_position(t_new));
         }
         let cx = StepContext {
             scheme: s,

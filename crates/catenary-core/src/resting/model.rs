@@ -6,6 +6,7 @@ use crate::divergence::PhysicalBounds;
 use crate::dropper::Dropper;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
+use crate::irregularity::HeightDeviation;
 use crate::linalg::{BandedLu, BandedMatrix, FactorError};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
@@ -33,6 +34,8 @@ pub struct RestingModel {
     pub(crate) products: BeamProducts,
     /// What a physically sound step stays within.
     pub(crate) bounds: PhysicalBounds,
+    /// The contact wire's height deviation along the section, if the line has one.
+    pub(crate) irregularity: Option<HeightDeviation>,
 }
 
 impl RestingModel {
@@ -79,7 +82,9 @@ impl RestingModel {
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
         let (pantograph_spacing, pantograph_count) =
             scenario.pantograph.as_ref().map_or((0.0, 0), |p| (p.spacing, p.count));
+        let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, (0.0, cat.length())));
         Ok(RestingModel {
+            irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.dropper_force),
             products,
             pantograph,
@@ -135,12 +140,18 @@ impl RestingModel {
         self.load_position(t) - j as f64 * self.pantograph_spacing
     }
 
-    /// Contact point at x (m) from element `hint`: load vector, static contact-wire height (m) and
-    /// the element found.
+    /// Contact point at x (m) from element `hint`: load vector, static contact-wire height (m;
+    /// the sag and any irregularity) and the element found.
     pub(crate) fn contact_point(&self, x: f64, hint: usize) -> (SparseVector, f64, usize) {
         let loc = self.mesh().locate_from(hint, x);
         let g = self.mesh().displacement_at(loc, Wire::Contact);
-        (g, g.dot(&self.statics.displacement), loc.element)
+        (g, g.dot(&self.statics.displacement) + self.deviation(x).0, loc.element)
+    }
+
+    /// The contact wire's height deviation at line position x: (m, 1, 1/m); zero without one.
+    #[inline]
+    pub fn deviation(&self, x: f64) -> (f64, f64, f64) {
+        self.irregularity.as_ref().map_or((0.0, 0.0, 0.0), |d| d.at(x))
     }
 
     /// Factors the effective matrix for a slack set: all droppers taut, minus the slack ones,

@@ -29,16 +29,18 @@ impl Simulation for RestingSimulation {
         out.time = dynamics.time;
         out.pantograph_position = x;
         out.contact_point_displacement = g.dot(&dynamics.displacement);
-        out.contact_point_height = out.contact_point_displacement + g.dot(&m.statics.displacement);
+        let (deviation, deviation_slope, deviation_curvature) = m.deviation(x);
+        out.contact_point_height = out.contact_point_displacement + g.dot(&m.statics.displacement) + deviation;
         // Along the path x_p(t) = x0 + v t: d/dt w = w_t + v w', d2/dt2 w = w_tt + 2 v w_t' + v^2 w''.
         out.contact_point_velocity = g.dot(&dynamics.velocity) + v * slope.dot(&dynamics.displacement);
         out.contact_point_acceleration = g.dot(&dynamics.acceleration)
             + 2.0 * v * slope.dot(&dynamics.velocity)
             + v * v * curvature.dot(&dynamics.displacement);
-        // The static sag's rates along the path: v w_s' and v^2 w_s''.
-        out.contact_point_height_rate = out.contact_point_velocity + v * slope.dot(&m.statics.displacement);
+        // The static shape's rates along the path (sag and irregularity): v w_s' and v^2 w_s''.
+        out.contact_point_height_rate =
+            out.contact_point_velocity + v * (slope.dot(&m.statics.displacement) + deviation_slope);
         out.contact_point_height_acceleration =
-            out.contact_point_acceleration + v * v * curvature.dot(&m.statics.displacement);
+            out.contact_point_acceleration + v * v * (curvature.dot(&m.statics.displacement) + deviation_curvature);
         for (u, &node) in out.support_uplift.iter_mut().zip(&m.structure.mast_nodes) {
             *u = dynamics.displacement[mesh.displacement_dof(node, Wire::Contact)];
         }

@@ -246,6 +246,8 @@ pub struct Catenary {
     pub droppers: Droppers,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steady_arm: Option<SteadyArm>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub irregularity: Option<super::irregularity::Irregularity>,
 }
 
 impl Catenary {

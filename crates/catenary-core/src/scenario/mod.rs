@@ -6,6 +6,7 @@
 pub mod builtin;
 pub mod catenary;
 pub mod integrator;
+pub mod irregularity;
 pub mod load;
 pub mod moving_frame;
 pub mod outputs;
@@ -19,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 pub use catenary::{Catenary, DropperKind, Droppers, Masts, PreSagDesign, SteadyArm, SteadyArmPreload, WireSpec};
 pub use integrator::{Integrator, Scheme};
+pub use irregularity::{HardSpot, Irregularity, Spectrum};
 pub use load::Load;
 pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};

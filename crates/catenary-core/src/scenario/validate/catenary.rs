@@ -140,13 +140,7 @@ pub(super) fn droppers(s: &Scenario) -> Check {
 
 /// One per dropper: `values` has as many entries as there are dropper positions.
 fn one_per_dropper(key: &str, values: &[f64], droppers: usize) -> Check {
-    if values.len() != droppers {
-        return Err(ScenarioError::inconsistent(
-            key,
-            format!("has {} entries, but there are {droppers} dropper positions", values.len()),
-        ));
-    }
-    Ok(())
+    one_per(key, values.len(), droppers, "dropper positions")
 }
 
 /// Exactly one of the given lengths and the two pre-sag designs, each in its range.
@@ -233,6 +227,107 @@ pub(super) fn mesh(s: &Scenario) -> Check {
             h,
             format!(">= {} m (at most 2e6 elements on the {length} m domain)", length / 2.0e6),
         ));
+    }
+    Ok(())
+}
+
+/// The contact wire's irregularity: one kind of profile (points or a spectrum), each well formed;
+/// hard spots on the line.
+pub(super) fn irregularity(s: &Scenario) -> Check {
+    let Some(irr) = &s.catenary.irregularity else { return Ok(()) };
+    if let Some(file) = &irr.file {
+        return Err(ScenarioError::inconsistent(
+            "catenary.irregularity.file",
+            format!(
+                "{file:?} is read by the Python front end (catenary_rt.Scenario.load, the command line), which \
+                 replaces it by `positions` and `deviations`; give those here"
+            ),
+        ));
+    }
+    match (&irr.positions, &irr.deviations, &irr.spectrum) {
+        (Some(x), Some(d), None) => profile_points(x, d)?,
+        (None, None, Some(spectrum)) => spectral_density(spectrum)?,
+        (None, None, None) => {}
+        _ => {
+            return Err(ScenarioError::inconsistent(
+                "catenary.irregularity",
+                "give either `positions` with `deviations` (a profile) or `spectrum` (generated), not both or half",
+            ))
+        }
+    }
+    for (i, spot) in irr.hard_spots.iter().enumerate() {
+        let key = format!("catenary.irregularity.hard_spots[{i}]");
+        within(&format!("{key}.position"), spot.position, -1e9, 1e9, "m")?;
+        within(&format!("{key}.mass"), spot.mass, 0.0, 1000.0, "kg")?;
+    }
+    if !irr.hard_spots.is_empty() && s.frame == crate::scenario::Frame::Moving {
+        return Err(ScenarioError::inconsistent(
+            "catenary.irregularity.hard_spots",
+            "are resting-frame only for now: the moving frame's statics are those of a periodic line, and a hard \
+             spot's static sag is not periodic (use frame = \"resting\")",
+        ));
+    }
+    Ok(())
+}
+
+fn profile_points(x: &[f64], d: &[f64]) -> Check {
+    if x.len() < 2 || x.len() > 10_000_000 {
+        return Err(ScenarioError::inconsistent(
+            "catenary.irregularity.positions",
+            format!("has {} points: a profile needs 2 to 1e7", x.len()),
+        ));
+    }
+    one_per("catenary.irregularity.deviations", d.len(), x.len(), "positions")?;
+    for (i, (&xi, &di)) in x.iter().zip(d).enumerate() {
+        within(&format!("catenary.irregularity.positions[{i}]"), xi, -1e9, 1e9, "m")?;
+        within(&format!("catenary.irregularity.deviations[{i}]"), di, -1.0, 1.0, "m")?;
+        if i > 0 && xi <= x[i - 1] {
+            return Err(ScenarioError::out_of_range(
+                &format!("catenary.irregularity.positions[{i}]"),
+                xi,
+                format!("> the previous position {} m (strictly increasing; sort the profile)", x[i - 1]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn spectral_density(spectrum: &crate::scenario::Spectrum) -> Check {
+    let (lambda, density) = (&spectrum.wavelengths, &spectrum.densities);
+    if lambda.len() < 2 {
+        return Err(ScenarioError::inconsistent(
+            "catenary.irregularity.spectrum.wavelengths",
+            "needs at least 2 wavelengths (the band's ends)",
+        ));
+    }
+    one_per("catenary.irregularity.spectrum.densities", density.len(), lambda.len(), "wavelengths")?;
+    for (i, (&l, &s)) in lambda.iter().zip(density).enumerate() {
+        within(&format!("catenary.irregularity.spectrum.wavelengths[{i}]"), l, 0.01, 1e4, "m")?;
+        within(&format!("catenary.irregularity.spectrum.densities[{i}]"), s, 0.0, 1.0, "m^3")?;
+        if i > 0 && l >= lambda[i - 1] {
+            return Err(ScenarioError::out_of_range(
+                &format!("catenary.irregularity.spectrum.wavelengths[{i}]"),
+                l,
+                format!(
+                    "< the previous wavelength {} m (strictly decreasing: spatial frequency increasing)",
+                    lambda[i - 1]
+                ),
+            ));
+        }
+    }
+    if density.iter().all(|&s| s == 0.0) {
+        return Err(ScenarioError::inconsistent(
+            "catenary.irregularity.spectrum.densities",
+            "are all zero: a spectrum with no power gives no irregularity (remove the table instead)",
+        ));
+    }
+    within("catenary.irregularity.spectrum.harmonics", spectrum.harmonics as f64, 1.0, 1e5, "")
+}
+
+/// `values` entries, one per entry of `of` (`count`).
+fn one_per(key: &str, values: usize, count: usize, of: &str) -> Check {
+    if values != count {
+        return Err(ScenarioError::inconsistent(key, format!("has {values} entries, but there are {count} {of}")));
     }
     Ok(())
 }

@@ -94,6 +94,7 @@ pub fn validate(s: &Scenario) -> Check {
     positive_at_most("catenary.masts.stiffness", c.masts.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
     within("catenary.masts.damping", c.masts.damping, 0.0, MAX_SUPPORT_DAMPING, "N s/m")?;
     catenary::droppers(s)?;
+    catenary::irregularity(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
