@@ -25,10 +25,14 @@ BLOCK = ("ex09_line_frames.py", "frames table")
 CONVERGENCE_BLOCK = ("ex09_line_frames.py", "convergence table")
 #: Halved element length (m) and time step (s) of the 55 m presets (0.25 m, 0.5 ms).
 REFINED = {"mesh.target_element_length": 0.125, "integrator.time_step": 0.00025}
-#: Line: (resting preset, moving preset, evaluated line positions (m): two central spans).
+#: A generated contact-wire irregularity: 5 mm RMS over wavelengths 2-50 m (docs/lines.md).
+IRREGULARITY = {"catenary.irregularity": {"spectrum": {
+    "wavelengths": [50.0, 10.0, 2.0], "densities": [2e-5, 8e-5, 8e-5], "seed": 3, "harmonics": 1024}}}
+#: Line: (resting preset, moving preset, evaluated line positions (m): two central spans, overrides).
 LINES = {
-    "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0)),
-    "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0)),
+    "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), {}),
+    "EN 50318:2002, 5 mm irregularity": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), IRREGULARITY),
+    "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0), {}),
 }
 
 
@@ -71,7 +75,7 @@ def convergence_markdown(rows: dict) -> str:
 
 def convergence() -> dict:
     """The 55 m presets at their mesh and step, and with both halved."""
-    _, _, window = LINES["simple 55 m"]
+    _, _, window, _ = LINES["simple 55 m"]
     return {frame: (run(name, window)[1], run(name, window, REFINED)[1])
             for frame, name in (("resting", "simple-55m"), ("moving", "simple-55m-moving"))}
 
@@ -101,10 +105,10 @@ def figure(results: dict, path: Path) -> Path:
 
 def main(figure_dir: Path = FIGURES, write: bool = False) -> dict:
     rows, results = {}, {}
-    for line, (resting, moving, window) in LINES.items():
+    for line, (resting, moving, window, overrides) in LINES.items():
         rows[line], results[line] = {}, (window, {})
         for frame, name in (("resting", resting), ("moving", moving)):
-            result, stats = run(name, window)
+            result, stats = run(name, window, overrides)
             rows[line][frame] = (int(result.statistics["dof"]), stats)
             results[line][1][frame] = result
     table = markdown(rows)

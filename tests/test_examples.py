@@ -168,6 +168,11 @@ def test_ex09_line_frames_matches_the_page(tmp_path):
         (_, resting), (_, moving) = frames["resting"], frames["moving"]
         assert abs(moving["mean_contact_force_N"] - resting["mean_contact_force_N"]) < 2.0
         assert abs(moving["standard_deviation_N"] / resting["standard_deviation_N"] - 1.0) < 0.05
+    # The irregularity changes sigma by far more than the frames differ: the comparison sees it.
+    (_, smooth), (_, rough) = rows["EN 50318:2002 (60 m)"]["resting"], rows["EN 50318:2002, 5 mm irregularity"]["resting"]
+    (_, rough_moving) = rows["EN 50318:2002, 5 mm irregularity"]["moving"]
+    frames_differ = abs(rough_moving["standard_deviation_N"] - rough["standard_deviation_N"])
+    assert abs(rough["standard_deviation_N"] - smooth["standard_deviation_N"]) > 10 * frames_differ
     # Converged: halving the element length and the step moves mean, sigma and maximum by under 1 %.
     for base, refined in out["convergence"].values():
         for key in ("mean_contact_force_N", "standard_deviation_N", "actual_maximum_N"):

@@ -1,5 +1,5 @@
-"""Contact-wire irregularities from Python: profile files (CSV, HDF5), the generated profile's
-spectrum against its density (scipy's Welch estimate, independent of ours), and both frames."""
+"""Contact-wire irregularities from Python: profile files (CSV, HDF5) and the generated profile's
+spectrum against its density (scipy's Welch estimate, independent of ours)."""
 
 import h5py
 import numpy as np
@@ -71,18 +71,4 @@ def test_bad_profile_files_are_named(tmp_path):
         _scenario_with_profile(tmp_path, "missing.csv")
 
 
-def test_both_frames_meet_the_same_irregularity():
-    # A generated 5 mm RMS profile on the EN 50318 line at 300 km/h: the moving frame against the
-    # resting section over spans 5-6. The irregularity must change the force by far more than the
-    # frames differ, or the comparison would not see it.
-    irregular = {"catenary.irregularity": {"spectrum": SPECTRUM}}
-    stats = {}
-    for name in ("en50318-2002", "en50318-2002-moving"):
-        for label, overrides in (("plain", {}), ("irregular", irregular)):
-            result = crt.simulate(crt.Scenario.builtin(name).with_overrides(overrides), progress=False)
-            stats[name, label] = crt.contact_statistics(result, (240.0, 360.0))
-    resting, moving = stats["en50318-2002", "irregular"], stats["en50318-2002-moving", "irregular"]
-    assert moving.mean_contact_force_N == pytest.approx(resting.mean_contact_force_N, abs=2.0)
-    assert moving.standard_deviation_N == pytest.approx(resting.standard_deviation_N, rel=0.05)
-    change = abs(resting.standard_deviation_N - stats["en50318-2002", "plain"].standard_deviation_N)
-    assert change > 3 * abs(moving.standard_deviation_N - resting.standard_deviation_N)
+# Both frames with an irregularity: tests/test_examples.py (ex09's generated table).

@@ -101,3 +101,25 @@ fn bad_profiles_are_named() {
     expect("en50318-2002", "{ file = \"profile.csv\" }", "Python front end");
     expect("en50318-2002-moving", "{ hard_spots = [{ position = 10.0, mass = 1.0 }] }", "resting-frame only");
 }
+
+#[test]
+fn a_long_run_repeats_the_generated_profile_instead_of_losing_it() {
+    // A range longer than the period: one period is sampled and repeats, seamlessly (the
+    // frequencies are whole multiples of 1 / period), with the same values as a table sampled
+    // directly over the first period's range.
+    use catenary_core::irregularity::SPECTRUM_PERIOD;
+    let spectrum = Spectrum { wavelengths: vec![50.0, 2.0], densities: vec![5.2e-5, 5.2e-5], seed: 11, harmonics: 256 };
+    let irregularity = Irregularity { spectrum: Some(spectrum), ..Irregularity::default() };
+    let long = HeightDeviation::compile(&irregularity, (100.0, 100.0 + 3.0 * SPECTRUM_PERIOD)).unwrap();
+    let short = HeightDeviation::compile(&irregularity, (100.0, 1100.0)).unwrap();
+    for x in [150.0, 555.5, 1000.0] {
+        let (a, b) = (long.at(x).0, short.at(x).0);
+        assert!((a - b).abs() < 1e-9 * 0.01, "{x}: {a} vs {b}");
+        let (again, _, _) = long.at(x + 2.0 * SPECTRUM_PERIOD);
+        assert!((again - a).abs() < 1e-9 * 0.01, "{x}: {a} vs {again} two periods on");
+    }
+    // Across the seam, the deviation is as smooth as anywhere: no jump at the period's end.
+    let seam = 100.0 + SPECTRUM_PERIOD;
+    let (before, after) = (long.at(seam - 1e-6).0, long.at(seam + 1e-6).0);
+    assert!((before - after).abs() < 1e-7, "{before} vs {after}");
+}
