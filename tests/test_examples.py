@@ -178,3 +178,15 @@ def test_ex09_line_frames_matches_the_page(tmp_path):
         for key in ("mean_contact_force_N", "standard_deviation_N", "actual_maximum_N"):
             assert abs(refined[key] / base[key] - 1.0) < 0.01, key
     assert (tmp_path / "line_frames.png").exists()
+
+
+def test_ex10_irregularity_monte_carlo(tmp_path):
+    ex10 = load("ex10_irregularity_monte_carlo")
+    rows = ex10.main(quick=True, store=tmp_path / "study.zarr", workers=2)
+    # Golden numbers of the quick study (4 seeds; deterministic: the seeds fix the profiles).
+    assert rows["standard_deviation_N"]["mean"] == pytest.approx(45.9, abs=0.1)
+    assert rows["actual_maximum_N"]["max"] == pytest.approx(260.2, abs=0.1)
+    # What the study shows: the irregularity raises sigma above the smooth line's in every
+    # realisation, and the realisations differ from each other.
+    assert rows["standard_deviation_N"]["min"] > rows["standard_deviation_N"]["smooth"]
+    assert rows["standard_deviation_N"]["std"] > 1.0
