@@ -44,9 +44,16 @@ pub fn pattern_with_dropper_masses(cat: &Catenary, lengths: &[f64]) -> Vec<Patte
     let mut p = pattern(cat);
     if cat.droppers.mass_per_length > 0.0 {
         for (&offset, &l0) in cat.droppers.positions.iter().zip(lengths) {
-            let mass = dropper_clamp_share(cat, l0);
+            let share = dropper_clamp_share(cat, l0);
             for wire in Wire::BOTH {
-                p.push(PatternEntry { offset, kind: SupportKind::Mass { mass, wire } });
+                // Onto the clamp's own mass where there is one: one travelling term, not two.
+                let clamp = p
+                    .iter_mut()
+                    .find(|e| e.offset == offset && matches!(e.kind, SupportKind::Mass { wire: w, .. } if w == wire));
+                match clamp {
+                    Some(PatternEntry { kind: SupportKind::Mass { mass, .. }, .. }) => *mass += share,
+                    _ => p.push(PatternEntry { offset, kind: SupportKind::Mass { mass: share, wire } }),
+                }
             }
         }
         p.sort_by(|a, b| a.offset.total_cmp(&b.offset));
