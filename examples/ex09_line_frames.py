@@ -28,10 +28,14 @@ REFINED = {"mesh.target_element_length": 0.125, "integrator.time_step": 0.00025}
 #: A generated contact-wire irregularity: 5 mm RMS over wavelengths 2-50 m (docs/lines.md).
 IRREGULARITY = {"catenary.irregularity": {"spectrum": {
     "wavelengths": [50.0, 10.0, 2.0], "densities": [2e-5, 8e-5, 8e-5], "seed": 3, "harmonics": 1024}}}
+#: Five 2 kg hard spots over the EN 50318 evaluation spans (line positions, m).
+HARD_SPOTS = {"catenary.irregularity": {"hard_spots": [
+    {"position": x, "mass": 2.0} for x in (257.0, 281.5, 300.0, 318.0, 342.7)]}}
 #: Line: (resting preset, moving preset, evaluated line positions (m): two central spans, overrides).
 LINES = {
     "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), {}),
     "EN 50318:2002, 5 mm irregularity": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), IRREGULARITY),
+    "EN 50318:2002, five 2 kg hard spots": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), HARD_SPOTS),
     "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0), {}),
 }
 

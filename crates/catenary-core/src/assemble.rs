@@ -152,13 +152,6 @@ impl Structure {
                 SupportKind::Dropper { .. } => {}
             }
         }
-        // Hard spots on the section: masses on the contact wire, with their weight.
-        if let Some(irregularity) = &catenary.irregularity {
-            let end = s.mesh.end();
-            for spot in irregularity.hard_spots.iter().filter(|h| h.position > 0.0 && h.position < end) {
-                s.add_point_mass(spot.position, Wire::Contact, spot.mass, g);
-            }
-        }
         // Anchored ends: both wires pinned at the first and last node.
         let last = s.mesh.node_count() - 1;
         for node in [0, last] {

@@ -42,7 +42,8 @@ const MAX_STATIC_ITERATIONS: usize = 200;
 /// The section's structure, design and static equilibrium. A dropper's own mass is carried half
 /// at each clamp; it depends on the designed length, so a line with massive droppers is designed
 /// twice, the second time with the weights of the first design's droppers (which moves the
-/// lengths by the weight over kd, ~1e-5 m: the masses do not need a third pass).
+/// lengths by the weight over kd, ~1e-5 m: the masses do not need a third pass). Hard spots come
+/// after the design: they sag the wire the droppers were cut for.
 pub fn static_line(
     catenary: &Catenary,
     mesh: Mesh,
@@ -64,6 +65,14 @@ pub fn static_line(
             }
         }
         design = line_design(&structure, catenary)?;
+    }
+    // Hard spots are not part of the design: the droppers were cut for the line without them.
+    if let Some(irregularity) = &catenary.irregularity {
+        let g = if gravity { GRAVITY } else { 0.0 };
+        let end = structure.mesh.end();
+        for spot in irregularity.hard_spots.iter().filter(|h| h.position > 0.0 && h.position < end) {
+            structure.add_point_mass(spot.position, Wire::Contact, spot.mass, g);
+        }
     }
     let statics = solve_statics(&structure, catenary, &design)?;
     Ok((structure, design, statics))

@@ -54,6 +54,19 @@ fn the_55m_line_step_loop_does_not_allocate() {
 }
 
 #[test]
+fn hard_spots_and_irregularities_travel_without_allocating() {
+    // Hard spots entering, crossing and leaving the domain (inserted among the travelling masses),
+    // a generated irregularity in the contact gap.
+    let irregularity = "{ hard_spots = [{ position = -100.0, mass = 2.0 }, { position = 50.0, mass = 2.0 }, \
+        { position = 120.0, mass = 3.0 }, { position = 250.0, mass = 1.0 }], spectrum = { wavelengths = [50.0, 2.0], \
+        densities = [1e-5, 1e-5], seed = 4 } }";
+    assert_no_allocation(&common::scenarios::paper(
+        "en50318-2002-moving",
+        &[("integrator.duration", "1.5"), ("catenary.irregularity", irregularity)],
+    ));
+}
+
+#[test]
 fn restore_and_reset_do_not_allocate() {
     // Both frames with pantographs and slack droppers: the snapshot allocates (it is a new
     // value), restoring it and resetting copy into the simulation's own buffers.

@@ -99,7 +99,7 @@ fn bad_profiles_are_named() {
         "strictly decreasing",
     );
     expect("en50318-2002", "{ file = \"profile.csv\" }", "Python front end");
-    expect("en50318-2002-moving", "{ hard_spots = [{ position = 10.0, mass = 1.0 }] }", "resting-frame only");
+    expect("en50318-2002", "{ hard_spots = [{ position = 10.0, mass = -1.0 }] }", "hard_spots[0].mass");
 }
 
 #[test]
@@ -122,4 +122,34 @@ fn a_long_run_repeats_the_generated_profile_instead_of_losing_it() {
     let seam = 100.0 + SPECTRUM_PERIOD;
     let (before, after) = (long.at(seam - 1e-6).0, long.at(seam + 1e-6).0);
     assert!((before - after).abs() < 1e-7, "{before} vs {after}");
+}
+
+#[test]
+fn the_moving_frame_sees_a_hard_spots_sag_as_the_resting_section_has_it() {
+    // Two hard spots (2 kg mid-span, 5 kg beside a dropper) on the EN 50318 line. The resting
+    // frame solves the 13-span section's statics with them in it; the moving frame adds each
+    // one's sag, solved on a 7-span section around it, to the periodic line's static height.
+    // Hard spots are not in the design (the droppers were cut for the line without them), so
+    // they sag the wire: 11-12 mm here. The frames meet over spans 5 to 8 of 13, far from the
+    // section's anchored ends, within 2e-5 m (the periodic and the finite section's statics, and
+    // the sag cut off 2.5 spans from its spot).
+    let spots = "{ hard_spots = [{ position = 390.0, mass = 2.0 }, { position = 426.0, mass = 5.0 }] }";
+    let resting = paper("en50318-2002", &[("catenary.spans", "13"), ("catenary.irregularity", spots)]);
+    let moving = paper("en50318-2002-moving", &[("load.start_position", "400.0"), ("catenary.irregularity", spots)]);
+    let plain = paper("en50318-2002", &[("catenary.spans", "13")]);
+    let r = catenary_core::resting::RestingModel::build(&resting).unwrap();
+    let p = catenary_core::resting::RestingModel::build(&plain).unwrap();
+    let m = catenary_core::moving::model::MovingModel::build(&moving).unwrap();
+    let height = |model: &catenary_core::resting::RestingModel, x: f64| {
+        let mesh = model.mesh();
+        mesh.displacement_at(mesh.locate(x), catenary_core::mesh::Wire::Contact).dot(&model.statics().displacement)
+    };
+    let (mut worst, mut deepest) = (0.0_f64, 0.0_f64);
+    for k in 0..=480 {
+        let x = 300.0 + k as f64 * 0.5;
+        worst = worst.max((height(&r, x) - m.static_contact_height(x)).abs());
+        deepest = deepest.min(height(&r, x) - height(&p, x));
+    }
+    assert!(deepest < -5e-3, "the spots sag the wire by millimetres: {deepest}");
+    assert!(worst < 2e-5, "static heights differ by {worst:e} m");
 }

@@ -59,7 +59,14 @@ impl LowRank {
     /// The workspace for the constant matrix `base` (already factored), at most `capacity`
     /// supports in the domain, and the support `pattern` of a span of `span_length` (m) on a mesh
     /// of `element_length` (m), from which the capacitance band follows.
-    pub fn new(base: WireLu, capacity: usize, pattern: &[PatternEntry], span_length: f64, element_length: f64) -> Self {
+    pub fn new(
+        base: WireLu,
+        capacity: usize,
+        pattern: &[PatternEntry],
+        hard_spots: &[(f64, f64)],
+        span_length: f64,
+        element_length: f64,
+    ) -> Self {
         let halo = base.halo();
         let window = DOFS_PER_NODE * (halo.behind + halo.ahead + 2);
         // Couplings interact when their loads are within the larger reach + 1 nodes: count the
@@ -74,7 +81,12 @@ impl LowRank {
             let within = positions[a..].iter().take_while(|&&q| q - p <= reach).count();
             band = band.max(within);
         }
-        let band = band.min(capacity.saturating_sub(1)).max(1);
+        // Hard spots are not periodic: as many more as can be within that reach of each other.
+        let spots = (0..hard_spots.len())
+            .map(|a| hard_spots[a..].iter().take_while(|s| s.0 - hard_spots[a].0 <= reach).count())
+            .max()
+            .unwrap_or(0);
+        let band = (band + spots).min(capacity.saturating_sub(1)).max(1);
         let size = capacity.max(2);
         let interaction = BandedMatrix::zeros(size, band, band);
         LowRank {

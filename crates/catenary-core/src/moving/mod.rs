@@ -14,6 +14,7 @@
 //! each active-set iteration of the one-sided droppers); the block LU of the whole matrix,
 //! refactored per step, is the fallback and cross-check ([`MovingSolver`]).
 
+pub mod hard_spots;
 pub mod low_rank;
 pub mod model;
 mod observe;
@@ -107,7 +108,14 @@ impl MovingSimulation {
             lu: BlockLu::with_shape_of(&model.effective_base),
             low_rank: model.wire_factors.clone().map(|f| {
                 let capacity = supports.springs.capacity() + supports.masses.capacity() + supports.dropper_capacity();
-                LowRank::new(f, capacity, &supports.pattern, model.span_length, model.mesh.element_length(0))
+                LowRank::new(
+                    f,
+                    capacity,
+                    &supports.pattern,
+                    &supports.hard_spots,
+                    model.span_length,
+                    model.mesh.element_length(0),
+                )
             }),
         };
         let state = MovingState {
@@ -188,7 +196,7 @@ mod tests {
             narrow.supports.springs.capacity() + narrow.supports.masses.capacity() + narrow.supports.dropper_capacity();
         let factors = narrow.model.wire_factors.clone().unwrap();
         let h = narrow.model.mesh.element_length(0);
-        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], s.catenary.span_length, h));
+        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], s.catenary.span_length, h));
         let mut refactor = MovingSimulation::from_scenario(&s).unwrap();
         refactor.set_solver(MovingSolver::Refactor);
         while !narrow.finished() {

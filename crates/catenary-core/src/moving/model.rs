@@ -2,6 +2,7 @@
 //! periodic statics, the support pattern of a span, the constant two-wire factorisation and the
 //! load's path; no scenario inside.
 
+use super::hard_spots::HardSpots;
 use super::periodic::PeriodicStatics;
 use super::sponge::SpongeDamping;
 use super::travelling::Travelling;
@@ -61,6 +62,8 @@ pub struct MovingModel {
     pub(crate) bounds: PhysicalBounds,
     /// The contact wire's height deviation along the line positions the run covers, if any.
     pub(crate) irregularity: Option<HeightDeviation>,
+    /// The line's hard spots: masses that travel, and their static sags.
+    pub(crate) hard_spots: HardSpots,
 }
 
 impl MovingModel {
@@ -125,10 +128,9 @@ impl MovingModel {
         let products = BeamProducts::new(&mass, &damping, &stiffness);
         let pantograph_model = PantographModel::for_scenario(scenario)?;
         let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
-        // The line positions the domain passes over during the run.
-        let covered = (mesh.start(), mesh.end() + scenario.load.speed * scenario.integrator.duration);
-        let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, covered));
+        let (irregularity, hard_spots) = Self::irregularities(scenario, &mesh)?;
         Ok(MovingModel {
+            hard_spots,
             irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.force),
             pantograph_model,
@@ -153,6 +155,16 @@ impl MovingModel {
             products,
             contact_point,
         })
+    }
+
+    /// The contact wire's height deviation over the line positions the domain passes during the
+    /// run, and the line's hard spots.
+    fn irregularities(scenario: &Scenario, mesh: &Mesh) -> Result<(Option<HeightDeviation>, HardSpots), ModelError> {
+        let cat = &scenario.catenary;
+        let covered = (mesh.start(), mesh.end() + scenario.load.speed * scenario.integrator.duration);
+        let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, covered));
+        let hard_spots = HardSpots::build(cat, scenario.mesh.target_element_length, scenario.load.gravity)?;
+        Ok((irregularity, hard_spots))
     }
 
     pub fn dof_count(&self) -> usize {
@@ -207,7 +219,9 @@ impl MovingModel {
     /// The contact wire's height deviation at line position x: (m, 1, 1/m); zero without one.
     #[inline]
     pub fn deviation(&self, x: f64) -> (f64, f64, f64) {
-        self.irregularity.as_ref().map_or((0.0, 0.0, 0.0), |d| d.at(x))
+        let (d, s, c) = self.irregularity.as_ref().map_or((0.0, 0.0, 0.0), |d| d.at(x));
+        let (hd, hs, hc) = self.hard_spots.sag(x);
+        (d + hd, s + hs, c + hc)
     }
 
     /// The contact wire's static height at line position x (m): the periodic sag and any
@@ -237,6 +251,8 @@ impl MovingModel {
             self.dropper_stiffness.clone(),
             self.compression_ratio.clone(),
             self.constrained.clone(),
+            self.hard_spots.spots.clone(),
+            self.hard_spots.dropper_force_change.clone(),
         )
     }
 

@@ -130,6 +130,10 @@ pub struct Travelling {
     pub compression_ratio: Vec<Option<f64>>,
     /// The domain's constrained DOFs (the clamped ends), removed from every support ([`Travelling::update`]).
     constrained: Vec<usize>,
+    /// Hard spots on the contact wire (line position (m), mass (kg)), sorted: not periodic.
+    pub hard_spots: Vec<(f64, f64)>,
+    /// Their change of the static linear force of the droppers near them (number, N), sorted.
+    pub dropper_force_change: Vec<(i64, f64)>,
     /// Supports in the domain now (capacity fixed at build).
     pub springs: Vec<SpringCoupling>,
     pub droppers: Vec<ActiveDropper>,
@@ -152,6 +156,8 @@ impl Travelling {
         dropper_stiffness: Vec<f64>,
         compression_ratio: Vec<Option<f64>>,
         constrained: Vec<usize>,
+        hard_spots: Vec<(f64, f64)>,
+        dropper_force_change: Vec<(i64, f64)>,
     ) -> Self {
         let droppers_per_span = linear_force.len();
         let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
@@ -159,6 +165,10 @@ impl Travelling {
         let masses_per_span = count(|k| matches!(k, SupportKind::Mass { .. } | SupportKind::Damper { .. }));
         let springs_per_span = count(|k| matches!(k, SupportKind::Mast { .. } | SupportKind::SteadyArm { .. }));
         let max_droppers = spans_in_domain * droppers_per_span;
+        let spots_in_domain = {
+            let x: Vec<f64> = hard_spots.iter().map(|s| s.0).collect();
+            (0..x.len()).map(|a| x[a..].iter().take_while(|&&q| q - x[a] <= domain_length).count()).max().unwrap_or(0)
+        };
         let ring = max_droppers + droppers_per_span + 1;
         Travelling {
             pattern,
@@ -173,7 +183,9 @@ impl Travelling {
             compression_ratio,
             constrained,
             springs: Vec::with_capacity(spans_in_domain * springs_per_span),
-            masses: Vec::with_capacity(spans_in_domain * masses_per_span),
+            masses: Vec::with_capacity(spans_in_domain * masses_per_span + spots_in_domain),
+            hard_spots,
+            dropper_force_change,
             droppers: Vec::with_capacity(max_droppers),
             ring_slots: ring,
         }
@@ -322,11 +334,15 @@ impl Travelling {
                             ring.slack[slot] = self.static_slack[index];
                             ring.last_switch[slot] = 0;
                         }
+                        // A hard spot's weight adds to the tension of the droppers near it (taut:
+                        // its static tension is its linear force).
+                        let change = super::hard_spots::HardSpots::dropper_force_change(&self.dropper_force_change, id);
                         let law = Dropper {
                             elongation: mesh.relative_displacement_at(loc),
                             stiffness: f * self.dropper_stiffness[index],
-                            linear_static_force: f * self.linear_force[index],
-                            static_force: f * self.static_force[index],
+                            linear_static_force: f * (self.linear_force[index] + change),
+                            static_force: f
+                                * (self.static_force[index] + if self.static_slack[index] { 0.0 } else { change }),
                             compression_ratio: self.compression_ratio[index],
                         };
                         self.droppers.push(ActiveDropper { law, id, slot, position: x });
@@ -334,6 +350,33 @@ impl Travelling {
                 }
             }
         }
+        self.add_hard_spots(mesh, shift);
         self.exclude();
+    }
+
+    /// The hard spots now in the domain, each inserted among the masses in position order (the
+    /// capacity holds the most the domain can see at once: no allocation).
+    fn add_hard_spots(&mut self, mesh: &Mesh, shift: f64) {
+        let (start, end) = (mesh.start(), mesh.end());
+        let first = self.hard_spots.partition_point(|s| s.0 - shift <= start);
+        for k in first..self.hard_spots.len() {
+            let (x, mass) = self.hard_spots[k];
+            let zeta = x - shift;
+            if zeta >= end {
+                break;
+            }
+            let f = fade(zeta, start, end, self.fade_length);
+            let loc = mesh.locate(zeta);
+            let coupling = MassCoupling {
+                g: mesh.displacement_at(loc, Wire::Contact),
+                slope: mesh.slope_at(loc, Wire::Contact),
+                curvature: mesh.curvature_at(loc, Wire::Contact),
+                mass: f * mass,
+                damping: 0.0,
+            };
+            let node = coupling.g.node_range().0;
+            let at = self.masses.partition_point(|m| m.g.node_range().0 <= node);
+            self.masses.insert(at, coupling);
+        }
     }
 }

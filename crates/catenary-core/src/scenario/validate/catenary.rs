@@ -260,13 +260,6 @@ pub(super) fn irregularity(s: &Scenario) -> Check {
         within(&format!("{key}.position"), spot.position, -1e9, 1e9, "m")?;
         within(&format!("{key}.mass"), spot.mass, 0.0, 1000.0, "kg")?;
     }
-    if !irr.hard_spots.is_empty() && s.frame == crate::scenario::Frame::Moving {
-        return Err(ScenarioError::inconsistent(
-            "catenary.irregularity.hard_spots",
-            "are resting-frame only for now: the moving frame's statics are those of a periodic line, and a hard \
-             spot's static sag is not periodic (use frame = \"resting\")",
-        ));
-    }
     Ok(())
 }
 

@@ -114,6 +114,10 @@ pub fn validate(s: &Scenario) -> Check {
 pub const WAVE_SPEED_WARNING_FRACTION: f64 = 0.7;
 
 /// Non-fatal remarks.
+/// Heaviest hard spot (kg) the moving frame was run stably with on the EN 50318 line at 300 km/h,
+/// at masts, beside them, at droppers and mid-span (5 kg at or near a mast diverged).
+const MOVING_HARD_SPOT_MASS_TESTED: f64 = 3.0;
+
 pub fn warnings(s: &Scenario) -> Vec<String> {
     let mut out = Vec::new();
     let wave = s.catenary.lowest_wave_speed();
@@ -131,6 +135,16 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
              spectral_radius <= 0.8 damps them (docs/moving-frame.md)"
                 .to_string(),
         );
+    }
+    if let (Frame::Moving, Some(irr)) = (s.frame, &s.catenary.irregularity) {
+        if let Some(spot) = irr.hard_spots.iter().find(|h| h.mass > MOVING_HARD_SPOT_MASS_TESTED) {
+            out.push(format!(
+                "catenary.irregularity.hard_spots: a {} kg hard spot in the moving frame; above {MOVING_HARD_SPOT_MASS_TESTED} kg \
+                 a travelling point mass's convective term (v^2 m w'') can excite the mesh's highest modes (5 kg near \
+                 a mast of the EN 50318 line at 300 km/h blows up); the resting frame has no such limit (docs/lines.md)",
+                spot.mass
+            ));
+        }
     }
     if let Scheme::Custom = s.integrator.scheme {
         let n = s.integrator.newmark();
