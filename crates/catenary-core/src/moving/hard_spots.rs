@@ -10,7 +10,7 @@
 
 use crate::error::ModelError;
 use crate::irregularity::HeightDeviation;
-use crate::mesh::{Mesh, Wire};
+use crate::mesh::Wire;
 use crate::scenario::{Catenary, Irregularity};
 use crate::statics::{solve_statics_under, static_line};
 
@@ -53,11 +53,7 @@ impl HardSpots {
         let mut section = catenary.clone();
         section.spans = Some(SECTION_SPANS);
         section.irregularity = None;
-        let mut required: Vec<f64> = (0..=SECTION_SPANS).map(|k| k as f64 * l).collect();
-        for k in 0..SECTION_SPANS {
-            required.extend(section.droppers.positions.iter().map(|&x| k as f64 * l + x));
-        }
-        let mesh = Mesh::with_required_nodes(0.0, section.length(), &required, element_length);
+        let mesh = crate::resting::RestingModel::section_mesh(&section, element_length);
         let (structure, design, unloaded) = static_line(&section, mesh, true)?;
         let sags = spots
             .iter()
@@ -129,9 +125,11 @@ impl HardSpots {
         changes.binary_search_by_key(&id, |c| c.0).map_or(0.0, |k| changes[k].1)
     }
 
-    /// Most hard spots within any stretch of `length` (m) of the line.
-    pub fn most_within(&self, length: f64) -> usize {
-        let x: Vec<f64> = self.spots.iter().map(|s| s.0).collect();
-        (0..x.len()).map(|a| x[a..].iter().take_while(|&&q| q - x[a] <= length).count()).max().unwrap_or(0)
+    /// Most of the sorted `spots` within any stretch of `length` (m) of the line.
+    pub fn most_within(spots: &[(f64, f64)], length: f64) -> usize {
+        (0..spots.len())
+            .map(|a| spots[a..].iter().take_while(|s| s.0 - spots[a].0 <= length).count())
+            .max()
+            .unwrap_or(0)
     }
 }

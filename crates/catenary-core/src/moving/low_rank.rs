@@ -82,10 +82,7 @@ impl LowRank {
             band = band.max(within);
         }
         // Hard spots are not periodic: as many more as can be within that reach of each other.
-        let spots = (0..hard_spots.len())
-            .map(|a| hard_spots[a..].iter().take_while(|s| s.0 - hard_spots[a].0 <= reach).count())
-            .max()
-            .unwrap_or(0);
+        let spots = super::hard_spots::HardSpots::most_within(hard_spots, reach);
         let band = (band + spots).min(capacity.saturating_sub(1)).max(1);
         let size = capacity.max(2);
         let interaction = BandedMatrix::zeros(size, band, band);

@@ -33,11 +33,7 @@ impl PeriodicStatics {
         let mut section = catenary.clone();
         section.spans = Some(SECTION_SPANS);
         let l = section.span_length;
-        let mut required: Vec<f64> = (0..=SECTION_SPANS).map(|k| k as f64 * l).collect();
-        for k in 0..SECTION_SPANS {
-            required.extend(section.droppers.positions.iter().map(|&x| k as f64 * l + x));
-        }
-        let mesh = Mesh::with_required_nodes(0.0, section.length(), &required, target_element_length);
+        let mesh = crate::resting::RestingModel::section_mesh(&section, target_element_length);
         let (structure, _, solution) = static_line(&section, mesh, gravity)?;
         let n = section.droppers.positions.len();
         let span = CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n;

@@ -71,10 +71,11 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     }
     for pm in &supports.masses {
         let t = pm.terms(m.load.speed);
-        let f = t.damping * pm.g.dot(&w.v_pred)
-            + t.damping_slope * pm.slope.dot(&w.v_pred)
-            + t.stiffness_slope * pm.slope.dot(&w.u_pred)
-            + t.stiffness_curvature * pm.curvature.dot(&w.u_pred);
+        let mut f = t.damping_slope * pm.slope.dot(&w.v_pred) + t.stiffness_curvature * pm.curvature.dot(&w.u_pred);
+        if pm.damping != 0.0 {
+            // A damper's products; a mass alone (every clamp) has none.
+            f += t.damping * pm.g.dot(&w.v_pred) + t.stiffness_slope * pm.slope.dot(&w.u_pred);
+        }
         pm.g.scatter_add(-weight * f, &mut w.rhs_base);
     }
 }

@@ -165,10 +165,7 @@ impl Travelling {
         let masses_per_span = count(|k| matches!(k, SupportKind::Mass { .. } | SupportKind::Damper { .. }));
         let springs_per_span = count(|k| matches!(k, SupportKind::Mast { .. } | SupportKind::SteadyArm { .. }));
         let max_droppers = spans_in_domain * droppers_per_span;
-        let spots_in_domain = {
-            let x: Vec<f64> = hard_spots.iter().map(|s| s.0).collect();
-            (0..x.len()).map(|a| x[a..].iter().take_while(|&&q| q - x[a] <= domain_length).count()).max().unwrap_or(0)
-        };
+        let spots_in_domain = super::hard_spots::HardSpots::most_within(&hard_spots, domain_length);
         let ring = max_droppers + droppers_per_span + 1;
         Travelling {
             pattern,

@@ -41,12 +41,17 @@ pub struct RestingModel {
 impl RestingModel {
     /// The section's mesh: nodes at every mast and dropper, elements near the target length.
     pub fn mesh_for(scenario: &Scenario) -> Mesh {
-        let cat = &scenario.catenary;
+        Self::section_mesh(&scenario.catenary, scenario.mesh.target_element_length)
+    }
+
+    /// The mesh of `catenary`'s section (its `spans`), nodes at every mast and dropper, elements
+    /// no longer than `element_length` (m): also the auxiliary sections of the moving frame.
+    pub fn section_mesh(cat: &crate::scenario::Catenary, element_length: f64) -> Mesh {
         let mut required: Vec<f64> = (0..=cat.section_spans()).map(|k| k as f64 * cat.span_length).collect();
         for k in 0..cat.section_spans() {
             required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
         }
-        Mesh::with_required_nodes(0.0, cat.length(), &required, scenario.mesh.target_element_length)
+        Mesh::with_required_nodes(0.0, cat.length(), &required, element_length)
     }
 
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
