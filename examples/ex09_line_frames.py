@@ -1,6 +1,6 @@
-"""Contact-force statistics of the built-in lines with the EN 50318 pantograph in both frames: the
-resting-frame section (reference) and the real-time moving frame, over the same line positions
-(two central spans), with a figure of the contact force along them; and the 55 m line's
+"""Contact-force statistics of the built-in lines, and of a line of differing spans, with the EN 50318
+pantograph in both frames: the resting-frame section (reference) and the real-time moving frame,
+over the same line positions (two spans), with a figure of the contact force along them; and
 convergence: the same statistics with the element length and the time step halved.
 
 Writes docs/figures/line_frames.png and prints the tables of docs/lines.md.
@@ -31,13 +31,42 @@ IRREGULARITY = {"catenary.irregularity": {"spectrum": {
 #: Five 2 kg hard spots over the EN 50318 evaluation spans (line positions, m).
 HARD_SPOTS = {"catenary.irregularity": {"hard_spots": [
     {"position": x, "mass": 2.0} for x in (257.0, 281.5, 300.0, 318.0, 342.7)]}}
+
+
+def _dropper_positions(length: float) -> list[float]:
+    """Nine droppers from 5 m after the mast to 5 m before the next, evenly spaced (m)."""
+    return [5.0 + i * (length - 10.0) / 8 for i in range(9)]
+
+
+#: A line of twelve differing spans (720 m) with the EN 50318:2002 wires: spans of 54 to 66 m, a
+#: low bridge lowering supports 5 and 6 by 0.2 m with a system height of 0.9 m (0.05 m at supports
+#: 4 and 7), hinged steady arms (1 m, 1 kg/m, 0.5 kg clamp, 2000 N/m) and the 5 mm irregularity.
+#: Every value beyond the preset's is an assumption, made to exercise the line description.
+SPAN_LENGTHS = (60.0, 60.0, 57.0, 63.0, 54.0, 66.0, 60.0, 60.0, 63.0, 57.0, 60.0, 60.0)
+BRIDGE = {4: {"contact_wire_height": -0.05}, 5: {"contact_wire_height": -0.2, "encumbrance": 0.9},
+          6: {"contact_wire_height": -0.2, "encumbrance": 0.9}, 7: {"contact_wire_height": -0.05}}
+LINE_OF_SPANS = {
+    "catenary.line": {"spans": [
+        {"length": length, **({} if length == 60.0 else {"dropper_positions": _dropper_positions(length)}),
+         **BRIDGE.get(k, {})} for k, length in enumerate(SPAN_LENGTHS)]},
+    "catenary.spans": None,
+    "catenary.steady_arm": {"mass": 0.0, "arm_length": 1.0, "arm_mass_per_length": 1.0, "arm_clamp_mass": 0.5,
+                            "stiffness": 2000.0},
+    # From 120 m (the moving domain's 114 m half-length on the line) to 430 m.
+    "load.start_position": 120.0, "integrator.duration": 3.72,
+    **IRREGULARITY,
+}
 #: Line: (resting preset, moving preset, evaluated line positions (m): two central spans, overrides).
 LINES = {
     "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), {}),
     "EN 50318:2002, 5 mm irregularity": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), IRREGULARITY),
     "EN 50318:2002, five 2 kg hard spots": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), HARD_SPOTS),
     "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0), {}),
+    "line of differing spans, low bridge, hinged arms, 5 mm irregularity":
+        ("en50318-2002", "en50318-2002-moving", (294.0, 420.0), LINE_OF_SPANS),
 }
+#: The lines whose convergence is shown.
+CONVERGED = ("simple 55 m", "line of differing spans, low bridge, hinged arms, 5 mm irregularity")
 
 
 def run(name: str, window: tuple[float, float], overrides: dict | None = None) -> tuple[crt.Result, dict]:
@@ -69,19 +98,22 @@ FIGURES_OF = (("mean_contact_force_N", "mean"), ("standard_deviation_N", "σ"), 
 
 
 def convergence_markdown(rows: dict) -> str:
-    lines = ["| frame | " + " | ".join(f"{label} (N): base, refined, change" for _, label in FIGURES_OF) + " |",
-             "|---|" + "---|" * len(FIGURES_OF)]
-    for frame, (base, refined) in rows.items():
+    lines = ["| line | frame | " + " | ".join(f"{label} (N): base, refined, change" for _, label in FIGURES_OF) + " |",
+             "|---|---|" + "---|" * len(FIGURES_OF)]
+    for (line, frame), (base, refined) in rows.items():
         cells = [f"{base[k]:.2f}, {refined[k]:.2f}, {100 * (refined[k] / base[k] - 1):+.2f} %" for k, _ in FIGURES_OF]
-        lines.append(f"| {frame} | " + " | ".join(cells) + " |")
+        lines.append(f"| {line} | {frame} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def convergence() -> dict:
-    """The 55 m presets at their mesh and step, and with both halved."""
-    _, _, window, _ = LINES["simple 55 m"]
-    return {frame: (run(name, window)[1], run(name, window, REFINED)[1])
-            for frame, name in (("resting", "simple-55m"), ("moving", "simple-55m-moving"))}
+    """The converged lines at their mesh and step, and with both halved: {(line, frame): (base, refined)}."""
+    out = {}
+    for line in CONVERGED:
+        resting, moving, window, overrides = LINES[line]
+        for frame, name in (("resting", resting), ("moving", moving)):
+            out[(line, frame)] = (run(name, window, overrides)[1], run(name, window, {**overrides, **REFINED})[1])
+    return out
 
 
 def figure(results: dict, path: Path) -> Path:

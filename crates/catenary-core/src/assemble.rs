@@ -14,11 +14,12 @@
 //! imposed as identity rows ([`BandedMatrix::constrain`]).
 
 use crate::element::beam::{beam_element, uniform_load, DampingProfile, UniformDamping};
+use crate::layout::LineLayout;
 use crate::linalg::BandedMatrix;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::scenario::{load::GRAVITY, Catenary, WireSpec};
-use crate::supports::{pattern, SupportKind};
+use crate::supports::SupportKind;
 
 /// A dropper's coupling: elongation change `e = g . q` between carrier and contact wire.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,6 +42,11 @@ pub struct Structure {
     pub stiffness: BandedMatrix,
     /// Consistent gravity load of wires and clamp masses (N), (n_dofs); zero if gravity is off.
     pub gravity_load: Vec<f64>,
+    /// The supports' springs toward their rest heights, `k h_rest` (N), (n_dofs): zero on a line
+    /// at its reference heights.
+    pub support_load: Vec<f64>,
+    /// Every support of the section at its line position.
+    pub layout: LineLayout,
     /// Pinned DOFs.
     pub constrained: Vec<usize>,
     /// Mast positions (m), (n_masts).
@@ -101,21 +107,14 @@ impl Structure {
     pub fn assemble(catenary: &Catenary, mesh: Mesh, gravity: bool) -> Structure {
         let n = mesh.dof_count();
         let g = if gravity { GRAVITY } else { 0.0 };
-        let mast_positions: Vec<f64> =
-            (0..=catenary.section_spans()).map(|k| k as f64 * catenary.span_length).collect();
+        let layout = LineLayout::of(catenary);
+        let mast_positions: Vec<f64> = layout.supports.iter().map(|m| m.position).collect();
         let mast_nodes = mast_positions
             .iter()
             .map(|&x| mesh.locate(x))
             .map(|l| if l.xi > 0.0 { l.element + 1 } else { l.element })
             .collect();
-        let pattern = pattern(catenary);
-        let l = catenary.span_length;
-        // Every support of the section: the pattern at each span, and the last mast's supports.
-        let supports: Vec<(f64, SupportKind)> = (0..=catenary.section_spans())
-            .flat_map(|k| pattern.iter().map(move |e| (k, e)))
-            .filter(|&(k, e)| k < catenary.section_spans() || e.offset == 0.0)
-            .map(|(k, e)| (k as f64 * l + e.offset, e.kind))
-            .collect();
+        let supports: Vec<(f64, SupportKind)> = layout.sites.iter().map(|e| (e.offset, e.kind)).collect();
         let droppers = supports
             .iter()
             .filter(|(_, kind)| matches!(kind, SupportKind::Dropper { .. }))
@@ -128,6 +127,8 @@ impl Structure {
             damping,
             stiffness,
             gravity_load: vec![0.0; n],
+            support_load: vec![0.0; n],
+            layout,
             constrained: Vec::new(),
             mast_positions,
             mast_nodes,
@@ -136,11 +137,19 @@ impl Structure {
         };
         add_wire_weight(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
         add_wire_weight(&mut s, &catenary.contact_wire, Wire::Contact, g);
+        let mut mast = 0;
         for &(x, kind) in &supports {
             match kind {
-                SupportKind::Mast { stiffness } => add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, stiffness),
+                SupportKind::Mast { stiffness } => {
+                    add_point(&mut s.stiffness, &s.mesh, x, Wire::Carrier, stiffness);
+                    let rest = s.layout.supports[mast].carrier_height;
+                    s.add_rest_load(x, Wire::Carrier, stiffness * rest);
+                    mast += 1;
+                }
                 SupportKind::SteadyArm { stiffness } => {
-                    add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, stiffness)
+                    add_point(&mut s.stiffness, &s.mesh, x, Wire::Contact, stiffness);
+                    let rest = s.layout.supports[mast - 1].contact_wire_height;
+                    s.add_rest_load(x, Wire::Contact, stiffness * rest);
                 }
                 SupportKind::Mass { mass, wire } => s.add_point_mass(x, wire, mass, g),
                 SupportKind::Weight { mass, wire } => {
@@ -164,8 +173,22 @@ impl Structure {
             s.damping.constrain(dof, 0.0);
             s.stiffness.constrain(dof, 1.0);
             s.gravity_load[dof] = 0.0;
+            s.support_load[dof] = 0.0;
         }
         s
+    }
+
+    /// A spring's pull toward its rest height, `k h_rest` (N) on `wire` at x (nothing at 0).
+    fn add_rest_load(&mut self, x: f64, wire: Wire, force: f64) {
+        if force != 0.0 {
+            let g = self.mesh.displacement_at(self.mesh.locate(x), wire);
+            g.scatter_add(force, &mut self.support_load);
+        }
+    }
+
+    /// The static load without droppers: gravity and the supports' rest heights (N), (n_dofs).
+    pub fn static_load(&self) -> Vec<f64> {
+        self.gravity_load.iter().zip(&self.support_load).map(|(g, r)| g + r).collect()
     }
 
     /// Adds a point mass (kg) on `wire` at x, with its weight under `gravity` (m/s^2).

@@ -4,9 +4,10 @@
 
 use crate::assemble::Structure;
 use crate::error::ModelError;
+use crate::layout::DropperDesign;
 use crate::linalg::{BandedLu, BandedMatrix};
 use crate::mesh::Wire;
-use crate::scenario::{Catenary, DropperKind, PreSagDesign, SteadyArmPreload};
+use crate::scenario::{Catenary, DropperKind, SteadyArmPreload};
 
 /// What the statics need besides the structure: every dropper's unstretched length and
 /// stiffness, and the static loads the steady-arm preloads put on the contact wire.
@@ -57,21 +58,6 @@ fn solve_prescribed(
     Ok((rhs, reactions))
 }
 
-/// Target contact-wire height at x (m): a parabola through 0 at the masts, `-pre_sag` mid-span.
-pub fn pre_sag_height(catenary: &Catenary, pre_sag: f64, x: f64) -> f64 {
-    let l = catenary.span_length;
-    let s = x.rem_euclid(l);
-    -pre_sag * 4.0 * s * (l - s) / (l * l)
-}
-
-/// Target contact-wire height (m) of dropper `index` (within its span) at line position x.
-fn target_height(catenary: &Catenary, design: PreSagDesign<'_>, index: usize, x: f64) -> f64 {
-    match design {
-        PreSagDesign::MidSpan(pre_sag) => pre_sag_height(catenary, pre_sag, x),
-        PreSagDesign::AtDroppers(table) => -table[index],
-    }
-}
-
 /// Interior masts whose steady arm is preloaded to hold the design height (the section's end
 /// masts are anchored).
 fn preloaded_masts(s: &Structure, catenary: &Catenary) -> Vec<usize> {
@@ -84,7 +70,7 @@ fn preloaded_masts(s: &Structure, catenary: &Catenary) -> Vec<usize> {
 }
 
 /// Unstretched dropper lengths that put the contact wire at its design heights at the droppers,
-/// and the steady-arm preloads that hold it at height 0 at the supports.
+/// and the steady-arm preloads that hold it at its design height at the supports.
 ///
 /// 1. Contact wire alone, held at the target heights at the droppers (and at 0 at the preloaded
 ///    steady arms): the reactions R_i are the dropper tensions (and the preloads).
@@ -94,20 +80,24 @@ fn preloaded_masts(s: &Structure, catenary: &Catenary) -> Vec<usize> {
 ///
 /// Every dropper of the section gets its own length, the end spans included (their droppers differ
 /// from the interior ones because the anchored wire ends are held at height 0).
-fn design(s: &Structure, catenary: &Catenary, design: PreSagDesign<'_>) -> Result<LineDesign, ModelError> {
-    let per_span = catenary.droppers.positions.len();
+fn design(s: &Structure, catenary: &Catenary) -> Result<LineDesign, ModelError> {
     let mut prescribed: Vec<(usize, f64)> = s
         .droppers
         .iter()
-        .enumerate()
-        .map(|(i, d)| {
+        .zip(&s.layout.droppers)
+        .map(|(d, site)| {
             let node = s.mesh.node_at(d.position).expect("resting mesh has a node at every dropper");
-            (s.mesh.displacement_dof(node, Wire::Contact), target_height(catenary, design, i % per_span, d.position))
+            let DropperDesign::TargetHeight(height) = site.design else { unreachable!("a designed line") };
+            (s.mesh.displacement_dof(node, Wire::Contact), height)
         })
         .collect();
     let masts = preloaded_masts(s, catenary);
-    prescribed.extend(masts.iter().map(|&m| (s.mesh.displacement_dof(s.mast_nodes[m], Wire::Contact), 0.0)));
-    let (_, reactions) = solve_prescribed(&s.stiffness, &s.gravity_load, &prescribed)?;
+    prescribed.extend(
+        masts.iter().map(|&m| {
+            (s.mesh.displacement_dof(s.mast_nodes[m], Wire::Contact), s.layout.supports[m].contact_wire_height)
+        }),
+    );
+    let (_, reactions) = solve_prescribed(&s.stiffness, &s.static_load(), &prescribed)?;
     // K Q = F + R: R = K Q - F is the force the support puts on the contact wire, upwards, which
     // is the tension of the dropper that replaces the support.
     let tensions = &reactions[..s.droppers.len()];
@@ -119,7 +109,7 @@ fn design(s: &Structure, catenary: &Catenary, design: PreSagDesign<'_>) -> Resul
             )));
         }
     }
-    let mut load = s.gravity_load.clone();
+    let mut load = s.static_load();
     for (d, &t) in s.droppers.iter().zip(tensions) {
         let node = s.mesh.node_at(d.position).expect("node at dropper");
         load[s.mesh.displacement_dof(node, Wire::Carrier)] -= t;
@@ -151,22 +141,25 @@ fn design(s: &Structure, catenary: &Catenary, design: PreSagDesign<'_>) -> Resul
     Ok(LineDesign { unstretched_length, dropper_stiffness, steady_arm_preload, preload })
 }
 
-/// The section's design: lengths given per span (repeated), or designed from a pre-sag.
+/// The section's design: lengths given, or designed from target heights.
 pub fn line_design(s: &Structure, catenary: &Catenary) -> Result<LineDesign, ModelError> {
-    match (&catenary.droppers.unstretched_lengths, catenary.droppers.pre_sag_design()) {
-        (_, Some(target)) => design(s, catenary, target),
-        (Some(per_span), None) => {
-            let unstretched_length: Vec<f64> =
-                (0..catenary.section_spans()).flat_map(|_| per_span.iter().copied()).collect();
-            let dropper_stiffness =
-                unstretched_length.iter().map(|&l0| catenary.droppers.stiffness_at_length(l0)).collect();
-            Ok(LineDesign {
-                unstretched_length,
-                dropper_stiffness,
-                steady_arm_preload: vec![0.0; s.mast_nodes.len()],
-                preload: vec![0.0; s.dof_count()],
-            })
-        }
-        (None, None) => unreachable!("validated: lengths or a pre-sag"),
+    if s.layout.designed() {
+        return design(s, catenary);
     }
+    let unstretched_length: Vec<f64> = s
+        .layout
+        .droppers
+        .iter()
+        .map(|d| match d.design {
+            DropperDesign::Length(l0) => l0,
+            DropperDesign::TargetHeight(_) => unreachable!("validated: one design for the whole line"),
+        })
+        .collect();
+    let dropper_stiffness = unstretched_length.iter().map(|&l0| catenary.droppers.stiffness_at_length(l0)).collect();
+    Ok(LineDesign {
+        unstretched_length,
+        dropper_stiffness,
+        steady_arm_preload: vec![0.0; s.mast_nodes.len()],
+        preload: vec![0.0; s.dof_count()],
+    })
 }

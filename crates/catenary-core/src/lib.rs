@@ -4,7 +4,8 @@
 //!
 //! The pipeline, one module each:
 //! 1. **scenario** ([`scenario`]): the TOML schema, validated with named errors;
-//! 2. **structure**: [`mesh`], [`element`] matrices, the span's [`supports`] described once,
+//! 2. **structure**: [`mesh`], [`element`] matrices, the span's [`supports`] described once and
+//!    placed along the line ([`layout`]),
 //!    [`assemble`] (the beam element loop of both frames), [`statics`];
 //! 3. **frame model**, compiled from the scenario (which it does not keep): the resting frame
 //!    ([`resting`], a finite section, banded LU of [`linalg`]) or the moving, pantograph-fixed
@@ -28,6 +29,7 @@ pub mod element;
 pub mod error;
 pub mod integrate;
 pub mod irregularity;
+pub mod layout;
 pub mod linalg;
 pub mod memory;
 pub mod mesh;

@@ -93,7 +93,7 @@ pub fn solve_statics_under(
     let (unstretched, kd) = (&design.unstretched_length, &design.dropper_stiffness);
     // Stiffness in compression over kd per dropper: None for linear droppers, which never switch.
     let ratio: Vec<Option<f64>> = kd.iter().map(|&k| catenary.droppers.compression_ratio(k)).collect();
-    let mut load: Vec<f64> = s.gravity_load.iter().zip(&design.preload).map(|(g, p)| g + p).collect();
+    let mut load: Vec<f64> = s.static_load().iter().zip(&design.preload).map(|(g, p)| g + p).collect();
     if let Some(extra) = extra {
         load.iter_mut().zip(extra).for_each(|(l, e)| *l += e);
     }

@@ -41,10 +41,22 @@ pub fn dropper_clamp_share(cat: &Catenary, l0: f64) -> f64 {
 /// The support pattern of one span with each dropper's own mass at its clamps, for droppers of
 /// unstretched lengths `lengths` (m, one per dropper of the span): the pattern that travels.
 pub fn pattern_with_dropper_masses(cat: &Catenary, lengths: &[f64]) -> Vec<PatternEntry> {
-    let mut p = pattern(cat);
+    with_dropper_masses(cat, pattern(cat), lengths)
+}
+
+/// `entries` (whose droppers are `Dropper { index }` into `lengths`, m) with each dropper's own
+/// mass at its clamps, ordered by position.
+pub fn with_dropper_masses(cat: &Catenary, mut p: Vec<PatternEntry>, lengths: &[f64]) -> Vec<PatternEntry> {
     if cat.droppers.mass_per_length > 0.0 {
-        for (&offset, &l0) in cat.droppers.positions.iter().zip(lengths) {
-            let share = dropper_clamp_share(cat, l0);
+        let droppers: Vec<(f64, usize)> = p
+            .iter()
+            .filter_map(|e| match e.kind {
+                SupportKind::Dropper { index } => Some((e.offset, index)),
+                _ => None,
+            })
+            .collect();
+        for (offset, index) in droppers {
+            let share = dropper_clamp_share(cat, lengths[index]);
             for wire in Wire::BOTH {
                 // Onto the clamp's own mass where there is one: one travelling term, not two.
                 let clamp = p
@@ -64,6 +76,12 @@ pub fn pattern_with_dropper_masses(cat: &Catenary, lengths: &[f64]) -> Vec<Patte
 /// The support pattern of one span, ordered by position (without the droppers' own masses,
 /// which depend on their designed lengths: [`pattern_with_dropper_masses`]).
 pub fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
+    span_pattern(cat, &cat.droppers.positions)
+}
+
+/// The supports of a span whose droppers are at `positions` (m from its first mast), ordered by
+/// position: the mast's entries, then each dropper (`index` into `positions`) with its clamps.
+pub fn span_pattern(cat: &Catenary, positions: &[f64]) -> Vec<PatternEntry> {
     let mut p = vec![PatternEntry { offset: 0.0, kind: SupportKind::Mast { stiffness: cat.masts.stiffness } }];
     let at_mast = |kind| PatternEntry { offset: 0.0, kind };
     if cat.masts.damping > 0.0 {
@@ -83,7 +101,7 @@ pub fn pattern(cat: &Catenary) -> Vec<PatternEntry> {
         }
     }
     let d = &cat.droppers;
-    for (index, &offset) in d.positions.iter().enumerate() {
+    for (index, &offset) in positions.iter().enumerate() {
         p.push(PatternEntry { offset, kind: SupportKind::Dropper { index } });
         for (wire, mass) in [(Wire::Carrier, d.clamp_mass_carrier), (Wire::Contact, d.clamp_mass_contact)] {
             if mass > 0.0 {

@@ -90,3 +90,22 @@ fn restore_and_reset_do_not_allocate() {
         assert_eq!(sim.step_index(), 100);
     }
 }
+
+#[test]
+fn a_line_of_differing_spans_travels_without_allocating() {
+    // Supports entering from a line's list (differing spans, dropper layouts, a lowered support),
+    // hard spots among them, on the whole line's statics.
+    let line = "{ spans = [{}, {}, { length = 54.0, dropper_positions = [5.0, 10.5, 16.0, 21.5, 27.0, 32.5, 38.0, \
+        43.5, 49.0] }, { contact_wire_height = -0.2, encumbrance = 0.9 }, { length = 66.0, dropper_positions = [5.0, \
+        12.0, 19.0, 26.0, 33.0, 40.0, 47.0, 54.0, 61.0] }, {}, {}, {}] }";
+    let spots = "{ hard_spots = [{ position = 130.0, mass = 2.0 }, { position = 250.0, mass = 2.0 }] }";
+    assert_no_allocation(&common::scenarios::paper(
+        "en50318-2002-moving",
+        &[
+            ("catenary.line", line),
+            ("catenary.irregularity", spots),
+            ("load.start_position", "115.0"),
+            ("integrator.duration", "2.0"),
+        ],
+    ));
+}

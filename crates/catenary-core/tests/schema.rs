@@ -59,6 +59,10 @@ fn prepare(scenario: &mut Value, key: &str) {
             "hard_spots": [{ "position": 100.0, "mass": 1.0 }],
         });
     }
+    if key.starts_with("catenary.line.") {
+        scenario["catenary"].as_object_mut().unwrap().remove("spans");
+        scenario["catenary"]["line"] = serde_json::json!({ "spans": [{}, {}, {}] });
+    }
     if key == "catenary.droppers.compression_stiffness" {
         scenario["catenary"]["droppers"]["kind"] = "bilinear".into();
     }

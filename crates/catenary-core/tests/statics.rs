@@ -69,7 +69,7 @@ fn pre_sag_design_puts_the_contact_wire_on_target() {
         let model = RestingModel::build(&s).unwrap();
         let mut worst = 0.0_f64;
         for d in &model.structure().droppers {
-            let target = catenary_core::design::pre_sag_height(&s.catenary, 0.03, d.position);
+            let target = catenary_core::layout::pre_sag_height(s.catenary.span_length, 0.03, d.position);
             worst = worst.max((heights(&model, Wire::Contact, d.position) - target).abs());
         }
         // The design is exact for taut droppers (a linear problem solved twice): agreement to the

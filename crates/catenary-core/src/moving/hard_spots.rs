@@ -45,7 +45,8 @@ impl HardSpots {
         spots.sort_by(|a, b| a.0.total_cmp(&b.0));
         let l = catenary.span_length;
         let reach = KEPT_SPANS * l;
-        if spots.is_empty() || !gravity {
+        // A whole line's statics hold its hard spots already (moving/line_statics.rs).
+        if spots.is_empty() || !gravity || catenary.line.is_some() {
             return Ok(HardSpots { spots, sags: Vec::new(), reach, dropper_force_change: Vec::new() });
         }
         let per_span = catenary.droppers.positions.len();

@@ -57,14 +57,15 @@ pub struct LowRank {
 
 impl LowRank {
     /// The workspace for the constant matrix `base` (already factored), at most `capacity`
-    /// supports in the domain, and the support `pattern` of a span of `span_length` (m) on a mesh
-    /// of `element_length` (m), from which the capacitance band follows.
+    /// supports in the domain, and the support `pattern` of a span repeated with `period` (m; or
+    /// of the whole line, `None`) on a mesh of `element_length` (m), from which the capacitance
+    /// band follows.
     pub fn new(
         base: WireLu,
         capacity: usize,
         pattern: &[PatternEntry],
         hard_spots: &[(f64, f64)],
-        span_length: f64,
+        period: Option<f64>,
         element_length: f64,
     ) -> Self {
         let halo = base.halo();
@@ -72,9 +73,13 @@ impl LowRank {
         // Couplings interact when their loads are within the larger reach + 1 nodes: count the
         // pattern's entries within that distance of each other, over as many spans as it covers.
         let reach = (halo.behind.max(halo.ahead) as f64 + 2.0) * element_length;
-        let spans = (reach / span_length).ceil() as i64 + 2;
-        let mut positions: Vec<f64> =
-            (0..spans).flat_map(|j| pattern.iter().map(move |p| j as f64 * span_length + p.offset)).collect();
+        let mut positions: Vec<f64> = match period {
+            Some(l) => {
+                let spans = (reach / l).ceil() as i64 + 2;
+                (0..spans).flat_map(|j| pattern.iter().map(move |p| j as f64 * l + p.offset)).collect()
+            }
+            None => pattern.iter().map(|p| p.offset).collect(),
+        };
         positions.sort_by(f64::total_cmp);
         let mut band = 0;
         for (a, &p) in positions.iter().enumerate() {

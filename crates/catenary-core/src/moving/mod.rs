@@ -6,19 +6,20 @@
 //! ```
 //! on a short domain around the pantograph (fixed at zeta_p): the interior plus a sponge layer on
 //! either side ([`sponge`]), clamped at the outer ends. Masts, steady arms and droppers travel
-//! through it at -v ([`travelling`]); the dynamic part about the periodic static sag
-//! ([`periodic`]) is integrated with Newmark through the shared active-set loop
+//! through it at -v ([`travelling`]); the dynamic part about the line's static sag
+//! ([`line_statics`]: the periodic line's, or a `[catenary.line]`'s solved whole) is integrated with Newmark through the shared active-set loop
 //! ([`crate::integrate::active_set`]; `step.rs`). The effective matrix is the constant beam part,
 //! factored once, plus the couplings of the supports now in the domain as a low-rank correction
 //! ([`low_rank`]: one local solve per support, a small banded capacitance matrix refactored at
 //! each active-set iteration of the one-sided droppers); the block LU of the whole matrix,
 //! refactored per step, is the fallback and cross-check ([`MovingSolver`]).
 
+mod coupling;
 pub mod hard_spots;
+pub mod line_statics;
 pub mod low_rank;
 pub mod model;
 mod observe;
-pub mod periodic;
 pub mod sponge;
 mod step;
 pub mod travelling;
@@ -113,7 +114,7 @@ impl MovingSimulation {
                     capacity,
                     &supports.pattern,
                     &supports.hard_spots,
-                    model.span_length,
+                    model.period,
                     model.mesh.element_length(0),
                 )
             }),
@@ -196,7 +197,7 @@ mod tests {
             narrow.supports.springs.capacity() + narrow.supports.masses.capacity() + narrow.supports.dropper_capacity();
         let factors = narrow.model.wire_factors.clone().unwrap();
         let h = narrow.model.mesh.element_length(0);
-        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], s.catenary.span_length, h));
+        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], Some(s.catenary.span_length), h));
         let mut refactor = MovingSimulation::from_scenario(&s).unwrap();
         refactor.set_solver(MovingSolver::Refactor);
         while !narrow.finished() {

@@ -3,7 +3,7 @@
 //! load's path; no scenario inside.
 
 use super::hard_spots::HardSpots;
-use super::periodic::PeriodicStatics;
+use super::line_statics::LineStatics;
 use super::sponge::SpongeDamping;
 use super::travelling::Travelling;
 use crate::assemble::beam_matrices;
@@ -11,13 +11,14 @@ use crate::divergence::PhysicalBounds;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
 use crate::irregularity::HeightDeviation;
+use crate::layout::LineLayout;
 use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
 use crate::scenario::{EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
-use crate::supports::{pattern_with_dropper_masses, PatternEntry};
+use crate::supports::{pattern_with_dropper_masses, with_dropper_masses, PatternEntry};
 
 /// Everything fixed during a moving-frame run.
 #[derive(Clone, Debug)]
@@ -32,14 +33,19 @@ pub struct MovingModel {
     pub(crate) damping: BandedMatrix,
     pub(crate) stiffness: BandedMatrix,
     pub(crate) constrained: Vec<usize>,
-    pub(crate) statics: PeriodicStatics,
+    pub(crate) statics: LineStatics,
     pub(crate) stepping: Stepping,
     pub(crate) load: LoadPath,
-    /// The span length L (m) and the support pattern of one span, ordered by position.
-    pub(crate) span_length: f64,
+    /// The span length L (m) of a periodic line (`None`: a `[catenary.line]`), and the support
+    /// pattern of one span (of the whole line), ordered by position.
+    pub(crate) period: Option<f64>,
     pub(crate) pattern: Vec<PatternEntry>,
-    /// Positions of a span's droppers within it (m).
+    /// Positions of the droppers within a span (along the line) (m).
     pub(crate) dropper_positions: Vec<f64>,
+    /// The masts' line positions (m), for a line; empty for the periodic line.
+    pub(crate) mast_positions: Vec<f64>,
+    /// Span length L (m): the periodic line's, or the line's default span.
+    pub(crate) span_length: f64,
     /// Dropper stiffness kd per dropper of a span (N/m), and whether droppers carry tension only.
     pub(crate) dropper_stiffness: Vec<f64>,
     pub(crate) compression_ratio: Vec<Option<f64>>,
@@ -99,22 +105,13 @@ impl MovingModel {
         };
         let [mut mass, mut damping, mut stiffness] =
             beam_matrices(&mesh, cat, scenario.load.speed, |_| element_length, sponge);
-        let mut constrained = Vec::new();
-        for node in [0, mesh.node_count() - 1] {
-            for wire in Wire::BOTH {
-                let d = mesh.displacement_dof(node, wire);
-                constrained.push(d);
-                if spec.end_condition == EndCondition::Clamped {
-                    constrained.push(d + 1);
-                }
-            }
-        }
+        let constrained = Self::clamped_ends(&mesh, spec.end_condition);
         for &d in &constrained {
             mass.constrain(d, 1.0);
             damping.constrain(d, 0.0);
             stiffness.constrain(d, 1.0);
         }
-        let statics = PeriodicStatics::solve(cat, scenario.mesh.target_element_length, scenario.load.gravity)?;
+        let statics = LineStatics::solve(cat, scenario.mesh.target_element_length, scenario.load.gravity)?;
         let stepping = Stepping::of(scenario);
         let (cm, cc, ck) = stepping.scheme.effective_coefficients(stepping.time_step);
         let mut effective_base = mass.clone();
@@ -129,6 +126,7 @@ impl MovingModel {
         let pantograph_model = PantographModel::for_scenario(scenario)?;
         let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
         let (irregularity, hard_spots) = Self::irregularities(scenario, &mesh)?;
+        let (pattern, dropper_positions, mast_positions) = Self::supports(cat, &statics);
         Ok(MovingModel {
             hard_spots,
             irregularity,
@@ -142,9 +140,11 @@ impl MovingModel {
             constrained,
             stepping,
             load: LoadPath::of(scenario),
+            period: statics.period,
             span_length: cat.span_length,
-            pattern: pattern_with_dropper_masses(cat, &statics.unstretched_length),
-            dropper_positions: cat.droppers.positions.clone(),
+            pattern,
+            dropper_positions,
+            mast_positions,
             dropper_stiffness: statics.stiffness.clone(),
             statics,
             compression_ratio,
@@ -155,6 +155,40 @@ impl MovingModel {
             products,
             contact_point,
         })
+    }
+
+    /// The DOFs held at zero at the domain's ends: both wires' displacements, and their rotations
+    /// when clamped.
+    fn clamped_ends(mesh: &Mesh, end: EndCondition) -> Vec<usize> {
+        let mut constrained = Vec::new();
+        for node in [0, mesh.node_count() - 1] {
+            for wire in Wire::BOTH {
+                let d = mesh.displacement_dof(node, wire);
+                constrained.push(d);
+                if end == EndCondition::Clamped {
+                    constrained.push(d + 1);
+                }
+            }
+        }
+        constrained
+    }
+
+    /// The supports that travel (a span's pattern, or the whole line's), the droppers' positions
+    /// (in the span, or along the line) and the masts' line positions (a line's only), in m.
+    fn supports(cat: &crate::scenario::Catenary, statics: &LineStatics) -> (Vec<PatternEntry>, Vec<f64>, Vec<f64>) {
+        match &cat.line {
+            None => {
+                (pattern_with_dropper_masses(cat, &statics.unstretched_length), cat.droppers.positions.clone(), vec![])
+            }
+            Some(_) => {
+                let layout = LineLayout::of(cat);
+                (
+                    with_dropper_masses(cat, layout.sites.clone(), &statics.unstretched_length),
+                    layout.droppers.iter().map(|d| d.position).collect(),
+                    layout.supports.iter().map(|s| s.position).collect(),
+                )
+            }
+        }
     }
 
     /// The contact wire's height deviation over the line positions the domain passes during the
@@ -188,8 +222,8 @@ impl MovingModel {
     pub fn constrained(&self) -> &[usize] {
         &self.constrained
     }
-    /// The static sag of the endless periodic line.
-    pub fn statics(&self) -> &PeriodicStatics {
+    /// The static sag of the endless periodic line, or of the whole line.
+    pub fn statics(&self) -> &LineStatics {
         &self.statics
     }
     /// Time step dt (s).
@@ -224,11 +258,28 @@ impl MovingModel {
         (d + hd, s + hs, c + hc)
     }
 
-    /// The contact wire's static height at line position x (m): the periodic sag and any
+    /// The contact wire's static height at line position x (m): the static sag and any
     /// irregularity.
     #[inline]
     pub fn static_contact_height(&self, x: f64) -> f64 {
         self.statics.displacement(Wire::Contact, x) + self.deviation(x).0
+    }
+
+    /// The mast nearest line position x (m).
+    pub fn nearest_mast(&self, x: f64) -> f64 {
+        match self.period {
+            Some(l) => (x / l).round() * l,
+            None => {
+                let k = self.mast_positions.partition_point(|&m| m < x);
+                let after = self.mast_positions.get(k).copied().unwrap_or(f64::INFINITY);
+                let before = k.checked_sub(1).map_or(f64::NEG_INFINITY, |j| self.mast_positions[j]);
+                if after - x < x - before {
+                    after
+                } else {
+                    before
+                }
+            }
+        }
     }
 
     /// Line position of the pantograph at time t (m).
@@ -241,7 +292,7 @@ impl MovingModel {
     pub(crate) fn travelling(&self) -> Travelling {
         Travelling::new(
             self.pattern.clone(),
-            self.span_length,
+            self.period,
             self.load.speed,
             self.fade_length,
             self.domain_length,

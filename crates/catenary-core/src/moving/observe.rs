@@ -68,8 +68,7 @@ impl Simulation for MovingSimulation {
         out.contact_point_height_rate = motion.velocity;
         out.contact_point_height_acceleration = motion.acceleration;
         // Contact wire at the mast nearest the pantograph.
-        let l = m.span_length;
-        let mast = (x / l).round() * l - m.load.speed * st.time;
+        let mast = m.nearest_mast(x) - m.load.speed * st.time;
         let mast = mast.clamp(m.mesh.start(), m.mesh.end());
         out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
         out.nearest_support_uplift = out.support_uplift[0];
@@ -84,7 +83,7 @@ impl Simulation for MovingSimulation {
                     let slack = ring.slack[d.slot];
                     let e = d.law.elongation.dot(&st.displacement);
                     // The full (unfaded) tension of the dropper at that elongation.
-                    let index = d.id.rem_euclid(m.dropper_stiffness.len() as i64) as usize;
+                    let index = m.statics.dropper_index(d.id);
                     let f = d.law.stiffness / m.dropper_stiffness[index];
                     out.dropper_force[i] = if f > 0.0 { d.law.tension(e, slack) / f } else { f64::NAN };
                     out.dropper_slack[i] = if slack { 1.0 } else { 0.0 };
@@ -123,14 +122,16 @@ impl Simulation for MovingSimulation {
     }
     fn describe(&self) -> ModelDescription {
         let m = &self.model;
-        let l = m.span_length;
-        let positions: Vec<f64> = (0..=120).map(|k| l * k as f64 / 120.0).collect();
+        // One span of the periodic line, or the whole line.
+        let l = m.period.unwrap_or_else(|| m.mast_positions.last().copied().unwrap_or(m.span_length));
+        let points = if m.period.is_some() { 120 } else { (l / m.mesh.element_length(0)).ceil() as usize };
+        let positions: Vec<f64> = (0..=points).map(|k| l * k as f64 / points as f64).collect();
         ModelDescription {
             frame: "moving",
             dof: m.dof_count(),
             time_step: m.stepping.time_step,
             node_positions: m.mesh.nodes.clone(),
-            mast_positions: vec![0.0],
+            mast_positions: if m.period.is_some() { vec![0.0] } else { m.mast_positions.clone() },
             dropper_positions: m.dropper_positions.clone(),
             dropper_unstretched_length: m.statics.unstretched_length.clone(),
             static_dropper_force: m.statics.force.clone(),

@@ -24,103 +24,22 @@ use crate::mesh::{Mesh, Wire, DOFS_PER_NODE};
 use crate::state::DropperRing;
 use crate::supports::{PatternEntry, SupportKind};
 
-/// A spring coupling currently in the domain (mast or steady arm).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpringCoupling {
-    /// Displacement vector at the support: w(zeta) = g . q.
-    pub g: SparseVector,
-    /// Faded stiffness (N/m).
-    pub stiffness: f64,
-}
-
-/// A point mass or damper, fixed to the wire at a material point, currently in the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MassCoupling {
-    /// Displacement, slope and curvature vectors at the point.
-    pub g: SparseVector,
-    pub slope: SparseVector,
-    pub curvature: SparseVector,
-    /// Faded mass (kg).
-    pub mass: f64,
-    /// Faded damping to the ground (N s/m).
-    pub damping: f64,
-}
-
-/// A material point's terms at speed v: `M += mass g g^T`, `C += g (damping g + damping_slope
-/// g')^T`, `K += g (stiffness_slope g' + stiffness_curvature g'')^T`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MaterialTerms {
-    pub mass: f64,
-    pub damping: f64,
-    pub damping_slope: f64,
-    pub stiffness_slope: f64,
-    pub stiffness_curvature: f64,
-}
-
-impl MassCoupling {
-    /// The terms of the point's inertia m D^2/Dt^2 and damping c D/Dt at speed v.
-    #[inline]
-    pub fn terms(&self, speed: f64) -> MaterialTerms {
-        MaterialTerms {
-            mass: self.mass,
-            damping: self.damping,
-            damping_slope: -2.0 * speed * self.mass,
-            stiffness_slope: -speed * self.damping,
-            stiffness_curvature: speed * speed * self.mass,
-        }
-    }
-}
-
-/// One support's rank-one term `coefficient * u v^T` of the effective matrix
-/// ([`Travelling::for_each_term`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SupportTerm {
-    pub u: SparseVector,
-    pub v: SparseVector,
-    pub coefficient: f64,
-    /// Index among the travelling droppers, for a dropper (its term vanishes while slack).
-    pub dropper: Option<usize>,
-}
-
-/// A dropper currently in the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ActiveDropper {
-    /// Dropper law with faded stiffness and static forces.
-    pub law: Dropper,
-    /// Global dropper number along the line.
-    pub id: i64,
-    /// Ring slot of its state.
-    pub slot: usize,
-    /// Position along the line x (m).
-    pub position: f64,
-}
-
-/// Smooth 0 -> 1 over `length` from either domain end (quintic smoothstep: C2 continuous, so the
-/// stiffness and its first two derivatives in time enter without jumps).
-pub fn fade(zeta: f64, start: f64, end: f64, length: f64) -> f64 {
-    let d = (zeta - start).min(end - zeta);
-    if d <= 0.0 {
-        return 0.0;
-    }
-    if length <= 0.0 || d >= length {
-        return 1.0;
-    }
-    let u = d / length;
-    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
-}
+pub use super::coupling::{fade, ActiveDropper, MassCoupling, MaterialTerms, SpringCoupling, SupportTerm};
 
 /// The support pattern of a span (fixed) and the supports now in the domain (rewritten by every
 /// [`Travelling::update`]); the droppers' states live in the simulation's state
 /// ([`DropperRing`]).
 #[derive(Clone, Debug)]
 pub struct Travelling {
+    /// The supports of one span (periodic) or of the whole line, ordered by position.
     pub pattern: Vec<PatternEntry>,
-    pub span_length: f64,
+    /// The span length a periodic pattern repeats with (m); `None`: the pattern is the line.
+    pub period: Option<f64>,
     /// Train speed v (m/s).
     pub speed: f64,
     pub fade_length: f64,
     pub droppers_per_span: usize,
-    /// Static dropper data per dropper of a span: F_lin, T_s (N), slack.
+    /// Static dropper data per dropper of a span (of the line): F_lin, T_s (N), slack.
     pub linear_force: Vec<f64>,
     pub static_force: Vec<f64>,
     pub static_slack: Vec<bool>,
@@ -146,7 +65,7 @@ impl Travelling {
     #[allow(clippy::too_many_arguments)] // the pattern, its static data and the domain: built once
     pub fn new(
         pattern: Vec<PatternEntry>,
-        span_length: f64,
+        period: Option<f64>,
         speed: f64,
         fade_length: f64,
         domain_length: f64,
@@ -160,16 +79,35 @@ impl Travelling {
         dropper_force_change: Vec<(i64, f64)>,
     ) -> Self {
         let droppers_per_span = linear_force.len();
-        let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
-        let count = |f: fn(&SupportKind) -> bool| pattern.iter().filter(|p| f(&p.kind)).count();
-        let masses_per_span = count(|k| matches!(k, SupportKind::Mass { .. } | SupportKind::Damper { .. }));
-        let springs_per_span = count(|k| matches!(k, SupportKind::Mast { .. } | SupportKind::SteadyArm { .. }));
-        let max_droppers = spans_in_domain * droppers_per_span;
+        let is_mass = |k: &SupportKind| matches!(k, SupportKind::Mass { .. } | SupportKind::Damper { .. });
+        let is_spring = |k: &SupportKind| matches!(k, SupportKind::Mast { .. } | SupportKind::SteadyArm { .. });
+        let is_dropper = |k: &SupportKind| matches!(k, SupportKind::Dropper { .. });
+        let (max_masses, max_springs, max_droppers, ring) = match period {
+            Some(span_length) => {
+                let spans_in_domain = (domain_length / span_length).ceil() as usize + 2;
+                let count = |f: &dyn Fn(&SupportKind) -> bool| pattern.iter().filter(|p| f(&p.kind)).count();
+                let max_droppers = spans_in_domain * droppers_per_span;
+                (
+                    spans_in_domain * count(&is_mass),
+                    spans_in_domain * count(&is_spring),
+                    max_droppers,
+                    max_droppers + droppers_per_span + 1,
+                )
+            }
+            None => {
+                // The most of each kind within any stretch of the domain's length.
+                let within = |f: &dyn Fn(&SupportKind) -> bool| {
+                    let at: Vec<(f64, f64)> = pattern.iter().filter(|p| f(&p.kind)).map(|p| (p.offset, 0.0)).collect();
+                    super::hard_spots::HardSpots::most_within(&at, domain_length)
+                };
+                let max_droppers = within(&is_dropper);
+                (within(&is_mass), within(&is_spring), max_droppers, 2 * max_droppers + 1)
+            }
+        };
         let spots_in_domain = super::hard_spots::HardSpots::most_within(&hard_spots, domain_length);
-        let ring = max_droppers + droppers_per_span + 1;
         Travelling {
             pattern,
-            span_length,
+            period,
             speed,
             fade_length,
             droppers_per_span,
@@ -179,8 +117,8 @@ impl Travelling {
             dropper_stiffness,
             compression_ratio,
             constrained,
-            springs: Vec::with_capacity(spans_in_domain * springs_per_span),
-            masses: Vec::with_capacity(spans_in_domain * masses_per_span + spots_in_domain),
+            springs: Vec::with_capacity(max_springs),
+            masses: Vec::with_capacity(max_masses + spots_in_domain),
             hard_spots,
             dropper_force_change,
             droppers: Vec::with_capacity(max_droppers),
@@ -287,68 +225,93 @@ impl Travelling {
         self.masses.clear();
         let (start, end) = (mesh.start(), mesh.end());
         let shift = self.speed * t;
-        let l = self.span_length;
-        // Spans whose supports can be inside: x = j L + offset, zeta = x - v t in (start, end).
-        let j_first = ((start + shift) / l).floor() as i64 - 1;
-        let j_last = ((end + shift) / l).ceil() as i64;
-        for j in j_first..=j_last {
-            for entry in &self.pattern {
-                let x = j as f64 * l + entry.offset;
-                let zeta = x - shift;
-                let f = fade(zeta, start, end, self.fade_length);
-                if f <= 0.0 {
-                    continue;
-                }
-                let loc = mesh.locate(zeta);
-                match entry.kind {
-                    SupportKind::Mast { stiffness } => self
-                        .springs
-                        .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Carrier), stiffness: f * stiffness }),
-                    SupportKind::SteadyArm { stiffness } => self
-                        .springs
-                        .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Contact), stiffness: f * stiffness }),
-                    SupportKind::Mass { mass, wire } => self.masses.push(MassCoupling {
-                        g: mesh.displacement_at(loc, wire),
-                        slope: mesh.slope_at(loc, wire),
-                        curvature: mesh.curvature_at(loc, wire),
-                        mass: f * mass,
-                        damping: 0.0,
-                    }),
-                    SupportKind::Damper { damping, wire } => self.masses.push(MassCoupling {
-                        g: mesh.displacement_at(loc, wire),
-                        slope: mesh.slope_at(loc, wire),
-                        curvature: mesh.curvature_at(loc, wire),
-                        mass: 0.0,
-                        damping: f * damping,
-                    }),
-                    // Static only: in the periodic statics, not the dynamics about them.
-                    SupportKind::Weight { .. } => {}
-                    SupportKind::Dropper { index } => {
-                        let id = j * self.droppers_per_span as i64 + index as i64;
-                        let slot = id.rem_euclid(ring.id.len() as i64) as usize;
-                        if ring.id[slot] != id {
-                            ring.id[slot] = id;
-                            ring.slack[slot] = self.static_slack[index];
-                            ring.last_switch[slot] = 0;
-                        }
-                        // A hard spot's weight adds to the tension of the droppers near it (taut:
-                        // its static tension is its linear force).
-                        let change = super::hard_spots::HardSpots::dropper_force_change(&self.dropper_force_change, id);
-                        let law = Dropper {
-                            elongation: mesh.relative_displacement_at(loc),
-                            stiffness: f * self.dropper_stiffness[index],
-                            linear_static_force: f * (self.linear_force[index] + change),
-                            static_force: f
-                                * (self.static_force[index] + if self.static_slack[index] { 0.0 } else { change }),
-                            compression_ratio: self.compression_ratio[index],
-                        };
-                        self.droppers.push(ActiveDropper { law, id, slot, position: x });
+        match self.period {
+            Some(l) => {
+                // Spans whose supports can be inside: x = j L + offset, zeta = x - v t in (start, end).
+                let j_first = ((start + shift) / l).floor() as i64 - 1;
+                let j_last = ((end + shift) / l).ceil() as i64;
+                for j in j_first..=j_last {
+                    for e in 0..self.pattern.len() {
+                        let entry = self.pattern[e];
+                        self.place(
+                            mesh,
+                            ring,
+                            entry,
+                            j as f64 * l + entry.offset,
+                            shift,
+                            j * self.droppers_per_span as i64,
+                        );
                     }
+                }
+            }
+            None => {
+                let first = self.pattern.partition_point(|p| p.offset - shift <= start);
+                for e in first..self.pattern.len() {
+                    let entry = self.pattern[e];
+                    if entry.offset - shift >= end {
+                        break;
+                    }
+                    self.place(mesh, ring, entry, entry.offset, shift, 0);
                 }
             }
         }
         self.add_hard_spots(mesh, shift);
         self.exclude();
+    }
+
+    /// Adds the support `entry` at line position x if it is inside the domain; a dropper `index`
+    /// is dropper `first_id + index` along the line.
+    fn place(&mut self, mesh: &Mesh, ring: &mut DropperRing, entry: PatternEntry, x: f64, shift: f64, first_id: i64) {
+        let zeta = x - shift;
+        let f = fade(zeta, mesh.start(), mesh.end(), self.fade_length);
+        if f <= 0.0 {
+            return;
+        }
+        let loc = mesh.locate(zeta);
+        match entry.kind {
+            SupportKind::Mast { stiffness } => self
+                .springs
+                .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Carrier), stiffness: f * stiffness }),
+            SupportKind::SteadyArm { stiffness } => self
+                .springs
+                .push(SpringCoupling { g: mesh.displacement_at(loc, Wire::Contact), stiffness: f * stiffness }),
+            SupportKind::Mass { mass, wire } => self.masses.push(MassCoupling {
+                g: mesh.displacement_at(loc, wire),
+                slope: mesh.slope_at(loc, wire),
+                curvature: mesh.curvature_at(loc, wire),
+                mass: f * mass,
+                damping: 0.0,
+            }),
+            SupportKind::Damper { damping, wire } => self.masses.push(MassCoupling {
+                g: mesh.displacement_at(loc, wire),
+                slope: mesh.slope_at(loc, wire),
+                curvature: mesh.curvature_at(loc, wire),
+                mass: 0.0,
+                damping: f * damping,
+            }),
+            // Static only: in the line's statics, not the dynamics about them.
+            SupportKind::Weight { .. } => {}
+            SupportKind::Dropper { index } => {
+                let id = first_id + index as i64;
+                let slot = id.rem_euclid(ring.id.len() as i64) as usize;
+                if ring.id[slot] != id {
+                    ring.id[slot] = id;
+                    ring.slack[slot] = self.static_slack[index];
+                    ring.last_switch[slot] = 0;
+                }
+                // A hard spot's weight adds to the tension of the droppers near it (taut: its
+                // static tension is its linear force).
+                let change = super::hard_spots::HardSpots::dropper_force_change(&self.dropper_force_change, id);
+                let law = Dropper {
+                    elongation: mesh.relative_displacement_at(loc),
+                    stiffness: f * self.dropper_stiffness[index],
+                    linear_static_force: f * (self.linear_force[index] + change),
+                    static_force: f * (self.static_force[index] + if self.static_slack[index] { 0.0 } else { change }),
+                    compression_ratio: self.compression_ratio[index],
+                };
+                self.droppers.push(ActiveDropper { law, id, slot, position: x });
+            }
+        }
     }
 
     /// The hard spots now in the domain, each inserted among the masses in position order (the

@@ -44,14 +44,13 @@ impl RestingModel {
         Self::section_mesh(&scenario.catenary, scenario.mesh.target_element_length)
     }
 
-    /// The mesh of `catenary`'s section (its `spans`), nodes at every mast and dropper, elements
+    /// The mesh of `catenary`'s section (its `spans` or `line`), nodes at every mast and dropper, elements
     /// no longer than `element_length` (m): also the auxiliary sections of the moving frame.
     pub fn section_mesh(cat: &crate::scenario::Catenary, element_length: f64) -> Mesh {
-        let mut required: Vec<f64> = (0..=cat.section_spans()).map(|k| k as f64 * cat.span_length).collect();
-        for k in 0..cat.section_spans() {
-            required.extend(cat.droppers.positions.iter().map(|&x| k as f64 * cat.span_length + x));
-        }
-        Mesh::with_required_nodes(0.0, cat.length(), &required, element_length)
+        let layout = crate::layout::LineLayout::of(cat);
+        let mut required: Vec<f64> = layout.supports.iter().map(|s| s.position).collect();
+        required.extend(layout.droppers.iter().map(|d| d.position));
+        Mesh::with_required_nodes(0.0, layout.length, &required, element_length)
     }
 
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.

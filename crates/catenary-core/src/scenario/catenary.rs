@@ -223,8 +223,8 @@ impl SteadyArm {
     }
 }
 
-/// The catenary: identical spans between masts; `spans` of them in the resting frame, an endless
-/// periodic line in the moving frame.
+/// The catenary: identical spans between masts (`spans` of them in the resting frame, an endless
+/// periodic line in the moving frame), or the spans of a `line`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Catenary {
@@ -248,22 +248,46 @@ pub struct Catenary {
     pub steady_arm: Option<SteadyArm>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub irregularity: Option<super::irregularity::Irregularity>,
+    /// Spans that differ from each other, in place of `spans` identical ones (both frames).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<super::line::Line>,
 }
 
 impl Catenary {
     /// Spans of the resting-frame section (validated to be present there).
     pub fn section_spans(&self) -> usize {
-        self.spans.expect("resting-frame scenarios are validated to give catenary.spans")
+        match &self.line {
+            Some(line) => line.spans.len(),
+            None => self.spans.expect("resting-frame scenarios are validated to give catenary.spans or a line"),
+        }
     }
 
-    /// Length of the simulated resting-frame section (m).
+    /// Length of the simulated resting-frame section, or of the line (m).
     pub fn length(&self) -> f64 {
-        self.span_length * self.section_spans() as f64
+        match &self.line {
+            Some(line) => line.spans.iter().map(|s| s.length.unwrap_or(self.span_length)).sum(),
+            None => self.span_length * self.section_spans() as f64,
+        }
     }
 
     /// Smallest distance between neighbouring droppers, or a dropper and a mast, across the
     /// periodic span (m).
     pub fn smallest_dropper_spacing(&self) -> f64 {
+        if let Some(line) = &self.line {
+            // Within each span: first dropper to its mast, neighbours, last dropper to the next mast.
+            return line
+                .spans
+                .iter()
+                .map(|s| {
+                    let length = s.length.unwrap_or(self.span_length);
+                    let p = s.dropper_positions.as_deref().unwrap_or(&self.droppers.positions);
+                    let mut points = vec![0.0];
+                    points.extend_from_slice(p);
+                    points.push(length);
+                    points.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+                })
+                .fold(f64::INFINITY, f64::min);
+        }
         let p = &self.droppers.positions;
         if p.is_empty() {
             return self.span_length;

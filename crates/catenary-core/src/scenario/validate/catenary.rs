@@ -16,11 +16,17 @@ pub(super) fn wire(prefix: &str, w: &WireSpec) -> Check {
 pub(super) fn frame(s: &Scenario) -> Check {
     let c = &s.catenary;
     match s.frame {
+        Frame::Resting if c.line.is_some() => {
+            if s.moving_frame.is_some() {
+                return Err(ScenarioError::inconsistent("moving_frame", "only read with frame = \"moving\""));
+            }
+            Ok(())
+        }
         Frame::Resting => {
             let spans = c.spans.ok_or_else(|| {
                 ScenarioError::inconsistent(
                     "catenary.spans",
-                    "required with frame = \"resting\" (the number of spans of the section)",
+                    "required with frame = \"resting\" (the number of spans of the section), or a [catenary.line]",
                 )
             })?;
             if spans == 0 || spans > 10_000 {
@@ -35,7 +41,8 @@ pub(super) fn frame(s: &Scenario) -> Check {
             if c.spans.is_some() {
                 return Err(ScenarioError::inconsistent(
                     "catenary.spans",
-                    "not used with frame = \"moving\": the moving frame simulates an endless periodic catenary",
+                    "not used with frame = \"moving\": the moving frame simulates an endless periodic catenary, or a \
+                     [catenary.line]",
                 ));
             }
             let m = s.moving_frame.as_ref().ok_or_else(|| {

@@ -3,6 +3,7 @@
 //! pantograph, integrator, outputs) in `run.rs`; this module holds the order and the shared helpers.
 
 mod catenary;
+mod line;
 mod run;
 
 use super::{Frame, Scenario, Scheme};
@@ -94,6 +95,7 @@ pub fn validate(s: &Scenario) -> Check {
     positive_at_most("catenary.masts.stiffness", c.masts.stiffness, MAX_SUPPORT_STIFFNESS, "N/m")?;
     within("catenary.masts.damping", c.masts.damping, 0.0, MAX_SUPPORT_DAMPING, "N s/m")?;
     catenary::droppers(s)?;
+    line::line(s)?;
     catenary::irregularity(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {

@@ -1,0 +1,305 @@
+//! A line of differing spans (`[catenary.line]`): static equilibrium against an independent
+//! string computation written here, the design's heights, both frames on the same statics, and
+//! named errors for bad lines.
+
+use catenary_core::mesh::Wire;
+use catenary_core::moving::MovingModel;
+use catenary_core::resting::RestingModel;
+use catenary_core::scenario::load::GRAVITY;
+use catenary_core::{Scenario, ScenarioError};
+use nalgebra::{DMatrix, DVector};
+
+const CARRIER: (f64, f64) = (1.07, 16000.0); // mass per length (kg/m), tension (N)
+const CONTACT: (f64, f64) = (1.35, 22000.0);
+const MAST_STIFFNESS: f64 = 5.0e5; // N/m
+const ARM_STIFFNESS: f64 = 2000.0; // N/m
+const DROPPER_STIFFNESS: f64 = 1.0e5; // N/m
+const ENCUMBRANCE: f64 = 1.2; // m
+const INTERIOR: f64 = 120.0;
+
+/// Six spans of 48, 60, 54, 45, 60 and 60 m, supports 2 to 4 lowered by 0.15, 0.30 and 0.10 m
+/// (a low bridge) with system heights 1.0 and 0.8 m, droppers of each span's own layout and pre-sag;
+/// two-sided droppers, bending stiffness 0.01 N m^2 (a string: boundary layer sqrt(EI/T) < 1 mm).
+fn bridge_line(frame: &str, element_length: f64) -> Scenario {
+    let (moving, load) = if frame == "moving" {
+        (format!("[moving_frame]\ninterior_length = {INTERIOR}\nsponge_length = 24.0\n"), "start_position = 100.0")
+    } else {
+        (String::new(), "start_position = 10.0")
+    };
+    let text = format!(
+        r#"
+name = "bridge"
+frame = "{frame}"
+[catenary]
+span_length = 60.0
+encumbrance = {ENCUMBRANCE}
+carrier_wire = {{ mass_per_length = {}, bending_stiffness = 0.01, tension = {}, damping = 0.0 }}
+contact_wire = {{ mass_per_length = {}, bending_stiffness = 0.01, tension = {}, damping = 0.0 }}
+masts = {{ stiffness = {MAST_STIFFNESS} }}
+steady_arm = {{ mass = 0.0, stiffness = {ARM_STIFFNESS} }}
+[catenary.droppers]
+positions = [5.0, 15.0, 25.0, 35.0, 45.0, 55.0]
+stiffness = {DROPPER_STIFFNESS}
+kind = "two_sided"
+pre_sag = 0.04
+[[catenary.line.spans]]
+length = 48.0
+dropper_positions = [4.0, 12.0, 20.0, 28.0, 36.0, 44.0]
+[[catenary.line.spans]]
+contact_wire_height = -0.15
+encumbrance = 1.0
+[[catenary.line.spans]]
+length = 54.0
+contact_wire_height = -0.30
+encumbrance = 0.8
+dropper_positions = [6.0, 18.0, 27.0, 36.0, 48.0]
+pre_sag_at_droppers = [0.0, 0.02, 0.025, 0.02, 0.0]
+[[catenary.line.spans]]
+length = 45.0
+contact_wire_height = -0.10
+dropper_positions = [7.5, 22.5, 37.5]
+pre_sag = 0.01
+[[catenary.line.spans]]
+[[catenary.line.spans]]
+[mesh]
+target_element_length = {element_length}
+[load]
+force = 100.0
+speed = 50.0
+{load}
+[integrator]
+time_step = 0.002
+duration = 0.5
+{moving}
+"#,
+        CARRIER.0, CARRIER.1, CONTACT.0, CONTACT.1
+    );
+    Scenario::from_toml(&text).unwrap()
+}
+
+/// The exact static equilibrium of two strings between key points (masts and droppers): for a
+/// string of tension T and weight q per length, node i between neighbours at distances a and b
+/// satisfies `T (w_{i+1} - w_i) / b + T (w_{i-1} - w_i) / a - q (a + b) / 2 + F_i = 0`, exact
+/// because the segments between point forces are parabolas. Unknowns: both wires' displacements
+/// at the key points from their references, anchored (0) at the line's ends. Returns (carrier,
+/// contact) at each key point and the dropper tensions.
+struct StringLine {
+    points: Vec<f64>,
+    carrier: Vec<f64>,
+    contact: Vec<f64>,
+    tension: Vec<f64>,
+}
+
+fn string_line(
+    masts: &[(f64, f64, f64)],    // (position, contact-wire height, messenger rest height)
+    droppers: &[(f64, f64, f64)], // (position, unstretched length, stiffness)
+) -> StringLine {
+    let mut points: Vec<f64> = masts.iter().map(|m| m.0).chain(droppers.iter().map(|d| d.0)).collect();
+    points.sort_by(f64::total_cmp);
+    let n = points.len();
+    let index = |x: f64| points.iter().position(|&p| (p - x).abs() < 1e-9).unwrap();
+    // Unknown 2 i: carrier at point i, 2 i + 1: contact.
+    let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    let mut f = DVector::<f64>::zeros(2 * n);
+    for (wire, (q, t)) in [(0, CARRIER), (1, CONTACT)] {
+        for i in 1..n - 1 {
+            let (da, db) = (points[i] - points[i - 1], points[i + 1] - points[i]);
+            let r = 2 * i + wire;
+            a[(r, r)] += t / da + t / db;
+            a[(r, r - 2)] -= t / da;
+            a[(r, r + 2)] -= t / db;
+            f[r] -= q * GRAVITY * (da + db) / 2.0;
+        }
+    }
+    for &(x, h, rest) in masts {
+        let i = index(x);
+        a[(2 * i, 2 * i)] += MAST_STIFFNESS;
+        f[2 * i] += MAST_STIFFNESS * rest;
+        a[(2 * i + 1, 2 * i + 1)] += ARM_STIFFNESS;
+        f[2 * i + 1] += ARM_STIFFNESS * h;
+    }
+    // Dropper tension kd (E + w_m - w_c - l0) pulls the carrier down and the contact wire up.
+    for &(x, l0, kd) in droppers {
+        let (m, c) = (2 * index(x), 2 * index(x) + 1);
+        for (row, sign) in [(m, 1.0), (c, -1.0)] {
+            a[(row, m)] += sign * kd;
+            a[(row, c)] -= sign * kd;
+            f[row] -= sign * kd * (ENCUMBRANCE - l0);
+        }
+    }
+    for wire in 0..2 {
+        for end in [0, n - 1] {
+            let r = 2 * end + wire;
+            a.row_mut(r).fill(0.0);
+            a[(r, r)] = 1.0;
+            f[r] = 0.0;
+        }
+    }
+    let w = a.lu().solve(&f).unwrap();
+    let tension =
+        droppers.iter().map(|&(x, l0, kd)| kd * (ENCUMBRANCE + w[2 * index(x)] - w[2 * index(x) + 1] - l0)).collect();
+    StringLine {
+        carrier: (0..n).map(|i| w[2 * i]).collect(),
+        contact: (0..n).map(|i| w[2 * i + 1]).collect(),
+        points,
+        tension,
+    }
+}
+
+/// Both wires at the key points and the dropper tensions of the finite-element statics.
+fn finite_element(element_length: f64) -> (StringLine, StringLine, Vec<f64>) {
+    let model = RestingModel::build(&bridge_line("resting", element_length)).unwrap();
+    let s = model.structure();
+    let layout = &s.layout;
+    let masts: Vec<_> = layout.supports.iter().map(|m| (m.position, m.contact_wire_height, m.carrier_height)).collect();
+    let statics = model.statics();
+    let droppers: Vec<_> = s
+        .droppers
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (d.position, statics.unstretched_length[i], statics.dropper_stiffness[i]))
+        .collect();
+    let exact = string_line(&masts, &droppers);
+    let at = |wire, x: f64| s.mesh.displacement_at(s.mesh.locate(x), wire).dot(&statics.displacement);
+    let fe = StringLine {
+        carrier: exact.points.iter().map(|&x| at(Wire::Carrier, x)).collect(),
+        contact: exact.points.iter().map(|&x| at(Wire::Contact, x)).collect(),
+        points: exact.points.clone(),
+        tension: statics.dropper_force.clone(),
+    };
+    let targets = layout
+        .droppers
+        .iter()
+        .map(|d| match d.design {
+            catenary_core::layout::DropperDesign::TargetHeight(h) => h,
+            catenary_core::layout::DropperDesign::Length(_) => unreachable!(),
+        })
+        .collect();
+    (fe, exact, targets)
+}
+
+#[test]
+fn a_line_of_differing_spans_meets_the_string_equilibrium() {
+    // Each mesh designs its own dropper lengths; the strings are solved with those.
+    let (coarse, coarse_exact, targets) = finite_element(0.25);
+    let (fine, fine_exact, _) = finite_element(0.125);
+    let worst = |fe: &StringLine, exact: &StringLine| {
+        let heights = fe.carrier.iter().zip(&exact.carrier).chain(fe.contact.iter().zip(&exact.contact));
+        let h = heights.map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let t = fe.tension.iter().zip(&exact.tension).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        (h, t)
+    };
+    let ((h_coarse, t_coarse), (h_fine, t_fine)) = (worst(&coarse, &coarse_exact), worst(&fine, &fine_exact));
+    eprintln!(
+        "h 0.25 m: heights {h_coarse:.3e} m, tensions {t_coarse:.3e} N; h 0.125 m: {h_fine:.3e} m, {t_fine:.3e} N"
+    );
+    // The sag is ~0.3 m and the tensions ~100 N. The finite elements are C1 and round the
+    // strings' kinks (at every dropper and mast) over an element: an error first order in the
+    // element length (seen: 1.07 mm and 1.2 N at 0.25 m, 0.54 mm and 0.62 N at 0.125 m).
+    // Bounds: 1.5 mm and 2 N at 0.25 m (0.5 % of the sag, 2 % of a tension); the error halves
+    // with the element length (ratio 1.8 .. 2.2); its Richardson extrapolation 2 e(h/2) - e(h)
+    // vanishes to 0.5 % of e(h) at every point of both wires (seen: 9e-7 m, 0.08 %).
+    assert!(h_coarse < 1.5e-3 && t_coarse < 2.0, "{h_coarse} m, {t_coarse} N");
+    let ratio = h_coarse / h_fine;
+    assert!((1.8..2.2).contains(&ratio), "height error ratio {ratio}");
+    let error = |fe: &StringLine, exact: &StringLine| -> Vec<f64> {
+        let c = fe.carrier.iter().zip(&exact.carrier).map(|(a, b)| a - b);
+        c.chain(fe.contact.iter().zip(&exact.contact).map(|(a, b)| a - b)).collect()
+    };
+    let (e_coarse, e_fine) = (error(&coarse, &coarse_exact), error(&fine, &fine_exact));
+    let residual = e_coarse.iter().zip(&e_fine).map(|(c, f)| (2.0 * f - c).abs()).fold(0.0, f64::max);
+    eprintln!("Richardson residual {residual:.3e} m");
+    assert!(residual < 5e-3 * h_coarse, "Richardson residual {residual} m");
+    // The design: with its unstretched lengths, the exact strings put the contact wire at the
+    // targets (chord between the support heights less each span's pre-sag) at every dropper,
+    // within the same discretisation error.
+    let masts = [0.0, 48.0, 108.0, 162.0, 207.0, 267.0, 327.0];
+    let at_droppers: Vec<(f64, f64)> = coarse_exact
+        .points
+        .iter()
+        .zip(&fine_exact.contact)
+        .filter(|(x, _)| !masts.iter().any(|m| (m - *x).abs() < 1e-9))
+        .map(|(&x, &w)| (x, w))
+        .collect();
+    assert_eq!(at_droppers.len(), targets.len());
+    for ((x, w), target) in at_droppers.iter().zip(&targets) {
+        assert!((w - target).abs() < 0.5 * h_coarse, "x = {x} m: {w} m against the target {target} m");
+    }
+}
+
+/// Contact-point displacement (m) of a run, one per step.
+fn contact_displacement(s: &Scenario) -> Vec<f64> {
+    let mut sim = catenary_core::run::build(s).unwrap();
+    let mut o = catenary_core::simulation::Observation::with_widths(sim.output_widths());
+    let mut out = Vec::new();
+    while sim.step_index() < sim.planned_steps() {
+        sim.step().unwrap();
+        sim.observe(&mut o);
+        out.push(o.contact_point_displacement);
+    }
+    out
+}
+
+#[test]
+fn both_frames_travel_the_same_line() {
+    let resting = RestingModel::build(&bridge_line("resting", 0.25)).unwrap();
+    let moving = MovingModel::build(&bridge_line("moving", 0.25)).unwrap();
+    // The moving frame looks the whole line's statics up by line position: the resting ones.
+    let s = resting.structure();
+    for k in 0..=654 {
+        let x = 0.5 * k as f64;
+        let here = s.mesh.displacement_at(s.mesh.locate(x), Wire::Contact).dot(&resting.statics().displacement);
+        assert!((moving.static_contact_height(x) - here).abs() < 1e-12, "x = {x} m");
+    }
+    // 100 N at 50 m/s from 100 m for 1.2 s (to 160 m), before the resting line's end reflections
+    // return: the moving frame's contact-point displacement within 2 % RMS of the resting one
+    // (the issue's bar; equal mesh and step).
+    let with = |s: Scenario| {
+        Scenario::from_toml_with_overrides(
+            &s.to_toml(),
+            &[("integrator.duration".into(), "1.2".into()), ("load.start_position".into(), "100.0".into())],
+        )
+        .unwrap()
+    };
+    let a = contact_displacement(&with(bridge_line("resting", 0.25)));
+    let b = contact_displacement(&with(bridge_line("moving", 0.25)));
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let difference: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+    let relative = rms(&difference) / rms(&a);
+    eprintln!("moving against resting: {:.2} % RMS of {:.3e} m", 100.0 * relative, rms(&a));
+    assert!(relative < 0.02, "{:.2} % RMS", 100.0 * relative);
+}
+
+#[test]
+fn bad_lines_are_named() {
+    let base = bridge_line("resting", 0.25).to_toml();
+    let err = |key: &str, value: &str| -> ScenarioError {
+        Scenario::from_toml_with_overrides(&base, &[(key.into(), value.into())]).unwrap_err()
+    };
+    let names = |e: &ScenarioError, key: &str| format!("{e}").contains(key);
+    let e = err("catenary.line.spans", "[{ length = 40.0, dropper_positions = [10.0, 45.0] }]");
+    assert!(names(&e, "catenary.line.spans[0].dropper_positions[1]"), "{e}");
+    let e = err("catenary.line.spans", "[{ contact_wire_height = -0.2 }, {}]");
+    assert!(names(&e, "catenary.line.spans[0].contact_wire_height"), "{e}");
+    let e = err("catenary.line.spans", "[{}, { dropper_positions = [10.0, 20.0], pre_sag_at_droppers = [0.0] }]");
+    assert!(names(&e, "catenary.line.spans[1].pre_sag_at_droppers"), "{e}");
+    let e = err("catenary.line.spans", "[{}, { unstretched_lengths = [1.0] }]");
+    assert!(names(&e, "catenary.line.spans[1].unstretched_lengths"), "{e}");
+    let e = err("catenary.spans", "3");
+    assert!(names(&e, "catenary.spans"), "{e}");
+    // A moving domain that would leave the line.
+    let moving = bridge_line("moving", 0.25).to_toml();
+    let e = Scenario::from_toml_with_overrides(&moving, &[("integrator.duration".into(), "5.0".into())]).unwrap_err();
+    assert!(names(&e, "integrator.duration"), "{e}");
+    // Heights that make a dropper push: a support raised far above its neighbours' design.
+    // Heights that make a one-sided dropper push: a target 8 cm above its neighbours bends the
+    // contact wire up by more than its weight there (T dslope = 22 kN x 0.022 = 490 N).
+    let bump = "[{}, { dropper_positions = [6.0, 18.0, 27.0, 36.0, 48.0], pre_sag_at_droppers = [0.0, 0.02, -0.08, 0.02, 0.0] }]";
+    let overrides =
+        [("catenary.line.spans".into(), bump.into()), ("catenary.droppers.kind".into(), "\"one_sided\"".into())];
+    let s = Scenario::from_toml_with_overrides(&base, &overrides).map_err(|e| e.to_string()).expect("valid input");
+    match RestingModel::build(&s) {
+        Ok(_) => panic!("a dropper that has to push was accepted"),
+        Err(e) => assert!(format!("{e}").contains("would have to push"), "{e}"),
+    }
+}
