@@ -76,22 +76,25 @@ impl ElasticityProfile {
 fn section(scenario: &Scenario, spans: usize) -> Result<(Scenario, usize), ModelError> {
     let mut section = scenario.clone();
     let first = match scenario.frame {
-        Frame::Resting => {
+        Frame::Moving if scenario.catenary.line.is_none() => {
+            section.frame = Frame::Resting;
+            section.moving_frame = None;
+            section.catenary.spans = Some(spans + 2 * PERIODIC_MARGIN_SPANS);
+            PERIODIC_MARGIN_SPANS
+        }
+        // A resting section, or a line (its own section in both frames).
+        _ => {
+            section.frame = Frame::Resting;
+            section.moving_frame = None;
             let total = scenario.catenary.section_spans();
             if spans > total {
                 return Err(ModelError::Request {
                     what: "elasticity spans".into(),
                     value: spans.to_string(),
-                    range: format!("1 ..= the section's {total} spans (catenary.spans)"),
+                    range: format!("1 ..= the section's {total} spans (catenary.spans or catenary.line.spans)"),
                 });
             }
             (total - spans) / 2
-        }
-        Frame::Moving => {
-            section.frame = Frame::Resting;
-            section.moving_frame = None;
-            section.catenary.spans = Some(spans + 2 * PERIODIC_MARGIN_SPANS);
-            PERIODIC_MARGIN_SPANS
         }
     };
     Ok((section, first))
@@ -124,21 +127,36 @@ pub fn static_elasticity(scenario: &Scenario, request: &ElasticityRequest) -> Re
     let (section, first_span) = section(scenario, request.spans)?;
     let cat = &section.catenary;
     let (structure, design, unloaded) = static_line(cat, RestingModel::mesh_for(&section), section.load.gravity)?;
-    let per_span = (span / request.spacing).round().max(1.0) as usize;
-    let origin = first_span as f64 * span;
-    let count = per_span * request.spans + 1;
+    // The reported spans' masts from the first one's, and the evaluated points (m).
+    let masts: Vec<f64> = structure.mast_positions[first_span..=first_span + request.spans].to_vec();
+    let origin = masts[0];
+    let mut points = Vec::new();
+    for pair in masts.windows(2) {
+        let length = pair[1] - pair[0];
+        let per_span = (length / request.spacing).round().max(1.0) as usize;
+        // A periodic section's points as k L / n from the first mast (bit for bit as before).
+        let start = points.len() as f64;
+        points.extend((0..per_span).map(|i| {
+            if cat.line.is_none() {
+                (start + i as f64) * span / per_span as f64
+            } else {
+                pair[0] - origin + i as f64 * length / per_span as f64
+            }
+        }));
+    }
+    points.push(masts[masts.len() - 1] - origin);
+    let count = points.len();
     let mut profile = ElasticityProfile {
         uplift_force: request.uplift_force,
         positions: Vec::with_capacity(count),
         uplift: Vec::with_capacity(count),
         elasticity: Vec::with_capacity(count),
         slack_droppers: Vec::with_capacity(count),
-        masts: (0..=request.spans).map(|k| k as f64 * span).collect(),
+        masts: masts.iter().map(|m| m - origin).collect(),
         section_spans: cat.section_spans(),
         first_span,
     };
-    for k in 0..count {
-        let x = k as f64 * span / per_span as f64;
+    for x in points {
         let g = structure.mesh.displacement_at(structure.mesh.locate(origin + x), Wire::Contact);
         let mut load = vec![0.0; structure.dof_count()];
         g.scatter_add(request.uplift_force, &mut load);

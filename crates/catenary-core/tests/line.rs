@@ -251,6 +251,13 @@ fn both_frames_travel_the_same_line() {
         let here = s.mesh.displacement_at(s.mesh.locate(x), Wire::Contact).dot(&resting.statics().displacement);
         assert!((moving.static_contact_height(x) - here).abs() < 1e-12, "x = {x} m");
     }
+    // A line is its own elasticity section in both frames: the same profile over its central spans.
+    use catenary_core::elasticity::{static_elasticity, ElasticityRequest};
+    let request = ElasticityRequest { uplift_force: 100.0, spans: 2, spacing: 2.0 };
+    let e_resting = static_elasticity(&bridge_line("resting", 0.25), &request).unwrap();
+    let e_moving = static_elasticity(&bridge_line("moving", 0.25), &request).unwrap();
+    assert_eq!(e_resting.elasticity, e_moving.elasticity);
+    assert_eq!(e_resting.masts, vec![0.0, 54.0, 99.0], "spans 2 and 3 (54 m, 45 m) of six");
     // 100 N at 50 m/s from 100 m for 1.2 s (to 160 m), before the resting line's end reflections
     // return: the moving frame's contact-point displacement within 2 % RMS of the resting one
     // (the bar; equal mesh and step).
@@ -301,5 +308,28 @@ fn bad_lines_are_named() {
     match RestingModel::build(&s) {
         Ok(_) => panic!("a dropper that has to push was accepted"),
         Err(e) => assert!(format!("{e}").contains("would have to push"), "{e}"),
+    }
+}
+
+/// `catenary.spans = 10` and a `[catenary.line]` of ten default spans are the same line: the same
+/// statics and elasticity (to round-off: the layouts place droppers by different sums).
+#[test]
+fn a_line_of_identical_spans_is_the_repeated_span() {
+    use catenary_core::elasticity::{static_elasticity, ElasticityRequest};
+    let repeated = catenary_core::scenario::builtin::load("en50318-2002").unwrap();
+    let mut listed = repeated.clone();
+    listed.catenary.spans = None;
+    listed.catenary.line = Some(catenary_core::scenario::Line { spans: vec![Default::default(); 10] });
+    let listed = Scenario::from_toml(&listed.to_toml()).unwrap();
+    let (a, b) = (RestingModel::build(&repeated).unwrap(), RestingModel::build(&listed).unwrap());
+    let worst = a.statics().displacement.iter().zip(&b.statics().displacement).map(|(x, y)| (x - y).abs());
+    let worst = worst.fold(0.0, f64::max);
+    assert!(worst < 1e-12, "static displacements differ by {worst} m");
+    let request = ElasticityRequest { uplift_force: 120.0, spans: 2, spacing: 1.0 };
+    let (ea, eb) = (static_elasticity(&repeated, &request).unwrap(), static_elasticity(&listed, &request).unwrap());
+    assert_eq!(ea.positions, eb.positions);
+    assert_eq!(ea.masts, eb.masts);
+    for (x, y) in ea.elasticity.iter().zip(&eb.elasticity) {
+        assert!((x - y).abs() < 1e-12 * ea.maximum(), "{x} {y}");
     }
 }
