@@ -1,5 +1,6 @@
-"""Static elasticity of the built-in lines: the contact wire's uplift per newton along a span under
-the static uplift force, its extremes and uniformity coefficient (catenary_rt.elasticity).
+"""Static elasticity of the built-in lines, and of a Re330-like stitched line with and without its
+stitch wires: the contact wire's uplift per newton along a span under the static uplift force, its
+extremes and uniformity coefficient (catenary_rt.elasticity).
 
 Writes docs/figures/elasticity.png and prints the table of docs/lines.md.
 
@@ -20,6 +21,15 @@ PAGE = _generated.DOCS / "lines.md"
 BLOCK = ("ex08_elasticity.py", "elasticity table")
 #: The lines of the table: built-in scenario and the force they are evaluated with (N).
 LINES = {"paper-linear": 100.0, "en50318-2002-moving": 120.0, "simple-55m-moving": 120.0}
+#: The stitched line (examples/scenarios), evaluated under 120 N with and without its stitch wires.
+STITCHED = Path(__file__).with_name("scenarios") / "re330-like-stitched.toml"
+
+
+def stitched_lines() -> dict[str, crt.Scenario]:
+    """The Re330-like line as given, and the same line with its droppers on the messenger."""
+    line = crt.Scenario.load(STITCHED)
+    return {"Re330-like, 18 m stitch wires": line,
+            "Re330-like, no stitch wires": line.with_overrides({"catenary.stitch_wire": None})}
 
 
 def markdown(profiles: dict[str, crt.Elasticity]) -> str:
@@ -57,6 +67,7 @@ def figure(profiles: dict[str, crt.Elasticity], path: Path) -> Path:
 
 def main(figure_dir: Path = FIGURES, write: bool = False) -> dict[str, crt.Elasticity]:
     profiles = {name: crt.elasticity(name, force=force, spacing=0.25) for name, force in LINES.items()}
+    profiles.update({name: crt.elasticity(s, force=120.0, spacing=0.25) for name, s in stitched_lines().items()})
     table = markdown(profiles)
     print(table)
     figure(profiles, figure_dir / "elasticity.png")

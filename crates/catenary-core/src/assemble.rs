@@ -15,10 +15,11 @@
 
 use crate::element::beam::{beam_element, uniform_load, DampingProfile, UniformDamping};
 use crate::layout::LineLayout;
-use crate::linalg::BandedMatrix;
+use crate::linalg::{BandedMatrix, BorderedMatrix};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire, HALF_BANDWIDTH};
 use crate::scenario::{load::GRAVITY, Catenary, WireSpec};
+use crate::stitch::StitchWires;
 use crate::supports::SupportKind;
 
 /// A dropper's coupling: elongation change `e = g . q` between carrier and contact wire.
@@ -26,8 +27,11 @@ use crate::supports::SupportKind;
 pub struct DropperCoupling {
     /// Position along the section (m).
     pub position: f64,
-    /// `(w_carrier - w_contact)(position) = g . q`.
+    /// `(w_upper - w_contact)(position) = g . q`: the upper end on the messenger, or on a stitch
+    /// wire's node (an unknown after the wires' DOFs, [`crate::stitch`]).
     pub elongation: SparseVector,
+    /// The DOF of its upper end: the messenger's displacement at its node, or the stitch node's.
+    pub upper: usize,
 }
 
 /// The assembled linear structure of a catenary section.
@@ -47,6 +51,8 @@ pub struct Structure {
     pub support_load: Vec<f64>,
     /// Every support of the section at its line position.
     pub layout: LineLayout,
+    /// The stitch wires at its interior supports (none without `catenary.stitch_wire`).
+    pub stitch: StitchWires,
     /// Pinned DOFs.
     pub constrained: Vec<usize>,
     /// Mast positions (m), (n_masts).
@@ -91,6 +97,33 @@ pub fn beam_matrices<D: DampingProfile>(
     m
 }
 
+/// Every dropper's coupling, in order: from the messenger, or from a stitch wire's node.
+fn dropper_couplings(layout: &LineLayout, stitch: &StitchWires, mesh: &Mesh) -> Vec<DropperCoupling> {
+    layout
+        .droppers
+        .iter()
+        .zip(&stitch.dropper_node)
+        .map(|(d, node)| {
+            let at = mesh.locate(d.position);
+            match node {
+                None => {
+                    let upper = mesh.displacement_dof(mesh.node_at(d.position).unwrap_or(at.element), Wire::Carrier);
+                    DropperCoupling { position: d.position, elongation: mesh.relative_displacement_at(at), upper }
+                }
+                Some(k) => {
+                    let upper = mesh.dof_count() + k;
+                    let mut elongation = mesh.displacement_at(at, Wire::Contact);
+                    elongation.coef.iter_mut().for_each(|c| *c = -*c);
+                    elongation.dofs[elongation.len] = upper;
+                    elongation.coef[elongation.len] = 1.0;
+                    elongation.len += 1;
+                    DropperCoupling { position: d.position, elongation, upper }
+                }
+            }
+        })
+        .collect()
+}
+
 /// Adds one wire's consistent gravity load.
 fn add_wire_weight(s: &mut Structure, spec: &WireSpec, wire: Wire, gravity: f64) {
     for e in 0..s.mesh.element_count() {
@@ -115,11 +148,8 @@ impl Structure {
             .map(|l| if l.xi > 0.0 { l.element + 1 } else { l.element })
             .collect();
         let supports: Vec<(f64, SupportKind)> = layout.sites.iter().map(|e| (e.offset, e.kind)).collect();
-        let droppers = supports
-            .iter()
-            .filter(|(_, kind)| matches!(kind, SupportKind::Dropper { .. }))
-            .map(|&(x, _)| DropperCoupling { position: x, elongation: mesh.relative_displacement_at(mesh.locate(x)) })
-            .collect();
+        let stitch = StitchWires::build(catenary.stitch_wire.as_ref(), &layout, &mesh, g);
+        let droppers = dropper_couplings(&layout, &stitch, &mesh);
         let [mass, damping, stiffness] =
             beam_matrices(&mesh, catenary, 0.0, |e| mesh.element_length(e), |w, _| UniformDamping(w.damping));
         let mut s = Structure {
@@ -129,6 +159,7 @@ impl Structure {
             gravity_load: vec![0.0; n],
             support_load: vec![0.0; n],
             layout,
+            stitch,
             constrained: Vec::new(),
             mast_positions,
             mast_nodes,
@@ -137,6 +168,9 @@ impl Structure {
         };
         add_wire_weight(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
         add_wire_weight(&mut s, &catenary.contact_wire, Wire::Contact, g);
+        for (x, force) in s.stitch.clamp_loads.clone() {
+            s.mesh.displacement_at(s.mesh.locate(x), Wire::Carrier).scatter_add(force, &mut s.gravity_load);
+        }
         let mut mast = 0;
         for &(x, kind) in &supports {
             match kind {
@@ -186,9 +220,39 @@ impl Structure {
         }
     }
 
-    /// The static load without droppers: gravity and the supports' rest heights (N), (n_dofs).
+    /// The static load without droppers: gravity and the supports' rest heights (N), on the
+    /// wires' DOFs and then the stitch wires' nodes, (n_dofs + n_stitch_nodes).
     pub fn static_load(&self) -> Vec<f64> {
-        self.gravity_load.iter().zip(&self.support_load).map(|(g, r)| g + r).collect()
+        let wires = self.gravity_load.iter().zip(&self.support_load).map(|(g, r)| g + r);
+        wires.chain(self.stitch.load.iter().copied()).collect()
+    }
+
+    /// Unknowns of the static equilibrium: the wires' DOFs, then the stitch wires' nodes.
+    pub fn static_size(&self) -> usize {
+        self.dof_count() + self.stitch.node_count()
+    }
+
+    /// The static stiffness without droppers: the wires' band bordered by the stitch wires.
+    pub fn static_stiffness(&self) -> BorderedMatrix {
+        let n = self.dof_count();
+        let mut k = BorderedMatrix::new(self.stiffness.clone(), self.stitch.node_count());
+        for &(i, j, t) in &self.stitch.elements {
+            k.add_symmetric(n + i, n + i, t);
+            k.add_symmetric(n + j, n + j, t);
+            k.add_symmetric(n + i, n + j, -t);
+        }
+        for (node, g, t) in &self.stitch.ties {
+            // t / 2 (z - g . q)^2, g on the messenger (never a constrained DOF: a clamp is inside).
+            let mut u = *g;
+            for c in &mut u.coef[..u.len] {
+                *c = -*c;
+            }
+            u.dofs[u.len] = n + node;
+            u.coef[u.len] = 1.0;
+            u.len += 1;
+            k.add_outer(u.dofs(), u.coefs(), *t);
+        }
+        k
     }
 
     /// Adds a point mass (kg) on `wire` at x, with its weight under `gravity` (m/s^2).

@@ -5,7 +5,7 @@
 use crate::assemble::Structure;
 use crate::error::ModelError;
 use crate::layout::DropperDesign;
-use crate::linalg::{BandedLu, BandedMatrix};
+use crate::linalg::{BandedLu, BandedMatrix, BorderedLu};
 use crate::mesh::Wire;
 use crate::scenario::{Catenary, DropperKind, SteadyArmPreload};
 
@@ -97,7 +97,7 @@ fn design(s: &Structure, catenary: &Catenary) -> Result<LineDesign, ModelError> 
             (s.mesh.displacement_dof(s.mast_nodes[m], Wire::Contact), s.layout.supports[m].contact_wire_height)
         }),
     );
-    let (_, reactions) = solve_prescribed(&s.stiffness, &s.static_load(), &prescribed)?;
+    let (_, reactions) = solve_prescribed(&s.stiffness, &s.static_load()[..s.dof_count()], &prescribed)?;
     // K Q = F + R: R = K Q - F is the force the support puts on the contact wire, upwards, which
     // is the tension of the dropper that replaces the support.
     let tensions = &reactions[..s.droppers.len()];
@@ -109,20 +109,21 @@ fn design(s: &Structure, catenary: &Catenary) -> Result<LineDesign, ModelError> 
             )));
         }
     }
+    // The messenger and the stitch wires under their weights and the dropper tensions at each
+    // dropper's upper end.
     let mut load = s.static_load();
     for (d, &t) in s.droppers.iter().zip(tensions) {
-        let node = s.mesh.node_at(d.position).expect("node at dropper");
-        load[s.mesh.displacement_dof(node, Wire::Carrier)] -= t;
+        load[d.upper] -= t;
     }
     s.zero_constrained(&mut load);
-    let lu = factor(&s.stiffness)?;
+    let lu = BorderedLu::factor(&s.static_stiffness())
+        .map_err(|source| ModelError::Factor { matrix: "static stiffness", source })?;
     lu.solve_in_place(&mut load);
     let droppers = &catenary.droppers;
     let mut unstretched_length = Vec::with_capacity(s.droppers.len());
     let mut dropper_stiffness = Vec::with_capacity(s.droppers.len());
     for (i, d) in s.droppers.iter().enumerate() {
-        let node = s.mesh.node_at(d.position).expect("node at dropper");
-        let length = catenary.encumbrance + load[s.mesh.displacement_dof(node, Wire::Carrier)] - prescribed[i].1;
+        let length = catenary.encumbrance + load[d.upper] - prescribed[i].1;
         let l0 = match (droppers.stiffness, droppers.axial_rigidity) {
             (Some(kd), _) => length - tensions[i] / kd,
             (None, Some(ea)) => length / (1.0 + tensions[i] / ea),

@@ -52,6 +52,9 @@ pub enum ModelError {
     /// A system matrix could not be factored.
     #[error("{matrix}: {source}")]
     Factor { matrix: &'static str, source: crate::linalg::FactorError },
+    /// A model the scenario describes but this frame does not simulate yet (names the key).
+    #[error("{key}: {reason}")]
+    NotYet { key: &'static str, reason: &'static str },
     /// The run needs more memory than is available.
     #[error("the run needs about {:.3} GB of memory, more than the {:.3} GB available: {advice}", needed_bytes * 1e-9, *available_bytes as f64 * 1e-9)]
     Memory { needed_bytes: f64, available_bytes: u64, advice: String },

@@ -43,6 +43,7 @@ pub mod simulation;
 pub mod state;
 pub mod statics;
 pub mod stepping;
+pub mod stitch;
 pub mod subnormal;
 pub mod supports;
 

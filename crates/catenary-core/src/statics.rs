@@ -13,7 +13,7 @@
 use crate::assemble::Structure;
 use crate::design::{line_design, LineDesign};
 use crate::error::ModelError;
-use crate::linalg::BandedLu;
+use crate::linalg::BorderedLu;
 use crate::mesh::{Mesh, Wire};
 use crate::scenario::{load::GRAVITY, Catenary};
 use crate::supports::dropper_clamp_share;
@@ -21,7 +21,8 @@ use crate::supports::dropper_clamp_share;
 /// The static state of the catenary.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StaticSolution {
-    /// Static displacement Q_s from the reference lines (m, rad), (n_dofs).
+    /// Static displacement Q_s from the reference lines (m, rad), (n_dofs), then the stitch
+    /// wires' nodes (m), (n_stitch_nodes).
     pub displacement: Vec<f64>,
     /// Unstretched dropper lengths l0 (m), (n_droppers).
     pub unstretched_length: Vec<f64>,
@@ -93,26 +94,28 @@ pub fn solve_statics_under(
     let (unstretched, kd) = (&design.unstretched_length, &design.dropper_stiffness);
     // Stiffness in compression over kd per dropper: None for linear droppers, which never switch.
     let ratio: Vec<Option<f64>> = kd.iter().map(|&k| catenary.droppers.compression_ratio(k)).collect();
-    let mut load: Vec<f64> = s.static_load().iter().zip(&design.preload).map(|(g, p)| g + p).collect();
+    // The wires' DOFs, then the stitch wires' nodes (the preloads act on the contact wire).
+    let mut load = s.static_load();
+    load.iter_mut().zip(&design.preload).for_each(|(l, p)| *l += p);
     if let Some(extra) = extra {
         load.iter_mut().zip(extra).for_each(|(l, e)| *l += e);
     }
     let n_d = s.droppers.len();
     let mut slack = vec![false; n_d];
     for iteration in 1..=MAX_STATIC_ITERATIONS {
-        let mut k = s.stiffness.clone();
+        let mut k = s.static_stiffness();
         let mut f = load.clone();
         for (i, d) in s.droppers.iter().enumerate() {
             // Taut kd, compressed r kd (0: slack), both about the unstretched length.
             let stiffness = if slack[i] { kd[i] * ratio[i].unwrap_or(1.0) } else { kd[i] };
             if stiffness > 0.0 {
                 let g = &d.elongation;
-                k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), stiffness);
+                k.add_outer(g.dofs(), g.coefs(), stiffness);
                 g.scatter_add(-stiffness * (catenary.encumbrance - unstretched[i]), &mut f);
             }
         }
         s.zero_constrained(&mut f);
-        let lu = BandedLu::factor(&k).map_err(|source| ModelError::Factor { matrix: "static stiffness", source })?;
+        let lu = BorderedLu::factor(&k).map_err(|source| ModelError::Factor { matrix: "static stiffness", source })?;
         lu.solve_in_place(&mut f);
         let q = f;
         let linear: Vec<f64> = s

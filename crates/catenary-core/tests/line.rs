@@ -2,6 +2,7 @@
 //! string computation written here, the design's heights, both frames on the same statics, and
 //! named errors for bad lines.
 
+mod common;
 use catenary_core::mesh::Wire;
 use catenary_core::moving::MovingModel;
 use catenary_core::resting::RestingModel;
@@ -22,9 +23,9 @@ const INTERIOR: f64 = 120.0;
 /// two-sided droppers, bending stiffness 0.01 N m^2 (a string: boundary layer sqrt(EI/T) < 1 mm).
 fn bridge_line(frame: &str, element_length: f64) -> Scenario {
     let (moving, load) = if frame == "moving" {
-        (format!("[moving_frame]\ninterior_length = {INTERIOR}\nsponge_length = 24.0\n"), "start_position = 100.0")
+        (format!("[moving_frame]\ninterior_length = {INTERIOR}\nsponge_length = 24.0\n"), 100.0)
     } else {
-        (String::new(), "start_position = 10.0")
+        (String::new(), 10.0)
     };
     let text = format!(
         r#"
@@ -61,18 +62,13 @@ dropper_positions = [7.5, 22.5, 37.5]
 pre_sag = 0.01
 [[catenary.line.spans]]
 [[catenary.line.spans]]
-[mesh]
-target_element_length = {element_length}
-[load]
-force = 100.0
-speed = 50.0
-{load}
-[integrator]
-time_step = 0.002
-duration = 0.5
-{moving}
+{}{moving}
 "#,
-        CARRIER.0, CARRIER.1, CONTACT.0, CONTACT.1
+        CARRIER.0,
+        CARRIER.1,
+        CONTACT.0,
+        CONTACT.1,
+        common::scenarios::prescribed_force_tables(element_length, load, 0.5)
     );
     Scenario::from_toml(&text).unwrap()
 }

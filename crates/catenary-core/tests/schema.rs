@@ -59,6 +59,10 @@ fn prepare(scenario: &mut Value, key: &str) {
             "hard_spots": [{ "position": 100.0, "mass": 1.0 }],
         });
     }
+    if key.starts_with("catenary.stitch_wire.") {
+        scenario["catenary"]["stitch_wire"] =
+            serde_json::json!({ "length": 18.0, "tension": 3500.0, "mass_per_length": 0.31, "clamp_mass": 0.2 });
+    }
     if key.starts_with("catenary.line.") {
         scenario["catenary"].as_object_mut().unwrap().remove("spans");
         scenario["catenary"]["line"] = serde_json::json!({ "spans": [{}, {}, {}] });

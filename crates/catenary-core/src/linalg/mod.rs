@@ -1,7 +1,7 @@
 //! Linear algebra for the effective matrices of Newmark's method (diagonally dominant, factored
 //! without pivoting), in three families:
 //! - band matrices and their LU ([`banded`], [`lu`], with `fixed`'s fixed-width kernels): the
-//!   resting frame;
+//!   resting frame; bordered by a few extra unknowns ([`bordered`]: stitch wires in the statics);
 //! - block-tridiagonal matrices of 4 x 4 node blocks and their LU ([`block`], [`block_lu`], AVX2 in
 //!   `block_simd`): the moving frame's solver that refactors every step;
 //! - the two uncoupled wires ([`wire_band`]'s compact products, [`wire_lu`]'s constant
@@ -12,6 +12,7 @@ pub mod banded;
 pub mod block;
 pub mod block_lu;
 mod block_simd;
+pub mod bordered;
 mod fixed;
 pub mod lu;
 mod simd;
@@ -23,6 +24,7 @@ mod wire_simd;
 pub use banded::BandedMatrix;
 pub use block::BlockTridiagonal;
 pub use block_lu::BlockLu;
+pub use bordered::{BorderedLu, BorderedMatrix};
 pub use lu::{BandedLu, FactorError};
 pub use wire_band::WireBand;
 pub use wire_lu::WireLu;

@@ -50,12 +50,20 @@ impl RestingModel {
         let layout = crate::layout::LineLayout::of(cat);
         let mut required: Vec<f64> = layout.supports.iter().map(|s| s.position).collect();
         required.extend(layout.droppers.iter().map(|d| d.position));
+        // The stitch wires' clamps at the interior supports: the messenger's kinks there.
+        if let Some(stitch) = &cat.stitch_wire {
+            let interior = &layout.supports[1..layout.supports.len().saturating_sub(1).max(1)];
+            required.extend(
+                interior.iter().flat_map(|s| [s.position - 0.5 * stitch.length, s.position + 0.5 * stitch.length]),
+            );
+        }
         Mesh::with_required_nodes(0.0, layout.length, &required, element_length)
     }
 
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
+        crate::stitch::dynamics_not_yet(cat)?;
         let mesh = Self::mesh_for(scenario);
         let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
         let droppers: Vec<Dropper> = structure

@@ -248,6 +248,9 @@ pub struct Catenary {
     pub steady_arm: Option<SteadyArm>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub irregularity: Option<super::irregularity::Irregularity>,
+    /// A stitch wire at every interior support (statics and elasticity; not yet the dynamics).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stitch_wire: Option<super::stitch::StitchWire>,
     /// Spans that differ from each other, in place of `spans` identical ones (both frames).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub line: Option<super::line::Line>,
@@ -270,32 +273,36 @@ impl Catenary {
         }
     }
 
-    /// Smallest distance between neighbouring droppers, or a dropper and a mast, across the
-    /// periodic span (m).
-    pub fn smallest_dropper_spacing(&self) -> f64 {
-        if let Some(line) = &self.line {
-            // Within each span: first dropper to its mast, neighbours, last dropper to the next mast.
-            return line
+    /// Each distinct span's length (m) and dropper positions (m from its first mast): the
+    /// repeated span, or every span of the line.
+    pub fn span_geometry(&self) -> Vec<(f64, &[f64])> {
+        match &self.line {
+            Some(line) => line
                 .spans
                 .iter()
                 .map(|s| {
-                    let length = s.length.unwrap_or(self.span_length);
-                    let p = s.dropper_positions.as_deref().unwrap_or(&self.droppers.positions);
-                    let mut points = vec![0.0];
-                    points.extend_from_slice(p);
-                    points.push(length);
-                    points.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+                    let positions = s.dropper_positions.as_deref().unwrap_or(&self.droppers.positions);
+                    (s.length.unwrap_or(self.span_length), positions)
                 })
-                .fold(f64::INFINITY, f64::min);
+                .collect(),
+            None => vec![(self.span_length, self.droppers.positions.as_slice())],
         }
-        let p = &self.droppers.positions;
-        if p.is_empty() {
-            return self.span_length;
-        }
-        let mut smallest = p[0] + (self.span_length - p[p.len() - 1]);
-        smallest = smallest.min(p[0]).min(self.span_length - p[p.len() - 1]);
-        for w in p.windows(2) {
-            smallest = smallest.min(w[1] - w[0]);
+    }
+
+    /// Smallest distance between neighbouring droppers, or a dropper and a mast, across the
+    /// periodic span or within each span of a line (m).
+    pub fn smallest_dropper_spacing(&self) -> f64 {
+        let periodic = self.line.is_none();
+        let mut smallest = f64::INFINITY;
+        for (length, p) in self.span_geometry() {
+            let mut points = vec![0.0];
+            points.extend_from_slice(p);
+            points.push(length);
+            smallest = points.windows(2).map(|w| w[1] - w[0]).fold(smallest, f64::min);
+            // Across a periodic line's mast: the last dropper of one span to the first of the next.
+            if periodic && !p.is_empty() {
+                smallest = smallest.min(p[0] + (length - p[p.len() - 1]));
+            }
         }
         smallest
     }

@@ -14,6 +14,7 @@ pub mod outputs;
 pub mod pantograph;
 mod parse;
 pub mod schema;
+pub mod stitch;
 pub mod validate;
 
 use schemars::JsonSchema;
@@ -28,6 +29,7 @@ pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
 pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage};
 pub use parse::toml_value_from_json;
+pub use stitch::StitchWire;
 
 /// Coordinates the catenary is simulated in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]

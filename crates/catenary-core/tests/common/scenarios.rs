@@ -32,3 +32,12 @@ pub fn two_pantographs_pressing(extra: &[(&str, &str)]) -> Scenario {
     o.extend_from_slice(extra);
     paper("en50318-2002", &o)
 }
+
+/// The `[mesh]`, `[load]` and `[integrator]` tables of a statics or short-run test: 100 N
+/// prescribed at 50 m/s from `start` (m), 2 ms steps for `duration` (s).
+pub fn prescribed_force_tables(element_length: f64, start: f64, duration: f64) -> String {
+    format!(
+        "[mesh]\ntarget_element_length = {element_length}\n[load]\nforce = 100.0\nspeed = 50.0\nstart_position = \
+         {start:?}\n[integrator]\ntime_step = 0.002\nduration = {duration:?}\n"
+    )
+}

@@ -5,6 +5,7 @@
 mod catenary;
 mod line;
 mod run;
+mod stitch;
 
 use super::{Frame, Scenario, Scheme};
 use crate::ScenarioError;
@@ -96,6 +97,7 @@ pub fn validate(s: &Scenario) -> Check {
     within("catenary.masts.damping", c.masts.damping, 0.0, MAX_SUPPORT_DAMPING, "N s/m")?;
     catenary::droppers(s)?;
     line::line(s)?;
+    stitch::stitch_wire(s)?;
     catenary::irregularity(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {

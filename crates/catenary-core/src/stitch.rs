@@ -1,0 +1,103 @@
+//! Stitch wires in the static equilibrium (docs/theory.md section 1, stitch wires): at every
+//! interior support a string of tension T and weight q per length between two clamps on the
+//! messenger, `length / 2` either side, carrying the droppers within its reach.
+//!
+//! Its nodes are extra unknowns after the wires' DOFs ([`crate::linalg::bordered`]), measured
+//! like the messenger from the messenger's reference. Linear string elements between nodes (at its
+//! droppers, the support and every metre) are exact at the nodes for a string under point loads
+//! and its weight. An element ending at a clamp ties its node to the messenger there:
+//! `T / l (z - w_m(x_clamp))^2 / 2`. The clamp ends' share of the weight, and the clamp masses,
+//! load the messenger at the clamps.
+
+use crate::layout::LineLayout;
+use crate::mesh::{Mesh, SparseVector, Wire};
+use crate::scenario::StitchWire;
+
+/// Longest stitch-wire element (m): the nodes are exact for any length; this one draws the wire.
+const ELEMENT_LENGTH: f64 = 1.0;
+
+/// The stitch wires of a section, compiled.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StitchWires {
+    /// Line positions of every stitch wire's nodes, wire after wire (m), (n_nodes).
+    pub nodes: Vec<f64>,
+    /// String stiffness between neighbouring nodes of a wire: (node, node, T / l (N/m)).
+    pub elements: Vec<(usize, usize, f64)>,
+    /// A node tied to the messenger at a clamp: (node, the messenger's displacement there, T / l).
+    pub ties: Vec<(usize, SparseVector, f64)>,
+    /// Weight on each node (N, downwards negative), (n_nodes).
+    pub load: Vec<f64>,
+    /// Point loads on the messenger at the clamps: (position (m), force (N)).
+    pub clamp_loads: Vec<(f64, f64)>,
+    /// The node each dropper of the section hangs from, if a stitch wire's, (n_droppers).
+    pub dropper_node: Vec<Option<usize>>,
+}
+
+impl StitchWires {
+    /// The stitch wires at the interior supports of `layout` on `mesh` (`gravity` in m/s^2).
+    pub fn build(wire: Option<&StitchWire>, layout: &LineLayout, mesh: &Mesh, gravity: f64) -> StitchWires {
+        let mut out = StitchWires { dropper_node: vec![None; layout.droppers.len()], ..StitchWires::default() };
+        let Some(w) = wire else { return out };
+        let half = 0.5 * w.length;
+        let q = w.mass_per_length * gravity;
+        let interior = layout.supports.len().saturating_sub(1);
+        for support in layout.supports.iter().take(interior).skip(1) {
+            let (a, b) = (support.position - half, support.position + half);
+            let hanging: Vec<usize> = (0..layout.droppers.len())
+                .filter(|&i| (layout.droppers[i].position - support.position).abs() < half)
+                .collect();
+            // Key points: the clamps, the support, the droppers; then elements no longer than 1 m.
+            let mut keys = vec![a, support.position, b];
+            keys.extend(hanging.iter().map(|&i| layout.droppers[i].position));
+            keys.sort_by(f64::total_cmp);
+            let points = Mesh::with_required_nodes(a, b, &keys, ELEMENT_LENGTH).nodes;
+            let first = out.nodes.len();
+            out.nodes.extend_from_slice(&points[1..points.len() - 1]);
+            out.load.extend(std::iter::repeat_n(0.0, points.len() - 2));
+            for (e, pair) in points.windows(2).enumerate() {
+                let l = pair[1] - pair[0];
+                let k = w.tension / l;
+                // Node e - 1 and e of this wire are its elements' ends; 0 and the last are clamps.
+                let (left, right) =
+                    (e.checked_sub(1).map(|i| first + i), (e + 1 < points.len() - 1).then_some(first + e));
+                for (end, x) in [(left, pair[0]), (right, pair[1])] {
+                    match end {
+                        Some(node) => out.load[node] -= 0.5 * q * l,
+                        None => out.clamp_loads.push((x, -0.5 * q * l)),
+                    }
+                }
+                match (left, right) {
+                    (Some(i), Some(j)) => out.elements.push((i, j, k)),
+                    (None, Some(j)) => out.ties.push((j, mesh.displacement_at(mesh.locate(a), Wire::Carrier), k)),
+                    (Some(i), None) => out.ties.push((i, mesh.displacement_at(mesh.locate(b), Wire::Carrier), k)),
+                    (None, None) => unreachable!("a stitch wire has its support as a node"),
+                }
+            }
+            for x in [a, b] {
+                out.clamp_loads.push((x, -w.clamp_mass * gravity));
+            }
+            for i in hanging {
+                let at = out.nodes[first..].iter().position(|&x| (x - layout.droppers[i].position).abs() < 1e-6);
+                out.dropper_node[i] = at.map(|k| first + k);
+            }
+        }
+        out
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+}
+
+/// Stitch wires are in the statics and the elasticity; a frame's dynamics do not carry their
+/// nodes yet: a named error rather than a line without them.
+pub fn dynamics_not_yet(catenary: &crate::scenario::Catenary) -> Result<(), crate::ModelError> {
+    match catenary.stitch_wire {
+        Some(_) => Err(crate::ModelError::NotYet {
+            key: "catenary.stitch_wire",
+            reason: "stitch wires are solved in the statics and the elasticity (catenary-rt elasticity), not yet in \
+                     the dynamics of either frame; remove the table to simulate the line without them",
+        }),
+        None => Ok(()),
+    }
+}
