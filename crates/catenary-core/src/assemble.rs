@@ -168,8 +168,8 @@ impl Structure {
         };
         add_wire_weight(&mut s, &catenary.carrier_wire, Wire::Carrier, g);
         add_wire_weight(&mut s, &catenary.contact_wire, Wire::Contact, g);
-        for (x, force) in s.stitch.clamp_loads.clone() {
-            s.mesh.displacement_at(s.mesh.locate(x), Wire::Carrier).scatter_add(force, &mut s.gravity_load);
+        for (x, mass) in s.stitch.clamp_masses.clone() {
+            s.add_point_mass(x, Wire::Carrier, mass, g);
         }
         let mut mast = 0;
         for &(x, kind) in &supports {
@@ -185,7 +185,11 @@ impl Structure {
                     let rest = s.layout.supports[mast - 1].contact_wire_height;
                     s.add_rest_load(x, Wire::Contact, stiffness * rest);
                 }
-                SupportKind::Mass { mass, wire } => s.add_point_mass(x, wire, mass, g),
+                SupportKind::Mass { mass, wire } => match (wire, s.stitch_node_at(x)) {
+                    // A dropper's upper clamp where it hangs from a stitch wire.
+                    (Wire::Carrier, Some(node)) => s.stitch.add_mass(node, mass, g),
+                    _ => s.add_point_mass(x, wire, mass, g),
+                },
                 SupportKind::Weight { mass, wire } => {
                     let at = s.mesh.displacement_at(s.mesh.locate(x), wire);
                     at.scatter_add(-mass * g, &mut s.gravity_load);
@@ -210,6 +214,12 @@ impl Structure {
             s.support_load[dof] = 0.0;
         }
         s
+    }
+
+    /// The stitch-wire node a dropper at x hangs from, if one does.
+    fn stitch_node_at(&self, x: f64) -> Option<usize> {
+        let n = self.dof_count();
+        self.droppers.iter().find(|d| d.upper >= n && (d.position - x).abs() < 1e-9).map(|d| d.upper - n)
     }
 
     /// A spring's pull toward its rest height, `k h_rest` (N) on `wire` at x (nothing at 0).

@@ -54,15 +54,19 @@ pub fn static_line(
     let mut design = line_design(&structure, catenary)?;
     if catenary.droppers.mass_per_length > 0.0 {
         let g = if gravity { GRAVITY } else { 0.0 };
-        let droppers: Vec<(f64, f64)> = structure
+        let n = structure.dof_count();
+        let droppers: Vec<(f64, usize, f64)> = structure
             .droppers
             .iter()
             .zip(&design.unstretched_length)
-            .map(|(d, &l0)| (d.position, dropper_clamp_share(catenary, l0)))
+            .map(|(d, &l0)| (d.position, d.upper, dropper_clamp_share(catenary, l0)))
             .collect();
-        for (x, mass) in droppers {
-            for wire in Wire::BOTH {
-                structure.add_point_mass(x, wire, mass, g);
+        for (x, upper, mass) in droppers {
+            structure.add_point_mass(x, Wire::Contact, mass, g);
+            // The upper clamp: on the messenger, or on a stitch wire's node.
+            match upper.checked_sub(n) {
+                Some(node) => structure.stitch.add_mass(node, mass, g),
+                None => structure.add_point_mass(x, Wire::Carrier, mass, g),
             }
         }
         design = line_design(&structure, catenary)?;

@@ -5,16 +5,19 @@
 //! Its nodes are extra unknowns after the wires' DOFs ([`crate::linalg::bordered`]), measured
 //! like the messenger from the messenger's reference. Linear string elements between nodes (at its
 //! droppers, the support and every metre) are exact at the nodes for a string under point loads
-//! and its weight. An element ending at a clamp ties its node to the messenger there:
-//! `T / l (z - w_m(x_clamp))^2 / 2`. The clamp ends' share of the weight, and the clamp masses,
-//! load the messenger at the clamps.
+//! and its weight; its mass is lumped at the nodes. An element ending at a clamp ties its node to
+//! the messenger there: `T / l (z - w_m(x_clamp))^2 / 2`. The clamp ends' share of the wire, and
+//! the clamp masses, are point masses on the messenger at the clamps.
 
 use crate::layout::LineLayout;
 use crate::mesh::{Mesh, SparseVector, Wire};
 use crate::scenario::StitchWire;
 
-/// Longest stitch-wire element (m): the nodes are exact for any length; this one draws the wire.
-const ELEMENT_LENGTH: f64 = 1.0;
+/// Longest stitch-wire element (m): the static nodes are exact for any length; in the dynamics a
+/// lumped string of 0.5 m elements keeps its modes to 20 Hz within 1.5 % (the lumped chain's
+/// `2 sin(k h / 2) / h` against k, 1 - sin(x) / x = x^2 / 6 at x = k h / 2 = 0.30 rad: 20 Hz at
+/// 106 m/s, the wave speed of 3.5 kN on 0.31 kg/m).
+const ELEMENT_LENGTH: f64 = 0.5;
 
 /// The stitch wires of a section, compiled.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -25,10 +28,14 @@ pub struct StitchWires {
     pub elements: Vec<(usize, usize, f64)>,
     /// A node tied to the messenger at a clamp: (node, the messenger's displacement there, T / l).
     pub ties: Vec<(usize, SparseVector, f64)>,
+    /// Lumped mass of each node (kg): its share of the wire and of the droppers hanging there,
+    /// (n_nodes).
+    pub mass: Vec<f64>,
     /// Weight on each node (N, downwards negative), (n_nodes).
     pub load: Vec<f64>,
-    /// Point loads on the messenger at the clamps: (position (m), force (N)).
-    pub clamp_loads: Vec<(f64, f64)>,
+    /// Point masses on the messenger at the clamps, with their weight: the clamps and the wire's
+    /// end shares (position (m), mass (kg)).
+    pub clamp_masses: Vec<(f64, f64)>,
     /// The node each dropper of the section hangs from, if a stitch wire's, (n_droppers).
     pub dropper_node: Vec<Option<usize>>,
 }
@@ -39,7 +46,7 @@ impl StitchWires {
         let mut out = StitchWires { dropper_node: vec![None; layout.droppers.len()], ..StitchWires::default() };
         let Some(w) = wire else { return out };
         let half = 0.5 * w.length;
-        let q = w.mass_per_length * gravity;
+        let mu = w.mass_per_length;
         let interior = layout.supports.len().saturating_sub(1);
         for support in layout.supports.iter().take(interior).skip(1) {
             let (a, b) = (support.position - half, support.position + half);
@@ -53,7 +60,7 @@ impl StitchWires {
             let points = Mesh::with_required_nodes(a, b, &keys, ELEMENT_LENGTH).nodes;
             let first = out.nodes.len();
             out.nodes.extend_from_slice(&points[1..points.len() - 1]);
-            out.load.extend(std::iter::repeat_n(0.0, points.len() - 2));
+            out.mass.extend(std::iter::repeat_n(0.0, points.len() - 2));
             for (e, pair) in points.windows(2).enumerate() {
                 let l = pair[1] - pair[0];
                 let k = w.tension / l;
@@ -62,8 +69,8 @@ impl StitchWires {
                     (e.checked_sub(1).map(|i| first + i), (e + 1 < points.len() - 1).then_some(first + e));
                 for (end, x) in [(left, pair[0]), (right, pair[1])] {
                     match end {
-                        Some(node) => out.load[node] -= 0.5 * q * l,
-                        None => out.clamp_loads.push((x, -0.5 * q * l)),
+                        Some(node) => out.mass[node] += 0.5 * mu * l,
+                        None => out.clamp_masses.push((x, 0.5 * mu * l)),
                     }
                 }
                 match (left, right) {
@@ -74,14 +81,21 @@ impl StitchWires {
                 }
             }
             for x in [a, b] {
-                out.clamp_loads.push((x, -w.clamp_mass * gravity));
+                out.clamp_masses.push((x, w.clamp_mass));
             }
             for i in hanging {
                 let at = out.nodes[first..].iter().position(|&x| (x - layout.droppers[i].position).abs() < 1e-6);
                 out.dropper_node[i] = at.map(|k| first + k);
             }
         }
+        out.load = out.mass.iter().map(|m| -m * gravity).collect();
         out
+    }
+
+    /// Adds a point mass (kg) at `node`, with its weight under `gravity` (m/s^2).
+    pub fn add_mass(&mut self, node: usize, mass: f64, gravity: f64) {
+        self.mass[node] += mass;
+        self.load[node] -= mass * gravity;
     }
 
     pub fn node_count(&self) -> usize {

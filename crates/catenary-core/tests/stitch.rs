@@ -16,6 +16,8 @@ const STITCH_CLAMP: f64 = 0.2; // kg
 const MAST: f64 = 5.0e5; // N/m
 const ARM: f64 = 2000.0; // N/m
 const ENCUMBRANCE: f64 = 1.6; // m
+const DROPPER_CLAMPS: (f64, f64) = (0.2, 0.15); // kg, on the upper wire and on the contact wire
+const DROPPER_MASS: f64 = 0.08; // kg/m, half of each dropper at either end
 
 /// A Re330-like line of four 65 m spans (strings: bending stiffness 0.01 N m^2), seven droppers a
 /// span, the outer two within the 18 m stitch wires' reach; two-sided droppers, a level wire.
@@ -45,11 +47,16 @@ positions = [4.5, 11.5, 22.0, 32.5, 43.0, 53.5, 60.5]
 stiffness = 1.0e5
 kind = "two_sided"
 pre_sag = 0.0
+clamp_mass_carrier = {}
+clamp_mass_contact = {}
+mass_per_length = {DROPPER_MASS}
 {}"#,
         CARRIER.0,
         CARRIER.1,
         CONTACT.0,
         CONTACT.1,
+        DROPPER_CLAMPS.0,
+        DROPPER_CLAMPS.1,
         common::scenarios::prescribed_force_tables(element_length, 10.0, 0.5)
     );
     Scenario::from_toml(&text).unwrap()
@@ -113,6 +120,9 @@ fn strings(
     let upper = |d: &(f64, f64, f64, Option<usize>)| d.3.map_or(m(at(d.0)), s);
     for d in droppers {
         let (u, lower) = (upper(d), c(at(d.0)));
+        // Its clamps' weights: the upper one on the wire it hangs from.
+        f[u] -= (DROPPER_CLAMPS.0 + 0.5 * DROPPER_MASS * d.1) * GRAVITY;
+        f[lower] -= (DROPPER_CLAMPS.1 + 0.5 * DROPPER_MASS * d.1) * GRAVITY;
         for (row, sign) in [(u, 1.0), (lower, -1.0)] {
             a[(row, u)] += sign * d.2;
             a[(row, lower)] -= sign * d.2;
