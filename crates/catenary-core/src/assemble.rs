@@ -244,24 +244,8 @@ impl Structure {
 
     /// The static stiffness without droppers: the wires' band bordered by the stitch wires.
     pub fn static_stiffness(&self) -> BorderedMatrix {
-        let n = self.dof_count();
         let mut k = BorderedMatrix::new(self.stiffness.clone(), self.stitch.node_count());
-        for &(i, j, t) in &self.stitch.elements {
-            k.add_symmetric(n + i, n + i, t);
-            k.add_symmetric(n + j, n + j, t);
-            k.add_symmetric(n + i, n + j, -t);
-        }
-        for (node, g, t) in &self.stitch.ties {
-            // t / 2 (z - g . q)^2, g on the messenger (never a constrained DOF: a clamp is inside).
-            let mut u = *g;
-            for c in &mut u.coef[..u.len] {
-                *c = -*c;
-            }
-            u.dofs[u.len] = n + node;
-            u.coef[u.len] = 1.0;
-            u.len += 1;
-            k.add_outer(u.dofs(), u.coefs(), *t);
-        }
+        self.stitch.add_effective(self.dof_count(), 0.0, 1.0, &mut k);
         k
     }
 

@@ -103,15 +103,59 @@ impl StitchWires {
     }
 }
 
-/// Stitch wires are in the statics and the elasticity; a frame's dynamics do not carry their
-/// nodes yet: a named error rather than a line without them.
-pub fn dynamics_not_yet(catenary: &crate::scenario::Catenary) -> Result<(), crate::ModelError> {
-    match catenary.stitch_wire {
-        Some(_) => Err(crate::ModelError::NotYet {
+/// Stitch wires are in the statics, the elasticity and the resting frame; the moving frame's
+/// travelling domain does not carry their nodes yet: a named error rather than a line without
+/// them.
+pub fn dynamics_not_yet(scenario: &crate::Scenario) -> Result<(), crate::ModelError> {
+    match (scenario.catenary.stitch_wire, scenario.frame) {
+        (Some(_), crate::scenario::Frame::Moving) => Err(crate::ModelError::NotYet {
             key: "catenary.stitch_wire",
-            reason: "stitch wires are solved in the statics and the elasticity (catenary-rt elasticity), not yet in \
-                     the dynamics of either frame; remove the table to simulate the line without them",
+            reason: "stitch wires are solved in the statics, the elasticity and the resting frame, not yet in the \
+                     moving frame; use frame = \"resting\", or remove the table to run the line without them",
         }),
-        None => Ok(()),
+        _ => Ok(()),
+    }
+}
+
+impl StitchWires {
+    /// The string and its ties as springs `t (e . q)` with e their elongation vectors, for each:
+    /// an element `z_i - z_j`, a tie `z - g . q` (n: the wires' DOFs before the nodes).
+    fn for_each_spring(&self, n: usize, mut visit: impl FnMut(&SparseVector, f64)) {
+        for &(i, j, t) in &self.elements {
+            let mut e = SparseVector::EMPTY;
+            e.push4([n + i, n + j, n + i, n + j], [1.0, -1.0, 0.0, 0.0], 1.0);
+            e.len = 2;
+            visit(&e, t);
+        }
+        for (node, g, t) in &self.ties {
+            let mut e = *g;
+            for c in &mut e.coef[..e.len] {
+                *c = -*c;
+            }
+            e.dofs[e.len] = n + node;
+            e.coef[e.len] = 1.0;
+            e.len += 1;
+            visit(&e, *t);
+        }
+    }
+
+    /// f -= scale K_s u: the stitch wires' stiffness (string and ties) on the full vector.
+    pub fn sub_stiffness_force(&self, n: usize, u: &[f64], scale: f64, f: &mut [f64]) {
+        self.for_each_spring(n, |e, t| e.scatter_add(-scale * t * e.dot(u), f));
+    }
+
+    /// out[n..] = M_s a[n..]: the nodes' lumped masses (the wires' part is the band's).
+    pub fn mass_product(&self, n: usize, a: &[f64], out: &mut [f64]) {
+        for (k, m) in self.mass.iter().enumerate() {
+            out[n + k] = m * a[n + k];
+        }
+    }
+
+    /// Adds `cm M_s + ck K_s` to a bordered effective matrix.
+    pub fn add_effective(&self, n: usize, cm: f64, ck: f64, matrix: &mut crate::linalg::BorderedMatrix) {
+        for (k, m) in self.mass.iter().enumerate() {
+            matrix.add_symmetric(n + k, n + k, cm * m);
+        }
+        self.for_each_spring(n, |e, t| matrix.add_outer(e.dofs(), e.coefs(), ck * t));
     }
 }

@@ -226,6 +226,106 @@ fn a_stitch_wire_evens_the_elasticity() {
     assert!(with.uniformity() < plain.uniformity() - 0.05, "{} {}", with.uniformity(), plain.uniformity());
 }
 
+/// The stitched line with overrides (TOML values).
+fn stitched_with(element_length: f64, overrides: &[(&str, &str)]) -> Scenario {
+    let o: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    Scenario::from_toml_with_overrides(&stitched(element_length, true).to_toml(), &o).unwrap()
+}
+
+/// Energy of the dynamic part: `v M v / 2 + u K u / 2` over the wires, droppers and stitch
+/// wires, assembled here from the model's parts.
+fn energy(model: &catenary_core::resting::RestingModel, u: &[f64], v: &[f64]) -> f64 {
+    let s = model.structure();
+    let n = s.dof_count();
+    let quadratic = |m: &catenary_core::linalg::BandedMatrix, x: &[f64]| {
+        let mut y = vec![0.0; n];
+        m.mul_vec(&x[..n], &mut y);
+        y.iter().zip(&x[..n]).map(|(a, b)| a * b).sum::<f64>()
+    };
+    let mut e = 0.5 * quadratic(&s.mass, v) + 0.5 * quadratic(&s.stiffness, u);
+    for (k, m) in s.stitch.mass.iter().enumerate() {
+        e += 0.5 * m * v[n + k] * v[n + k];
+    }
+    for d in model.droppers() {
+        e += 0.5 * d.stiffness * d.elongation.dot(u).powi(2);
+    }
+    for &(i, j, t) in &s.stitch.elements {
+        e += 0.5 * t * (u[n + i] - u[n + j]).powi(2);
+    }
+    for (node, g, t) in &s.stitch.ties {
+        e += 0.5 * t * (u[n + node] - g.dot(u)).powi(2);
+    }
+    e
+}
+
+#[test]
+fn a_stitched_line_keeps_the_energy_balance_of_a_constant_force() {
+    // Undamped, linear (two-sided droppers), average acceleration: the discrete energy of the
+    // dynamic part plus the constant force's potential is conserved exactly, so
+    // E(t) = F (w_contact(t) - 0) at every step, to round-off. Any term the step's products and
+    // its effective matrix do not share (a stitch wire's tie, a dropper on a stitch node, its
+    // lumped masses) breaks it at once. A 100 N force at rest 1 m from the support, where the
+    // stitch droppers carry it.
+    let s =
+        stitched_with(0.25, &[("load.speed", "0.0"), ("load.start_position", "131.0"), ("integrator.duration", "1.0")]);
+    let mut sim = catenary_core::resting::RestingSimulation::from_scenario(&s).unwrap();
+    let model = sim.model().clone();
+    let contact = model.structure().mesh.displacement_at(model.structure().mesh.locate(131.0), Wire::Contact);
+    let mut worst = 0.0_f64;
+    let mut peak = 0.0_f64;
+    while !sim.finished() {
+        sim.step().unwrap();
+        let d = sim.state().dynamics();
+        let work = 100.0 * contact.dot(d.displacement());
+        let e = energy(&model, d.displacement(), d.velocity());
+        peak = peak.max(e);
+        worst = worst.max((e - work).abs());
+    }
+    eprintln!("energy balance: worst {worst:.3e} J of a peak {peak:.3e} J");
+    assert!(peak > 1e-3 && worst < 1e-9 * peak.max(1.0), "{worst:e} J against {peak:e} J");
+}
+
+#[test]
+fn a_slow_force_lifts_the_stitched_line_by_its_static_elasticity() {
+    // 100 N moving at 1 m/s from 55 m to 75 m (across the support at 65 m, through both stitch
+    // droppers' reach), wires damped (3 kg/(s m): the start's transient decays by e^-14 in 10 s):
+    // the contact point follows the static elasticity (a different code path: the bordered
+    // statics, checked against the strings above) at every point of the last 10 m, within 1 %
+    // (the remaining inertia and damping lag: v / c ~ 1 %, to 0.3 % seen).
+    let damped = "{ mass_per_length = 1.08, bending_stiffness = 0.01, tension = 21000.0, damping = 3.0 }";
+    let contact = "{ mass_per_length = 1.08, bending_stiffness = 0.01, tension = 27000.0, damping = 3.0 }";
+    let s = stitched_with(
+        0.25,
+        &[
+            ("catenary.carrier_wire", damped),
+            ("catenary.contact_wire", contact),
+            ("load.speed", "1.0"),
+            ("load.start_position", "55.0"),
+            ("integrator.duration", "20.0"),
+            ("integrator.time_step", "0.01"),
+        ],
+    );
+    let request = ElasticityRequest { uplift_force: 100.0, spans: 4, spacing: 0.25 };
+    let static_profile = static_elasticity(&s, &request).unwrap();
+    let mut sim = catenary_core::resting::RestingSimulation::from_scenario(&s).unwrap();
+    let mut o =
+        catenary_core::simulation::Observation::with_widths(catenary_core::simulation::Simulation::output_widths(&sim));
+    let mut worst = 0.0_f64;
+    while !sim.finished() {
+        sim.step().unwrap();
+        catenary_core::simulation::Simulation::observe(&sim, &mut o);
+        if o.pantograph_position >= 65.0 {
+            let k = static_profile.positions.iter().position(|&x| (x - o.pantograph_position).abs() < 1e-6);
+            if let Some(k) = k {
+                let expected = 100.0 * static_profile.elasticity[k];
+                worst = worst.max((o.contact_point_displacement - expected).abs() / expected);
+            }
+        }
+    }
+    eprintln!("quasi-static uplift against the static elasticity: worst {:.3} %", 100.0 * worst);
+    assert!(worst > 0.0 && worst < 0.01, "{:.3} %", 100.0 * worst);
+}
+
 #[test]
 fn bad_stitch_wires_are_named_and_the_dynamics_say_not_yet() {
     let base = stitched(0.25, true).to_toml();
@@ -241,8 +341,16 @@ fn bad_stitch_wires_are_named_and_the_dynamics_say_not_yet() {
     assert!(format!("{e}").contains("catenary.droppers.positions[0]"), "a dropper at the clamp: {e}");
     let e = err("catenary.stitch_wire.tension", "0.0");
     assert!(format!("{e}").contains("catenary.stitch_wire.tension"), "{e}");
-    let s = stitched(0.25, true);
-    match catenary_core::run::build(&s) {
+    // The moving frame does not carry them yet: it says so rather than run the line without.
+    let s = catenary_core::scenario::builtin::load("en50318-2002-moving").unwrap();
+    let mut s = s;
+    s.catenary.stitch_wire = Some(catenary_core::scenario::StitchWire {
+        length: 18.0,
+        tension: 3500.0,
+        mass_per_length: 0.31,
+        clamp_mass: 0.0,
+    });
+    match catenary_core::run::build(&Scenario::from_toml(&s.to_toml()).unwrap()) {
         Ok(_) => panic!("a stitched line ran without its stitch wires"),
         Err(e) => assert!(format!("{e}").contains("catenary.stitch_wire") && format!("{e}").contains("not yet"), "{e}"),
     }

@@ -27,6 +27,20 @@ impl BorderedMatrix {
         BorderedMatrix { band, tail: vec![0.0; extra * extra], border: Vec::new(), extra }
     }
 
+    /// Copies `other` (of the same shape) into this one; allocates nothing while B's entries fit
+    /// the room reserved ([`BorderedMatrix::reserve`]).
+    pub fn copy_from(&mut self, other: &BorderedMatrix) {
+        self.band.copy_from(&other.band);
+        self.tail.copy_from_slice(&other.tail);
+        self.border.clear();
+        self.border.extend_from_slice(&other.border);
+    }
+
+    /// Room for `more` entries of B beyond the present ones.
+    pub fn reserve(&mut self, more: usize) {
+        self.border.reserve(more);
+    }
+
     /// Total unknowns: the band's and the extra ones.
     pub fn dim(&self) -> usize {
         self.band.dim() + self.extra
@@ -69,57 +83,90 @@ impl BorderedMatrix {
     }
 }
 
-/// The factorisation: A's LU, the columns A^-1 B, and S's LU.
+/// The factorisation: A's LU, the columns A^-1 B, and S's LU; refactored in place.
 #[derive(Clone, Debug)]
 pub struct BorderedLu {
     band: BandedLu,
     /// (column of D, A^-1 B_col (n)), for every column of B with entries.
     columns: Vec<(usize, Vec<f64>)>,
+    /// The slot in `columns` of each column of D, if B has entries there, (m).
+    slot: Vec<Option<usize>>,
     /// B's columns as (row, value) lists, in the order of `columns`.
     border: Vec<Vec<(usize, f64)>>,
+    /// S, dense (a full band), and its LU.
+    schur_matrix: BandedMatrix,
     schur: Option<BandedLu>,
     extra: usize,
 }
 
 impl BorderedLu {
+    /// Factors `m`; later matrices with B's entries in the same columns refactor in place.
     pub fn factor(m: &BorderedMatrix) -> Result<Self, FactorError> {
-        let band = BandedLu::factor(&m.band)?;
         let n = m.band.dim();
-        let mut by_column: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m.extra];
-        for &(row, col, value) in &m.border {
-            by_column[col].push((row, value));
-        }
+        let mut slot = vec![None; m.extra];
         let mut columns = Vec::new();
-        let mut border = Vec::new();
-        for (col, entries) in by_column.into_iter().enumerate().filter(|(_, e)| !e.is_empty()) {
-            let mut x = vec![0.0; n];
-            for &(row, value) in &entries {
+        let mut border: Vec<Vec<(usize, f64)>> = Vec::new();
+        for &(_, col, _) in &m.border {
+            if slot[col].is_none() {
+                slot[col] = Some(columns.len());
+                columns.push((col, vec![0.0; n]));
+                border.push(Vec::new());
+            }
+        }
+        for (list, (col, _)) in border.iter_mut().zip(&columns) {
+            // Room for twice its entries: a refactor may add a term per entry (a slack dropper).
+            list.reserve(2 * m.border.iter().filter(|e| e.1 == *col).count());
+        }
+        let k = m.extra.max(1);
+        let mut lu = BorderedLu {
+            band: BandedLu::factor(&m.band)?,
+            columns,
+            slot,
+            border,
+            schur_matrix: BandedMatrix::zeros(k, k - 1, k - 1),
+            schur: None,
+            extra: m.extra,
+        };
+        if m.extra > 0 {
+            lu.schur = Some(BandedLu::with_shape_of(&lu.schur_matrix));
+        }
+        lu.refactor(m)?;
+        Ok(lu)
+    }
+
+    /// Refactors for `m`, whose B has entries only in the columns the first one had. Allocates
+    /// nothing while each column's entries stay within twice the first matrix's.
+    pub fn refactor(&mut self, m: &BorderedMatrix) -> Result<(), FactorError> {
+        self.band.refactor(&m.band)?;
+        let Some(schur) = &mut self.schur else { return Ok(()) };
+        for list in &mut self.border {
+            list.clear();
+        }
+        for &(row, col, value) in &m.border {
+            let k = self.slot[col].expect("the border's columns are the first factorisation's");
+            self.border[k].push((row, value));
+        }
+        for ((_, x), entries) in self.columns.iter_mut().zip(&self.border) {
+            x.fill(0.0);
+            for &(row, value) in entries {
                 x[row] += value;
             }
-            band.solve_in_place(&mut x);
-            columns.push((col, x));
-            border.push(entries);
+            self.band.solve_in_place(x);
         }
-        let schur = if m.extra == 0 {
-            None
-        } else {
-            // S = D - B^T A^-1 B, dense (stored as a full band).
-            let k = m.extra;
-            let mut s = BandedMatrix::zeros(k, k - 1, k - 1);
-            for i in 0..k {
-                for j in 0..k {
-                    s.set(i, j, m.tail[i * k + j]);
-                }
+        // S = D - B^T A^-1 B, dense.
+        let k = m.extra;
+        for i in 0..k {
+            for j in 0..k {
+                self.schur_matrix.set(i, j, m.tail[i * k + j]);
             }
-            for (a, (ci, _)) in columns.iter().enumerate() {
-                for (cj, solved) in &columns {
-                    let product: f64 = border[a].iter().map(|&(row, value)| value * solved[row]).sum();
-                    s.add(*ci, *cj, -product);
-                }
+        }
+        for (a, (ci, _)) in self.columns.iter().enumerate() {
+            for (cj, solved) in &self.columns {
+                let product: f64 = self.border[a].iter().map(|&(row, value)| value * solved[row]).sum();
+                self.schur_matrix.add(*ci, *cj, -product);
             }
-            Some(BandedLu::factor(&s)?)
-        };
-        Ok(BorderedLu { band, columns, border, schur, extra: m.extra })
+        }
+        schur.refactor(&self.schur_matrix)
     }
 
     /// Solves in place for `x` of the full size (the band's unknowns, then the extra ones).
@@ -138,5 +185,22 @@ impl BorderedLu {
                 *h -= s * z;
             }
         }
+    }
+}
+
+impl super::LocalSolve for BorderedLu {
+    /// A point load's solution: the whole system's (the border reaches along the line).
+    fn solve_sparse_local(
+        &mut self,
+        dofs: &[usize],
+        coefs: &[f64],
+        x: &mut [f64],
+        previous: (usize, usize),
+    ) -> (usize, usize) {
+        if super::place_point_load(dofs, coefs, x, previous).is_none() {
+            return (0, 0);
+        }
+        self.solve_in_place(x);
+        (0, x.len())
     }
 }

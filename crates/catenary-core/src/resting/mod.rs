@@ -8,6 +8,7 @@
 //! The effective matrix is refactored only when the slack set differs from the one it was
 //! factored for ([`model`]: all droppers taut, minus the slack ones).
 
+mod effective;
 pub mod model;
 mod observe;
 
@@ -22,12 +23,13 @@ use crate::linalg::{BandedLu, FactorError, LocalSolve};
 use crate::pantograph::contact::{contact_load, largest_contact_force, Contacts};
 use crate::scenario::Scenario;
 use crate::state::{Dynamics, RestingState, State, StateError};
+use effective::EffectiveLu;
 
 /// Scratch memory of a step, sized once.
 #[derive(Clone, Debug)]
 struct Workspace {
     buffers: StepBuffers,
-    lu: BandedLu,
+    lu: EffectiveLu,
     /// The slack set `lu` holds the factorisation of.
     factored_slack: Vec<bool>,
 }
@@ -45,7 +47,7 @@ pub struct RestingSimulation {
 /// The resting frame's solve for a slack set: refactor when the set changed, then solve.
 struct RestingSolver<'a> {
     model: &'a RestingModel,
-    lu: &'a mut BandedLu,
+    lu: &'a mut EffectiveLu,
     factored: &'a mut Vec<bool>,
 }
 
@@ -61,7 +63,7 @@ impl FrameSolver for RestingSolver<'_> {
     }
 
     fn local(&mut self) -> &mut dyn LocalSolve {
-        self.lu
+        self.lu.local()
     }
 }
 
@@ -70,7 +72,8 @@ impl RestingSimulation {
     pub fn new(model: RestingModel) -> Result<Self, ModelError> {
         let n = model.dof_count();
         let slack = model.statics.dropper_slack.clone();
-        let mut lu = BandedLu::with_shape_of(&model.effective_all_taut);
+        let mut lu =
+            model.effective_lu().map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
         model
             .factor_effective(&slack, &mut lu)
             .map_err(|source| ModelError::Factor { matrix: "effective matrix", source })?;
@@ -106,9 +109,14 @@ impl RestingSimulation {
         for (a, p) in a0.iter_mut().zip(&contact) {
             *a += p;
         }
+        let wires = model.structure.dof_count();
         BandedLu::factor(&model.structure.mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
-            .solve_in_place(&mut a0);
+            .solve_in_place(&mut a0[..wires]);
+        // The stitch wires' lumped masses (each node has its share of the wire: positive).
+        for (a, m) in a0[wires..].iter_mut().zip(&model.structure.stitch.mass) {
+            *a /= m;
+        }
         let n_d = model.droppers.len();
         let mut dynamics = Dynamics::at_rest(a0, history, pantographs, force);
         dynamics.statistics.factorizations = 1;
@@ -200,7 +208,10 @@ impl RestingSimulation {
         st.dynamics.history.subtract_old(s, &mut w.known);
         w.rhs_base.copy_from_slice(&w.known);
         let (c, k) = (&m.structure.damping, &m.structure.stiffness);
-        m.products.sub_internal_force(c, k, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+        let wires = m.structure.dof_count();
+        let (u, v) = (&w.u_pred[..wires], &w.v_pred[..wires]);
+        m.products.sub_internal_force(c, k, u, v, weight, &mut w.rhs_base[..wires]);
+        m.structure.stitch.sub_stiffness_force(wires, &w.u_pred, weight, &mut w.rhs_base);
         w.trial_slack.clear();
         w.trial_slack.extend_from_slice(&st.dropper_slack);
         if let Some(c) = &mut w.contacts {
@@ -230,7 +241,10 @@ impl RestingSimulation {
             (&w.u_pred, &w.v_pred),
             &mut w.rhs,
             w.contacts.as_ref().zip(m.pantograph.as_ref()),
-            |a, ma| m.products.mass_product(mass, a, ma),
+            |a, ma| {
+                m.products.mass_product(mass, &a[..wires], &mut ma[..wires]);
+                m.structure.stitch.mass_product(wires, a, ma);
+            },
             &w.known,
         );
         st.last_load = load;

@@ -7,7 +7,7 @@ use crate::dropper::Dropper;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
 use crate::irregularity::HeightDeviation;
-use crate::linalg::{BandedLu, BandedMatrix, FactorError};
+use crate::linalg::{BandedMatrix, BorderedMatrix};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
@@ -26,8 +26,11 @@ pub struct RestingModel {
     /// Distance from each pantograph to the next one behind it (m), and how many there are.
     pub(crate) pantograph_spacing: f64,
     pub(crate) pantograph_count: usize,
-    /// Effective matrix `cm M + cc C + ck K` with every dropper taut.
+    /// Effective matrix `cm M + cc C + ck K` with every dropper taut (on a stitched line, the
+    /// wires' band of `effective_bordered`).
     pub(crate) effective_all_taut: BandedMatrix,
+    /// On a stitched line, the effective matrix bordered by the stitch wires' nodes.
+    pub(crate) effective_bordered: Option<BorderedMatrix>,
     /// The pantograph design, when the scenario has one (else a force is prescribed).
     pub(crate) pantograph: Option<PantographModel>,
     /// The step's M, C, K products (compact where the matrices allow).
@@ -63,7 +66,7 @@ impl RestingModel {
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
-        crate::stitch::dynamics_not_yet(cat)?;
+        crate::stitch::dynamics_not_yet(scenario)?;
         let mesh = Self::mesh_for(scenario);
         let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
         let droppers: Vec<Dropper> = structure
@@ -86,9 +89,15 @@ impl RestingModel {
             (cc, &structure.damping),
             (ck, &structure.stiffness),
         ]);
-        for d in &droppers {
-            let g = &d.elongation;
-            effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
+        let effective_bordered = Self::bordered(&structure, &effective_all_taut, &droppers, (cm, ck));
+        match &effective_bordered {
+            Some(b) => effective_all_taut = b.band.clone(),
+            None => {
+                for d in &droppers {
+                    let g = &d.elongation;
+                    effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
+                }
+            }
         }
         let pantograph = PantographModel::for_scenario(scenario)?;
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
@@ -108,11 +117,33 @@ impl RestingModel {
             statics,
             droppers,
             effective_all_taut,
+            effective_bordered,
         })
     }
 
+    /// A stitched line's effective matrix with every dropper taut: the wires' `band` (without
+    /// droppers) bordered by the stitch wires' nodes; `None` without stitch wires.
+    fn bordered(
+        s: &Structure,
+        band: &BandedMatrix,
+        droppers: &[Dropper],
+        (cm, ck): (f64, f64),
+    ) -> Option<BorderedMatrix> {
+        if s.stitch.node_count() == 0 {
+            return None;
+        }
+        let mut m = BorderedMatrix::new(band.clone(), s.stitch.node_count());
+        for d in droppers {
+            let g = &d.elongation;
+            m.add_outer(g.dofs(), g.coefs(), ck * d.stiffness);
+        }
+        s.stitch.add_effective(s.dof_count(), cm, ck, &mut m);
+        Some(m)
+    }
+
+    /// Unknowns of the dynamics: the wires' DOFs, then the stitch wires' nodes.
     pub fn dof_count(&self) -> usize {
-        self.structure.dof_count()
+        self.structure.static_size()
     }
     pub fn mesh(&self) -> &Mesh {
         &self.structure.mesh
@@ -166,13 +197,7 @@ impl RestingModel {
         self.irregularity.as_ref().map_or((0.0, 0.0, 0.0), |d| d.at(x))
     }
 
-    /// Factors the effective matrix for a slack set: all droppers taut, minus the slack ones,
-    /// with a single copy of the band.
-    pub(crate) fn factor_effective(&self, slack: &[bool], lu: &mut BandedLu) -> Result<(), FactorError> {
-        lu.refactor_modified(&self.effective_all_taut, |k| self.subtract_slack_droppers(slack, k))
-    }
-
-    fn subtract_slack_droppers(&self, slack: &[bool], out: &mut BandedMatrix) {
+    pub(crate) fn subtract_slack_droppers(&self, slack: &[bool], out: &mut BandedMatrix) {
         let (_, _, ck) = self.stepping.scheme.effective_coefficients(self.stepping.time_step);
         for (d, _) in self.droppers.iter().zip(slack).filter(|(_, &s)| s) {
             let g = &d.elongation;
@@ -180,10 +205,12 @@ impl RestingModel {
         }
     }
 
-    /// Stiffness of the dynamic system for a slack set (allocates; for analysis and tests).
+    /// Stiffness of the dynamic system for a slack set (allocates; for analysis and tests): the
+    /// wires' band, without the stitch wires and the droppers hanging from them.
     pub fn stiffness_with_droppers(&self, slack: &[bool]) -> BandedMatrix {
         let mut k = self.structure.stiffness.clone();
-        for (d, &s) in self.droppers.iter().zip(slack) {
+        let n = self.structure.dof_count();
+        for (d, &s) in self.droppers.iter().zip(slack).filter(|(d, _)| d.elongation.dofs().iter().all(|&k| k < n)) {
             let g = &d.elongation;
             if d.stiffness_in(s) > 0.0 {
                 k.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), d.stiffness_in(s));

@@ -248,7 +248,8 @@ pub struct Catenary {
     pub steady_arm: Option<SteadyArm>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub irregularity: Option<super::irregularity::Irregularity>,
-    /// A stitch wire at every interior support (statics and elasticity; not yet the dynamics).
+    /// A stitch wire at every interior support (statics, elasticity and the resting frame; not yet
+    /// the moving frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stitch_wire: Option<super::stitch::StitchWire>,
     /// Spans that differ from each other, in place of `spans` identical ones (both frames).
