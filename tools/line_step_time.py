@@ -1,7 +1,8 @@
 """Moving-frame step time of the built-in lines on this machine: the paper's catenary (the default
 three-span domain), the EN 50318 line, the 55 m line (EA / length droppers with their own mass,
-steady-arm springs), and the 55 m line with support dampers, a hinged steady arm and a generated
-irregularity. Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
+steady-arm springs), the 55 m line with support dampers, a hinged steady arm and a generated
+irregularity, and the twelve-span line of differing spans of examples/ex09_line_frames.py (its
+statics solved whole, its supports travelling from the line's list). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
 per DOF against the paper case's, and the budgets of 1 kHz and 10 kHz loops. The cases run
 interleaved, `--repeats` rounds, and the figures are the medians over rounds (one run, side by
 side: the machine is shared and noisy). Writes docs/benchmarks/line-step-time.md and .json.
@@ -20,7 +21,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(ROOT / "examples"))
 import catenary_rt as crt  # noqa: E402
+from ex09_line_frames import LINE_OF_SPANS  # noqa: E402
 from catenary_rt import _core  # noqa: E402
 from catenary_rt.bench.machine import machine  # noqa: E402
 
@@ -39,6 +42,8 @@ CASES = [
     ("EN 50318:2002 (en50318-2002-moving)", "en50318-2002-moving", {}),
     ("simple 55 m (simple-55m-moving)", "simple-55m-moving", {}),
     ("simple 55 m, dampers, hinged arm, irregularity", "simple-55m-moving", SUPPORTS),
+    ("EN 50318:2002 wires, line of differing spans, bridge, hinged arms, irregularity", "en50318-2002-moving",
+     LINE_OF_SPANS),
 ]
 
 
