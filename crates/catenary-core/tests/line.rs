@@ -315,7 +315,7 @@ fn a_line_of_identical_spans_is_the_repeated_span() {
     let repeated = catenary_core::scenario::builtin::load("en50318-2002").unwrap();
     let mut listed = repeated.clone();
     listed.catenary.spans = None;
-    listed.catenary.line = Some(catenary_core::scenario::Line { spans: vec![Default::default(); 10] });
+    listed.catenary.line = Some(catenary_core::scenario::Line { spans: vec![Default::default(); 10], repeat: false });
     let listed = Scenario::from_toml(&listed.to_toml()).unwrap();
     let (a, b) = (RestingModel::build(&repeated).unwrap(), RestingModel::build(&listed).unwrap());
     let worst = a.statics().displacement.iter().zip(&b.statics().displacement).map(|(x, y)| (x - y).abs());
@@ -328,4 +328,45 @@ fn a_line_of_identical_spans_is_the_repeated_span() {
     for (x, y) in ea.elasticity.iter().zip(&eb.elasticity) {
         assert!((x - y).abs() < 1e-12 * ea.maximum(), "{x} {y}");
     }
+}
+
+/// `repeat = true`: the moving frame loops the six spans endlessly. Against a resting section of
+/// three copies: the static heights of its middle copy, and a prescribed force's contact point.
+#[test]
+fn a_repeated_line_loops_in_the_moving_frame() {
+    let mut looped = bridge_line("moving", 0.25);
+    looped.catenary.line.as_mut().unwrap().repeat = true;
+    let set = |s: &Scenario, o: &[(&str, &str)]| {
+        let o: Vec<(String, String)> = o.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Scenario::from_toml_with_overrides(&s.to_toml(), &o).unwrap()
+    };
+    // Any length of run: 20 s at 50 m/s is three times round the 327 m pattern.
+    assert!(
+        Scenario::from_toml_with_overrides(&looped.to_toml(), &[("integrator.duration".into(), "20.0".into())]).is_ok()
+    );
+    let mut tripled = bridge_line("resting", 0.25);
+    let line = tripled.catenary.line.as_mut().unwrap();
+    line.spans = (0..3).flat_map(|_| line.spans.clone()).collect();
+    let resting = RestingModel::build(&tripled).unwrap();
+    let moving = MovingModel::build(&looped).unwrap();
+    let s = resting.structure();
+    // The middle copy's statics (two copies' masts away from the anchors) and the periodic ones
+    // differ by the anchors' reach through six masts: seen 1e-15 m; bound 1e-6 m.
+    let mut worst = 0.0_f64;
+    for k in 0..=654 {
+        let x = 327.0 + 0.5 * k as f64;
+        let here = s.mesh.displacement_at(s.mesh.locate(x), Wire::Contact).dot(&resting.statics().displacement);
+        for copy in [-1.0, 0.0, 5.0] {
+            worst = worst.max((moving.static_contact_height(x + copy * 327.0) - here).abs());
+        }
+    }
+    assert!(worst < 1e-6, "static heights differ by {worst:e} m");
+    let start = [("load.start_position", "427.0"), ("integrator.duration", "1.2")];
+    let a = contact_displacement(&set(&tripled, &start));
+    let b = contact_displacement(&set(&looped, &start));
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let difference: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+    let relative = rms(&difference) / rms(&a);
+    eprintln!("repeated line, moving against resting: {:.2} % RMS; statics {worst:.1e} m", 100.0 * relative);
+    assert!(relative < 0.02, "{:.2} % RMS", 100.0 * relative);
 }

@@ -5,14 +5,15 @@
 //!   Two spans of catenary on either side make the central span periodic to round-off (the masts
 //!   decouple the spans; measured: dropper forces of spans 2 and 3 of seven differ < 1e-9).
 //! - A `[catenary.line]` is solved once as a whole, on its own resting-frame mesh, anchors,
-//!   hard spots and all (docs/theory.md section 2, lines of differing spans).
+//!   hard spots and all (docs/theory.md section 2, lines of differing spans); a repeated one
+//!   (`repeat = true`) is periodic like the repeated span, its central copy of five.
 
 use crate::error::ModelError;
 use crate::mesh::{Mesh, Wire};
 use crate::scenario::Catenary;
 use crate::statics::{static_line, StaticSolution};
 
-/// Spans of the auxiliary section of the periodic line, and the one used.
+/// Spans (copies of a repeated line) of the auxiliary section of the periodic line, and the one used.
 const SECTION_SPANS: usize = 5;
 const CENTRAL_SPAN: usize = 2;
 
@@ -38,8 +39,10 @@ pub struct LineStatics {
 impl LineStatics {
     /// The statics of `catenary`: its `line` as a whole, or one period of its identical spans.
     pub fn solve(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
-        if catenary.line.is_some() {
-            return Self::whole_line(catenary, target_element_length, gravity);
+        match &catenary.line {
+            Some(line) if line.repeat => return Self::repeated_line(catenary, target_element_length, gravity),
+            Some(_) => return Self::whole_line(catenary, target_element_length, gravity),
+            None => {}
         }
         let mut section = catenary.clone();
         section.spans = Some(SECTION_SPANS);
@@ -47,34 +50,56 @@ impl LineStatics {
         let mesh = crate::resting::RestingModel::section_mesh(&section, target_element_length);
         let (structure, _, solution) = static_line(&section, mesh, gravity)?;
         let n = section.droppers.positions.len();
-        let span = CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n;
-        Ok(LineStatics {
-            period: Some(l),
-            origin: CENTRAL_SPAN as f64 * l,
-            linear_force: solution.dropper_linear_force[span.clone()].to_vec(),
-            force: solution.dropper_force[span.clone()].to_vec(),
-            slack: solution.dropper_slack[span.clone()].to_vec(),
-            unstretched_length: solution.unstretched_length[span.clone()].to_vec(),
-            stiffness: solution.dropper_stiffness[span].to_vec(),
-            mesh: structure.mesh,
+        Ok(Self::of(
+            Some(l),
+            CENTRAL_SPAN as f64 * l,
+            structure.mesh,
             solution,
-        })
+            CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n,
+        ))
+    }
+
+    /// The statics on `mesh` with the per-dropper data of the droppers `droppers` of `solution`.
+    fn of(
+        period: Option<f64>,
+        origin: f64,
+        mesh: Mesh,
+        solution: StaticSolution,
+        droppers: std::ops::Range<usize>,
+    ) -> Self {
+        LineStatics {
+            period,
+            origin,
+            linear_force: solution.dropper_linear_force[droppers.clone()].to_vec(),
+            force: solution.dropper_force[droppers.clone()].to_vec(),
+            slack: solution.dropper_slack[droppers.clone()].to_vec(),
+            unstretched_length: solution.unstretched_length[droppers.clone()].to_vec(),
+            stiffness: solution.dropper_stiffness[droppers].to_vec(),
+            mesh,
+            solution,
+        }
+    }
+
+    /// A repeated line: its central copy of five, periodic to round-off like the repeated span.
+    fn repeated_line(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
+        let mut section = catenary.clone();
+        let line = section.line.as_mut().expect("a line");
+        let pattern = std::mem::take(&mut line.spans);
+        line.repeat = false;
+        line.spans = (0..SECTION_SPANS).flat_map(|_| pattern.iter().cloned()).collect();
+        let period = catenary.length();
+        let mesh = crate::resting::RestingModel::section_mesh(&section, target_element_length);
+        let (structure, _, solution) = static_line(&section, mesh, gravity)?;
+        let n = solution.dropper_force.len() / SECTION_SPANS;
+        let origin = structure.mast_positions[CENTRAL_SPAN * pattern.len()];
+        Ok(Self::of(Some(period), origin, structure.mesh, solution, CENTRAL_SPAN * n..(CENTRAL_SPAN + 1) * n))
     }
 
     fn whole_line(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
         let mesh = crate::resting::RestingModel::section_mesh(catenary, target_element_length);
         let (structure, _, solution) = static_line(catenary, mesh, gravity)?;
-        Ok(LineStatics {
-            period: None,
-            origin: 0.0,
-            linear_force: solution.dropper_linear_force.clone(),
-            force: solution.dropper_force.clone(),
-            slack: solution.dropper_slack.clone(),
-            unstretched_length: solution.unstretched_length.clone(),
-            stiffness: solution.dropper_stiffness.clone(),
-            mesh: structure.mesh,
-            solution,
-        })
+        let n = solution.dropper_force.len();
+        Ok(Self::of(None, 0.0, structure.mesh, solution, 0..n))
     }
 
     /// Static displacement of `wire` at line position x (m).

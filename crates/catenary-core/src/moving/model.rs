@@ -20,6 +20,18 @@ use crate::scenario::{EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
 use crate::supports::{pattern_with_dropper_masses, with_dropper_masses, PatternEntry};
 
+/// The entry of the sorted `points` nearest x.
+fn nearest(points: &[f64], x: f64) -> f64 {
+    let k = points.partition_point(|&m| m < x);
+    let after = points.get(k).copied().unwrap_or(f64::INFINITY);
+    let before = k.checked_sub(1).map_or(f64::NEG_INFINITY, |j| points[j]);
+    if after - x < x - before {
+        after
+    } else {
+        before
+    }
+}
+
 /// Everything fixed during a moving-frame run.
 #[derive(Clone, Debug)]
 pub struct MovingModel {
@@ -181,10 +193,12 @@ impl MovingModel {
             None => {
                 (pattern_with_dropper_masses(cat, &statics.unstretched_length), cat.droppers.positions.clone(), vec![])
             }
-            Some(_) => {
+            Some(line) => {
                 let layout = LineLayout::of(cat);
+                // A repeated line's last support is the next copy's first: placed once.
+                let sites = layout.sites.iter().filter(|e| !line.repeat || e.offset < layout.length).copied().collect();
                 (
-                    with_dropper_masses(cat, layout.sites.clone(), &statics.unstretched_length),
+                    with_dropper_masses(cat, sites, &statics.unstretched_length),
                     layout.droppers.iter().map(|d| d.position).collect(),
                     layout.supports.iter().map(|s| s.position).collect(),
                 )
@@ -268,18 +282,14 @@ impl MovingModel {
 
     /// The mast nearest line position x (m).
     pub fn nearest_mast(&self, x: f64) -> f64 {
-        match self.period {
-            Some(l) => (x / l).round() * l,
-            None => {
-                let k = self.mast_positions.partition_point(|&m| m < x);
-                let after = self.mast_positions.get(k).copied().unwrap_or(f64::INFINITY);
-                let before = k.checked_sub(1).map_or(f64::NEG_INFINITY, |j| self.mast_positions[j]);
-                if after - x < x - before {
-                    after
-                } else {
-                    before
-                }
+        match (self.period, self.mast_positions.is_empty()) {
+            (Some(l), true) => (x / l).round() * l,
+            // A repeated line: its masts in the period x lies in (the period's last is the next's first).
+            (Some(l), false) => {
+                let base = (x / l).floor() * l;
+                base + nearest(&self.mast_positions, x - base)
             }
+            (None, _) => nearest(&self.mast_positions, x),
         }
     }
 

@@ -131,7 +131,7 @@ impl Simulation for MovingSimulation {
             dof: m.dof_count(),
             time_step: m.stepping.time_step,
             node_positions: m.mesh.nodes.clone(),
-            mast_positions: if m.period.is_some() { vec![0.0] } else { m.mast_positions.clone() },
+            mast_positions: if m.mast_positions.is_empty() { vec![0.0] } else { m.mast_positions.clone() },
             dropper_positions: m.dropper_positions.clone(),
             dropper_unstretched_length: m.statics.unstretched_length.clone(),
             static_dropper_force: m.statics.force.clone(),

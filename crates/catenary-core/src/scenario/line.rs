@@ -13,6 +13,11 @@ pub struct Line {
     /// The spans from the line's first support on, (n_spans).
     #[schemars(extend("x-range" = "1 ..= 10000 spans"))]
     pub spans: Vec<LineSpan>,
+    /// In the moving frame, repeat the spans endlessly as a periodic pattern (a line that loops,
+    /// for runs of any length); otherwise the domain travels the line once, end to end. The
+    /// resting frame simulates the spans once. Default false.
+    #[serde(default)]
+    pub repeat: bool,
 }
 
 /// One span: its length, the heights at its first support, its droppers.

@@ -131,9 +131,20 @@ fn count(key: &str, values: usize, droppers: usize) -> Check {
     Ok(())
 }
 
-/// A moving-frame domain travels along the line: it must be on the line from start to end.
+/// A moving-frame domain travels along the line: it must be on the line from start to end, unless
+/// the line repeats (then hard spots, which are not periodic, are not yet supported on it).
 fn moving_run(s: &Scenario) -> Check {
     let (Frame::Moving, Some(m)) = (s.frame, &s.moving_frame) else { return Ok(()) };
+    if s.catenary.line.as_ref().is_some_and(|l| l.repeat) {
+        if s.catenary.irregularity.as_ref().is_some_and(|i| !i.hard_spots.is_empty()) {
+            return Err(ScenarioError::inconsistent(
+                "catenary.irregularity.hard_spots",
+                "not yet on a repeated line in the moving frame (catenary.line.repeat = true): its statics are \
+                 periodic, a hard spot is not; run the line once (repeat = false) or in the resting frame",
+            ));
+        }
+        return Ok(());
+    }
     let length = s.catenary.length();
     let half = 0.5 * m.domain_length();
     let p = s.load.start_position;
