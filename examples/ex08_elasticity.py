@@ -21,13 +21,11 @@ PAGE = _generated.DOCS / "lines.md"
 BLOCK = ("ex08_elasticity.py", "elasticity table")
 #: The lines of the table: built-in scenario and the force they are evaluated with (N).
 LINES = {"paper-linear": 100.0, "en50318-2002-moving": 120.0, "simple-55m-moving": 120.0}
-#: The stitched line (examples/scenarios), evaluated under 120 N with and without its stitch wires.
-STITCHED = Path(__file__).with_name("scenarios") / "re330-like-stitched.toml"
 
 
 def stitched_lines() -> dict[str, crt.Scenario]:
-    """The Re330-like line as given, and the same line with its droppers on the messenger."""
-    line = crt.Scenario.load(STITCHED)
+    """The Re330-like preset as given, and the same line with its droppers on the messenger."""
+    line = crt.Scenario.builtin("re330-stitched")
     return {"Re330-like, 18 m stitch wires": line,
             "Re330-like, no stitch wires": line.with_overrides({"catenary.stitch_wire": None})}
 

@@ -64,40 +64,13 @@ LINES = {
     "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0), {}),
     "line of differing spans, low bridge, hinged arms, 5 mm irregularity":
         ("en50318-2002", "en50318-2002-moving", (294.0, 420.0), LINE_OF_SPANS),
+    "Re330-like, 18 m stitch wires (65 m)": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0), {}),
+    "Re330-like, no stitch wires": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0),
+                                    {"catenary.stitch_wire": None}),
 }
-#: The Re330-like stitched line (examples/scenarios) with the EN 50318 pantograph at 300 km/h over
-#: its central spans 5 and 6, resting frame only (the moving frame does not carry stitch wires yet),
-#: with and without its stitch wires.
-STITCHED = Path(__file__).with_name("scenarios") / "re330-like-stitched.toml"
-STITCHED_WINDOW = (260.0, 390.0)
-STITCHED_BLOCK = ("ex09_line_frames.py", "stitched table")
-
-
-def stitched_runs() -> dict:
-    """{variant: (DOF, statistics)} of the stitched line with and without its stitch wires."""
-    import tomllib
-
-    pantograph = tomllib.loads(crt.Scenario.builtin("en50318-2002").toml)["pantograph"]
-    run = {"load.force": None, "pantograph": pantograph, "load.speed": 83.33333333333333,
-           "integrator.duration": 5.04, "integrator.scheme": "generalized_alpha", "integrator.spectral_radius": 0.8}
-    out = {}
-    for variant, extra in (("18 m stitch wires", {}), ("no stitch wires", {"catenary.stitch_wire": None})):
-        scenario = crt.Scenario.load(STITCHED).with_overrides({**run, **extra})
-        result = crt.simulate(scenario, progress=False)
-        out[variant] = (int(result.statistics["dof"]), crt.contact_statistics(result, STITCHED_WINDOW).as_dict())
-    return out
-
-
-def stitched_markdown(rows: dict) -> str:
-    lines = ["| Re330-like line | DOF | mean (N) | σ (N) | max (N) | min (N) |", "|---|---|---|---|---|---|"]
-    for variant, (dof, s) in rows.items():
-        lines.append(f"| {variant} | {dof} | {s['mean_contact_force_N']:.1f} | {s['standard_deviation_N']:.2f} "
-                     f"| {s['actual_maximum_N']:.1f} | {s['actual_minimum_N']:.1f} |")
-    return "\n".join(lines)
-
-
 #: The lines whose convergence is shown.
-CONVERGED = ("simple 55 m", "line of differing spans, low bridge, hinged arms, 5 mm irregularity")
+CONVERGED = ("simple 55 m", "line of differing spans, low bridge, hinged arms, 5 mm irregularity",
+             "Re330-like, 18 m stitch wires (65 m)")
 
 
 def run(name: str, window: tuple[float, float], overrides: dict | None = None) -> tuple[crt.Result, dict]:
@@ -184,14 +157,10 @@ def main(figure_dir: Path = FIGURES, write: bool = False) -> dict:
     refinement = convergence()
     refined_table = convergence_markdown(refinement)
     print(refined_table)
-    stitched = stitched_runs()
-    stitched_table = stitched_markdown(stitched)
-    print(stitched_table)
     if write:
         _generated.write(PAGE, *BLOCK, table)
         _generated.write(PAGE, *CONVERGENCE_BLOCK, refined_table)
-        _generated.write(PAGE, *STITCHED_BLOCK, stitched_table)
-    return {"frames": rows, "convergence": refinement, "stitched": stitched}
+    return {"frames": rows, "convergence": refinement}
 
 
 if __name__ == "__main__":

@@ -163,11 +163,10 @@ def test_ex09_line_frames_matches_the_page(tmp_path):
                       lambda cell, value: 0.2 if "%" in cell else 0.11)
     assert_same_table(ex09.convergence_markdown(out["convergence"]),
                       _generated.published(ex09.PAGE, *ex09.CONVERGENCE_BLOCK), lambda cell, value: 0.11)
-    assert_same_table(ex09.stitched_markdown(out["stitched"]),
-                      _generated.published(ex09.PAGE, *ex09.STITCHED_BLOCK), lambda cell, value: 0.11)
     # Stitch wires even the elasticity, and with it the contact force: sigma falls.
-    (_, with_stitch), (_, without) = out["stitched"]["18 m stitch wires"], out["stitched"]["no stitch wires"]
-    assert with_stitch["standard_deviation_N"] < 0.95 * without["standard_deviation_N"]
+    (_, stitched) = rows["Re330-like, 18 m stitch wires (65 m)"]["resting"]
+    (_, plain) = rows["Re330-like, no stitch wires"]["resting"]
+    assert stitched["standard_deviation_N"] < 0.95 * plain["standard_deviation_N"]
     # The bars for a line in both frames: mean within 2 N, sigma within 5 %.
     for frames in rows.values():
         (_, resting), (_, moving) = frames["resting"], frames["moving"]

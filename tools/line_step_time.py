@@ -1,8 +1,9 @@
 """Moving-frame step time of the built-in lines on this machine: the paper's catenary (the default
 three-span domain), the EN 50318 line, the 55 m line (EA / length droppers with their own mass,
 steady-arm springs), the 55 m line with support dampers, a hinged steady arm and a generated
-irregularity, and the twelve-span line of differing spans of examples/ex09_line_frames.py (its
-statics solved whole, its supports travelling from the line's list). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
+irregularity, the twelve-span line of differing spans of examples/ex09_line_frames.py (its
+statics solved whole, its supports travelling from the line's list), and the Re330-like stitched
+line with and without its stitch wires (the same domain). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
 per DOF against the paper case's, and the budgets of 1 kHz and 10 kHz loops. The cases run
 interleaved, `--repeats` rounds, and the figures are the medians over rounds (one run, side by
 side: the machine is shared and noisy). Writes docs/benchmarks/line-step-time.md and .json.
@@ -44,6 +45,8 @@ CASES = [
     ("simple 55 m, dampers, hinged arm, irregularity", "simple-55m-moving", SUPPORTS),
     ("EN 50318:2002 wires, line of differing spans, bridge, hinged arms, irregularity", "en50318-2002-moving",
      LINE_OF_SPANS),
+    ("Re330-like, stitched (re330-stitched-moving)", "re330-stitched-moving", {}),
+    ("Re330-like, the same without stitch wires", "re330-stitched-moving", {"catenary.stitch_wire": None}),
 ]
 
 

@@ -197,6 +197,8 @@ impl Structure {
                 SupportKind::Damper { damping, wire } => add_point(&mut s.damping, &s.mesh, x, wire, damping),
                 // Kept apart: they switch (slack).
                 SupportKind::Dropper { .. } => {}
+                // The moving frame's; here the stitch wires are assembled whole (crate::stitch).
+                SupportKind::StitchTie { .. } => {}
             }
         }
         // Anchored ends: both wires pinned at the first and last node.

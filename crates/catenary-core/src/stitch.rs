@@ -103,15 +103,16 @@ impl StitchWires {
     }
 }
 
-/// Stitch wires are in the statics, the elasticity and the resting frame; the moving frame's
-/// travelling domain does not carry their nodes yet: a named error rather than a line without
-/// them.
+/// Stitch wires are in the statics, the elasticity, the resting frame and the moving frame of a
+/// periodic line; on a `[catenary.line]` the moving frame does not carry them yet: a named error
+/// rather than a line without them.
 pub fn dynamics_not_yet(scenario: &crate::Scenario) -> Result<(), crate::ModelError> {
+    let line = scenario.catenary.line.is_some();
     match (scenario.catenary.stitch_wire, scenario.frame) {
-        (Some(_), crate::scenario::Frame::Moving) => Err(crate::ModelError::NotYet {
+        (Some(_), crate::scenario::Frame::Moving) if line => Err(crate::ModelError::NotYet {
             key: "catenary.stitch_wire",
-            reason: "stitch wires are solved in the statics, the elasticity and the resting frame, not yet in the \
-                     moving frame; use frame = \"resting\", or remove the table to run the line without them",
+            reason: "stitch wires travel in the moving frame on a periodic line of identical spans, not yet on a \
+                     [catenary.line]; use frame = \"resting\", or identical spans",
         }),
         _ => Ok(()),
     }

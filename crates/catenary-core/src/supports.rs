@@ -23,6 +23,9 @@ pub enum SupportKind {
     Weight { mass: f64, wire: Wire },
     /// Point damper (N s/m) from `wire` to the ground (a mast's or a steady arm's).
     Damper { damping: f64, wire: Wire },
+    /// A stitch wire's tie to the messenger at a clamp, `tie` of the moving frame's stitch wire
+    /// ([`crate::moving::stitch`]; the resting frame assembles stitch wires whole).
+    StitchTie { tie: usize },
 }
 
 /// A support of the periodic pattern: position within the span (m) and kind.

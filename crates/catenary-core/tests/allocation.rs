@@ -114,16 +114,24 @@ fn a_line_of_differing_spans_travels_without_allocating() {
 fn a_stitched_line_refactors_without_allocating() {
     // Droppers on stitch wires switching under a pressing force: the bordered effective matrix is
     // copied and refactored in place (resting frame).
-    let text = include_str!("../../../examples/scenarios/re330-like-stitched.toml");
-    let o: Vec<(String, String)> = [
-        ("catenary.spans", "4"),
-        ("load.force", "400.0"),
-        ("load.speed", "83.3"),
-        ("load.start_position", "40.0"),
-        ("integrator.duration", "1.5"),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), v.to_string()))
-    .collect();
-    assert_no_allocation(&catenary_core::Scenario::from_toml_with_overrides(text, &o).unwrap());
+    assert_no_allocation(&common::scenarios::paper(
+        "re330-stitched",
+        &[
+            ("catenary.spans", "4"),
+            ("pantograph", ""),
+            ("load.force", "400.0"),
+            ("load.start_position", "40.0"),
+            ("integrator.duration", "1.5"),
+        ],
+    ));
+}
+
+#[test]
+fn stitch_wires_travel_without_allocating() {
+    // Stitch wires entering (a slot cleared for each), their ties and droppers in the low-rank
+    // step, droppers switching under a pressing force (moving frame).
+    assert_no_allocation(&common::scenarios::paper(
+        "re330-stitched-moving",
+        &[("pantograph", ""), ("load.force", "400.0"), ("integrator.duration", "2.0")],
+    ));
 }

@@ -223,18 +223,7 @@ fn a_line_of_differing_spans_meets_the_string_equilibrium() {
     }
 }
 
-/// Contact-point displacement (m) of a run, one per step.
-fn contact_displacement(s: &Scenario) -> Vec<f64> {
-    let mut sim = catenary_core::run::build(s).unwrap();
-    let mut o = catenary_core::simulation::Observation::with_widths(sim.output_widths());
-    let mut out = Vec::new();
-    while sim.step_index() < sim.planned_steps() {
-        sim.step().unwrap();
-        sim.observe(&mut o);
-        out.push(o.contact_point_displacement);
-    }
-    out
-}
+use common::scenarios::contact_displacement;
 
 #[test]
 fn both_frames_travel_the_same_line() {

@@ -341,17 +341,51 @@ fn bad_stitch_wires_are_named_and_the_dynamics_say_not_yet() {
     assert!(format!("{e}").contains("catenary.droppers.positions[0]"), "a dropper at the clamp: {e}");
     let e = err("catenary.stitch_wire.tension", "0.0");
     assert!(format!("{e}").contains("catenary.stitch_wire.tension"), "{e}");
-    // The moving frame does not carry them yet: it says so rather than run the line without.
-    let s = catenary_core::scenario::builtin::load("en50318-2002-moving").unwrap();
-    let mut s = s;
-    s.catenary.stitch_wire = Some(catenary_core::scenario::StitchWire {
-        length: 18.0,
-        tension: 3500.0,
-        mass_per_length: 0.31,
-        clamp_mass: 0.0,
-    });
-    match catenary_core::run::build(&Scenario::from_toml(&s.to_toml()).unwrap()) {
+    // The moving frame does not carry them on a [catenary.line] yet: it says so rather than run
+    // the line without them.
+    let ten = "{ spans = [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}] }";
+    let s = re330("moving", &[("catenary.line", ten)]);
+    match catenary_core::run::build(&s) {
         Ok(_) => panic!("a stitched line ran without its stitch wires"),
         Err(e) => assert!(format!("{e}").contains("catenary.stitch_wire") && format!("{e}").contains("not yet"), "{e}"),
     }
+}
+
+/// The Re330-like stitched preset in one frame, a prescribed 100 N instead of its pantograph,
+/// with overrides (TOML values).
+fn re330(frame: &str, extra: &[(&str, &str)]) -> Scenario {
+    let name = if frame == "moving" { "re330-stitched-moving" } else { "re330-stitched" };
+    let mut o: Vec<(String, String)> = vec![
+        ("pantograph".into(), String::new()),
+        ("load.force".into(), "100.0".into()),
+        ("load.start_position".into(), "260.0".into()),
+        ("integrator.duration".into(), "1.5".into()),
+    ];
+    o.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+    Scenario::from_toml_with_overrides(catenary_core::scenario::builtin::text(name).unwrap(), &o).unwrap()
+}
+
+#[test]
+fn both_frames_carry_the_stitch_wires() {
+    // 100 N at 300 km/h over the Re330-like line's spans 4 and 5 (260 m to 385 m), the same
+    // mesh and step: the moving frame's contact-point displacement within 2 % RMS of the resting
+    // frame's (the bar), and the stitch wires matter: without them the line moves
+    // differently by far more.
+    let run = common::scenarios::contact_displacement;
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let resting = run(&re330("resting", &[]));
+    let moving = run(&re330("moving", &[]));
+    let plain = run(&re330("resting", &[("catenary.stitch_wire", "")]));
+    let differ = |a: &[f64], b: &[f64]| {
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        rms(&d) / rms(a)
+    };
+    let (frames, stitch) = (differ(&resting, &moving), differ(&resting, &plain));
+    eprintln!(
+        "stitched line, moving against resting: {:.2} % RMS; without stitch wires: {:.1} %",
+        100.0 * frames,
+        100.0 * stitch
+    );
+    assert!(frames < 0.02, "{:.2} % RMS", 100.0 * frames);
+    assert!(stitch > 5.0 * frames, "the stitch wires must matter: {stitch} against {frames}");
 }

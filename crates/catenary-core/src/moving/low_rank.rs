@@ -25,6 +25,9 @@ use crate::supports::PatternEntry;
 #[derive(Clone, Copy, Debug)]
 struct Coupling {
     term: SupportTerm,
+    /// Its entry on a stitch-wire node (a tie, a dropper hanging there): (slot, node). u and v
+    /// share it (the terms are symmetric there).
+    stitch: Option<(usize, usize)>,
     /// Nodes of the load u.
     first_node: usize,
     last_node: usize,
@@ -53,6 +56,33 @@ pub struct LowRank {
     /// s of the current set (slack droppers 0), and the small right-hand side, (capacity).
     scale: Vec<f64>,
     small: Vec<f64>,
+    /// The stitch wires' slots, when the line has them: their part of S0.
+    stitch: Option<StitchBlock>,
+}
+
+/// The stitch-wire slots' part of the constant matrix: per slot `cm M_s + ck K_s`, its LU and its
+/// inverse (a coupling's Z column on its slot is a column of it).
+#[derive(Clone, Debug)]
+pub struct StitchBlock {
+    pub wire_dofs: usize,
+    pub nodes: usize,
+    pub slots: usize,
+    pub lu: BandedLu,
+    /// Column-major, nodes x nodes.
+    pub inverse: Vec<f64>,
+    /// The stitch wire's length (m): couplings this far apart interact through it.
+    pub length: f64,
+    /// The same in nodes of the domain's mesh, rounded up, plus one.
+    pub reach_nodes: usize,
+}
+
+impl StitchBlock {
+    /// (slot, node) of a DOF of the slots.
+    #[inline]
+    fn locate(&self, dof: usize) -> (usize, usize) {
+        let r = dof - self.wire_dofs;
+        (r / self.nodes, r % self.nodes)
+    }
 }
 
 impl LowRank {
@@ -67,12 +97,15 @@ impl LowRank {
         hard_spots: &[(f64, f64)],
         period: Option<f64>,
         element_length: f64,
+        stitch: Option<StitchBlock>,
     ) -> Self {
         let halo = base.halo();
         let window = DOFS_PER_NODE * (halo.behind + halo.ahead + 2);
         // Couplings interact when their loads are within the larger reach + 1 nodes: count the
         // pattern's entries within that distance of each other, over as many spans as it covers.
         let reach = (halo.behind.max(halo.ahead) as f64 + 2.0) * element_length;
+        // A stitch wire's couplings interact through its nodes over its whole length.
+        let reach = stitch.as_ref().map_or(reach, |s| reach.max(s.length + 2.0 * element_length));
         let mut positions: Vec<f64> = match period {
             Some(l) => {
                 let spans = (reach / l).ceil() as i64 + 2;
@@ -101,6 +134,7 @@ impl LowRank {
             interaction,
             scale: vec![0.0; size],
             small: vec![0.0; size],
+            stitch,
         }
     }
 
@@ -109,16 +143,36 @@ impl LowRank {
         &self.base
     }
 
+    /// The supports' terms in position order (so that V^T Z is banded), each with its entry on a
+    /// stitch-wire node taken off u and v.
+    fn collect(&mut self, supports: &Travelling, coefficients: (f64, f64, f64)) {
+        self.couplings.clear();
+        let couplings = &mut self.couplings;
+        let stitch = &self.stitch;
+        supports.for_each_term(coefficients, |mut t| {
+            // A stitch-wire node's entry comes off u and v (the Z column's slot part is a column
+            // of the slot's inverse); the rest is the wires' local term.
+            let mut on_stitch = None;
+            if let Some(st) = stitch {
+                for g in [&mut t.u, &mut t.v] {
+                    if let Some(k) = (0..g.len).find(|&k| g.dofs[k] >= st.wire_dofs) {
+                        on_stitch = Some((st.locate(g.dofs[k]), g.coef[k]));
+                        g.dofs[k] = g.dofs[g.len - 1];
+                        g.coef[k] = g.coef[g.len - 1];
+                        g.len -= 1;
+                    }
+                }
+            }
+            let (first_node, last_node) = t.u.node_range();
+            let stitch = on_stitch.map(|(at, _)| at);
+            couplings.push(Coupling { term: t, stitch, first_node, last_node, start: 0, end: 0 });
+        });
+    }
+
     /// Takes the supports now in the domain (effective coefficients `cm, cc, ck` of M, C, K):
     /// their local solutions and mutual interactions. Allocates nothing.
     pub fn set_supports(&mut self, supports: &Travelling, coefficients: (f64, f64, f64)) -> Result<(), BandExceeded> {
-        self.couplings.clear();
-        // In position order, so that V^T Z is banded.
-        let couplings = &mut self.couplings;
-        supports.for_each_term(coefficients, |t| {
-            let (first_node, last_node) = t.u.node_range();
-            couplings.push(Coupling { term: t, first_node, last_node, start: 0, end: 0 });
-        });
+        self.collect(supports, coefficients);
         let m = self.couplings.len();
         // More supports than the pool holds (not possible with the travelling capacities, but
         // then the columns would be missing): the refactorisation takes the step.
@@ -148,12 +202,15 @@ impl LowRank {
             }
         }
         let reach = self.base.halo().behind.max(self.base.halo().ahead) + 1;
+        let reach = self.stitch.as_ref().map_or(reach, |st| reach.max(st.reach_nodes));
         for l in 0..m {
             let cl = self.couplings[l];
             // Couplings farther apart than the band must be out of reach of each other (then so
             // are all farther ones: the order is by node).
             for far in [l.checked_sub(band + 1), Some(l + band + 1).filter(|&j| j < m)].into_iter().flatten() {
-                if self.couplings[far].first_node.abs_diff(cl.first_node) <= reach {
+                let same_stitch =
+                    cl.stitch.is_some() && self.couplings[far].stitch.map(|s| s.0) == cl.stitch.map(|s| s.0);
+                if self.couplings[far].first_node.abs_diff(cl.first_node) <= reach || same_stitch {
                     return Err(BandExceeded);
                 }
             }
@@ -161,10 +218,16 @@ impl LowRank {
             let (lo, hi) = (DOFS_PER_NODE * cl.start, DOFS_PER_NODE * cl.end);
             for j in l.saturating_sub(band)..(l + band + 1).min(m) {
                 let cj = &self.couplings[j];
+                // Through a stitch wire's slot: v_j's node entry (1) on z_l's slot column (1).
+                let through = match (&self.stitch, cj.stitch, cl.stitch) {
+                    (Some(st), Some((sj, kj)), Some((sl, kl))) if sj == sl => st.inverse[kl * st.nodes + kj],
+                    _ => 0.0,
+                };
                 if cj.last_node < cl.start || cj.first_node >= cl.end {
+                    self.interaction.set(j, l, through);
                     continue;
                 }
-                let mut e = 0.0;
+                let mut e = through;
                 for k in 0..cj.term.v.len {
                     let d = cj.term.v.dofs[k];
                     if d >= lo && d < hi {
@@ -202,7 +265,16 @@ impl LowRank {
 
     /// Solves `S x = rhs` in place with the supports and slack set last factored.
     pub fn solve(&mut self, rhs: &mut [f64]) {
-        self.base.solve_in_place(rhs);
+        match &self.stitch {
+            None => self.base.solve_in_place(rhs),
+            Some(st) => {
+                let (wires, slots) = rhs.split_at_mut(st.wire_dofs);
+                self.base.solve_in_place(wires);
+                for slot in slots.chunks_mut(st.nodes) {
+                    st.lu.solve_in_place(slot);
+                }
+            }
+        }
         self.correct(rhs);
     }
 
@@ -211,7 +283,12 @@ impl LowRank {
     fn correct(&mut self, x: &mut [f64]) -> (usize, usize) {
         let m = self.couplings.len();
         for (j, c) in self.couplings.iter().enumerate() {
-            self.small[j] = c.term.v.dot(x);
+            // v . x, with its stitch-wire node's entry (1) where it has one.
+            let node = match (&self.stitch, c.stitch) {
+                (Some(st), Some((slot, k))) => x[st.wire_dofs + slot * st.nodes + k],
+                _ => 0.0,
+            };
+            self.small[j] = c.term.v.dot(x) + node;
         }
         self.small[m..].fill(0.0);
         self.capacitance_lu.solve_in_place(&mut self.small);
@@ -228,6 +305,15 @@ impl LowRank {
             }
             lo = lo.min(c.start);
             hi = hi.max(c.end);
+            if let (Some(st), Some((slot, k))) = (&self.stitch, c.stitch) {
+                // The Z column's slot part: column k of the slot's inverse; reported as every
+                // node to the end (the slots follow the wires).
+                let base = st.wire_dofs + slot * st.nodes;
+                for (xi, inv) in x[base..base + st.nodes].iter_mut().zip(&st.inverse[k * st.nodes..]) {
+                    *xi -= a * inv;
+                }
+                hi = usize::MAX;
+            }
         }
         if lo > hi {
             (0, 0)
@@ -252,6 +338,9 @@ impl LocalSolve for LowRank {
         let (lo, hi) = self.correct(x);
         if lo == hi {
             return (DOFS_PER_NODE * start, DOFS_PER_NODE * end);
+        }
+        if hi == usize::MAX {
+            return (DOFS_PER_NODE * start.min(lo), x.len());
         }
         (DOFS_PER_NODE * start.min(lo), DOFS_PER_NODE * end.max(hi))
     }

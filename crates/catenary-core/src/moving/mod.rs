@@ -22,6 +22,7 @@ pub mod model;
 mod observe;
 pub mod sponge;
 mod step;
+pub mod stitch;
 pub mod travelling;
 
 pub use model::MovingModel;
@@ -101,9 +102,11 @@ impl MovingSimulation {
         for pm in &supports.masses {
             mass.add_outer(pm.g.dofs(), pm.g.coefs(), pm.g.dofs(), pm.g.coefs(), pm.mass);
         }
+        // The stitch-wire slots carry no load at rest: their acceleration is zero.
+        let wires = model.mesh.dof_count();
         BandedLu::factor(&mass)
             .map_err(|source| ModelError::Factor { matrix: "mass matrix", source })?
-            .solve_in_place(&mut a0);
+            .solve_in_place(&mut a0[..wires]);
         let work = Workspace {
             buffers: StepBuffers::new(n, supports.dropper_capacity(), contacts),
             lu: BlockLu::with_shape_of(&model.effective_base),
@@ -116,6 +119,7 @@ impl MovingSimulation {
                     &supports.hard_spots,
                     model.period,
                     model.mesh.element_length(0),
+                    model.stitch_block(),
                 )
             }),
         };
@@ -197,7 +201,7 @@ mod tests {
             narrow.supports.springs.capacity() + narrow.supports.masses.capacity() + narrow.supports.dropper_capacity();
         let factors = narrow.model.wire_factors.clone().unwrap();
         let h = narrow.model.mesh.element_length(0);
-        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], Some(s.catenary.span_length), h));
+        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], Some(s.catenary.span_length), h, None));
         let mut refactor = MovingSimulation::from_scenario(&s).unwrap();
         refactor.set_solver(MovingSolver::Refactor);
         while !narrow.finished() {

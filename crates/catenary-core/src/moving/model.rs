@@ -5,6 +5,7 @@
 use super::hard_spots::HardSpots;
 use super::line_statics::LineStatics;
 use super::sponge::SpongeDamping;
+use super::stitch::MovingStitch;
 use super::travelling::Travelling;
 use crate::assemble::beam_matrices;
 use crate::divergence::PhysicalBounds;
@@ -58,6 +59,8 @@ pub struct MovingModel {
     pub(crate) mast_positions: Vec<f64>,
     /// Span length L (m): the periodic line's, or the line's default span.
     pub(crate) span_length: f64,
+    /// The stitch wire's length (m; 0 without one).
+    pub(crate) stitch_length: f64,
     /// Dropper stiffness kd per dropper of a span (N/m), and whether droppers carry tension only.
     pub(crate) dropper_stiffness: Vec<f64>,
     pub(crate) compression_ratio: Vec<Option<f64>>,
@@ -82,6 +85,8 @@ pub struct MovingModel {
     pub(crate) irregularity: Option<HeightDeviation>,
     /// The line's hard spots: masses that travel, and their static sags.
     pub(crate) hard_spots: HardSpots,
+    /// The line's stitch wire and the slots its copies travel in, if it has one.
+    pub(crate) stitch: Option<MovingStitch>,
 }
 
 impl MovingModel {
@@ -140,7 +145,9 @@ impl MovingModel {
         let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
         let (irregularity, hard_spots) = Self::irregularities(scenario, &mesh)?;
         let (pattern, dropper_positions, mast_positions) = Self::supports(cat, &statics);
+        let (stitch, pattern) = Self::stitch(scenario, mesh.dof_count(), pattern);
         Ok(MovingModel {
+            stitch,
             hard_spots,
             irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.force),
@@ -155,6 +162,7 @@ impl MovingModel {
             load: LoadPath::of(scenario),
             period: statics.period,
             span_length: cat.span_length,
+            stitch_length: cat.stitch_wire.map_or(0.0, |w| w.length),
             pattern,
             dropper_positions,
             mast_positions,
@@ -167,6 +175,44 @@ impl MovingModel {
             wire_factors,
             products,
             contact_point,
+        })
+    }
+
+    /// The periodic line's stitch wire in slots enough for the domain (a stitch wire's couplings
+    /// span its length beyond its support's span: three more than the spans in the domain).
+    /// Returns it and the support `pattern` with its ties (and the droppers' upper clamps on it).
+    fn stitch(
+        scenario: &Scenario,
+        wire_dofs: usize,
+        pattern: Vec<PatternEntry>,
+    ) -> (Option<MovingStitch>, Vec<PatternEntry>) {
+        let cat = &scenario.catenary;
+        if cat.stitch_wire.is_none() {
+            return (None, pattern);
+        }
+        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let mut section = cat.clone();
+        section.spans = Some(5);
+        let mesh = crate::resting::RestingModel::section_mesh(&section, scenario.mesh.target_element_length);
+        let slots = (spec.domain_length() / cat.span_length).ceil() as usize + 3;
+        let mut stitch = MovingStitch::build(cat, &section, &mesh, wire_dofs, slots).expect("a stitch wire");
+        let pattern = stitch.adapt_pattern(pattern);
+        (Some(stitch), pattern)
+    }
+
+    /// The stitch-wire slots' part of the low-rank solver's constant matrix.
+    pub(crate) fn stitch_block(&self) -> Option<super::low_rank::StitchBlock> {
+        let st = self.stitch.as_ref()?;
+        let (cm, _, ck) = self.stepping.scheme.effective_coefficients(self.stepping.time_step);
+        let length = self.stitch_length;
+        Some(super::low_rank::StitchBlock {
+            wire_dofs: st.wire_dofs,
+            nodes: st.nodes,
+            slots: st.slots,
+            lu: st.block(cm, ck).expect("a string with positive lumped masses factors"),
+            inverse: st.block_inverse(cm, ck).expect("a string with positive lumped masses factors"),
+            length,
+            reach_nodes: (length / self.mesh.element_length(0)).ceil() as usize + 2,
         })
     }
 
@@ -216,8 +262,9 @@ impl MovingModel {
         Ok((irregularity, hard_spots))
     }
 
+    /// The wires' DOFs, then the stitch-wire slots' nodes.
     pub fn dof_count(&self) -> usize {
-        self.mesh.dof_count()
+        self.mesh.dof_count() + self.stitch.as_ref().map_or(0, |s| s.dof_count())
     }
     /// The domain's mesh (zeta, m).
     pub fn mesh(&self) -> &Mesh {
@@ -316,6 +363,7 @@ impl MovingModel {
             self.hard_spots.spots.clone(),
             self.hard_spots.dropper_force_change.clone(),
         )
+        .with_stitch(self.stitch.clone())
     }
 
     pub(crate) fn zero_constrained(&self, f: &mut [f64]) {

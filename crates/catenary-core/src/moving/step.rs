@@ -65,7 +65,13 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     let weight = s.new_force_weight();
     st.dynamics.history.set_old(s, &mut w.known);
     m.contact_point.scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
-    m.products.internal_force_from(&m.damping, &m.stiffness, &w.known, &w.u_pred, &w.v_pred, weight, &mut w.rhs_base);
+    let wires = m.mesh.dof_count();
+    let (known, u, v) = (&w.known[..wires], &w.u_pred[..wires], &w.v_pred[..wires]);
+    m.products.internal_force_from(&m.damping, &m.stiffness, known, u, v, weight, &mut w.rhs_base[..wires]);
+    if let Some(stitch) = &m.stitch {
+        w.rhs_base[wires..].copy_from_slice(&w.known[wires..]);
+        stitch.sub_string_force(&w.u_pred, weight, &mut w.rhs_base);
+    }
     for sp in &supports.springs {
         sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
     }
@@ -80,6 +86,30 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     }
 }
 
+/// A stitch wire entering takes a slot at rest (the line ahead of the domain is): its DOFs cleared.
+fn clear_entered_stitch_slots(m: &MovingModel, supports: &Travelling, st: &mut MovingState) {
+    if let Some(stitch) = &m.stitch {
+        for &slot in &supports.entered {
+            let first = stitch.wire_dofs + slot * stitch.nodes;
+            st.dynamics.clear(first..first + stitch.nodes);
+        }
+    }
+}
+
+/// The refactorisation does not carry stitch wires: a step the low-rank form cannot take is an error.
+fn stitch_wires_need_low_rank(m: &MovingModel, ready: bool, step: u64, time: f64) -> Result<(), StepError> {
+    if m.stitch.is_some() && !ready {
+        return Err(StepError::Diverged {
+            step,
+            time,
+            reason: "the supports exceed the low-rank solver's band, and the refactorisation does not carry stitch \
+                     wires"
+                .into(),
+        });
+    }
+    Ok(())
+}
+
 impl MovingSimulation {
     /// Advances one time step. Allocates nothing.
     pub fn step(&mut self) -> Result<(), StepError> {
@@ -91,12 +121,14 @@ impl MovingSimulation {
         let t_new = step as f64 * dt;
         let supports = &mut self.supports;
         supports.update(&m.mesh, t_new, &mut st.ring);
+        clear_entered_stitch_slots(m, supports, st);
         let coefficients = s.effective_coefficients(dt);
         let low_rank_ready = self.solver == MovingSolver::LowRank
             && low_rank.as_mut().is_some_and(|lr| lr.set_supports(supports, coefficients).is_ok());
         if self.solver == MovingSolver::LowRank && !low_rank_ready {
             st.low_rank_fallbacks += 1;
         }
+        stitch_wires_need_low_rank(m, low_rank_ready, step, t_new)?;
         let supports = &self.supports;
         st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, m.pantograph_model.as_ref());
         right_hand_side(m, supports, st, w);
@@ -125,7 +157,11 @@ impl MovingSimulation {
         solve_step(&cx, w, &mut solver, laws, pantographs, &mut st.dynamics.statistics)?;
         // M(t') a' with the travelling point masses at their new positions.
         let mass_product = |a: &[f64], ma: &mut [f64]| {
-            m.products.mass_product(&m.mass, a, ma);
+            let wires = m.mesh.dof_count();
+            m.products.mass_product(&m.mass, &a[..wires], &mut ma[..wires]);
+            if let Some(stitch) = &m.stitch {
+                stitch.mass_product(a, ma);
+            }
             for pm in &supports.masses {
                 pm.g.scatter_add(pm.mass * pm.g.dot(a), ma);
             }

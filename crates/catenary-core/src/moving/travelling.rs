@@ -59,6 +59,10 @@ pub struct Travelling {
     pub masses: Vec<MassCoupling>,
     /// Slots of the dropper ring: more than the droppers the domain can hold plus a span's.
     ring_slots: usize,
+    /// The line's stitch wire, if it has one (periodic lines).
+    pub stitch: Option<super::stitch::MovingStitch>,
+    /// Stitch-wire slots taken by a new stitch wire in the last update (their DOFs to clear).
+    pub entered: Vec<usize>,
 }
 
 impl Travelling {
@@ -123,12 +127,36 @@ impl Travelling {
             dropper_force_change,
             droppers: Vec::with_capacity(max_droppers),
             ring_slots: ring,
+            stitch: None,
+            entered: Vec::new(),
         }
     }
 
     /// The dropper ring these supports need, every slot empty.
     pub fn empty_ring(&self) -> DropperRing {
-        DropperRing::new(self.ring_slots)
+        DropperRing::new(self.ring_slots, self.stitch.as_ref().map_or(0, |s| s.slots))
+    }
+
+    /// Adds the line's stitch wire (its ties must be in the pattern: `MovingStitch::adapt_pattern`).
+    pub fn with_stitch(mut self, stitch: Option<super::stitch::MovingStitch>) -> Self {
+        if let Some(st) = &stitch {
+            // Each tie is one more spring in the domain, two a span.
+            self.springs.reserve_exact(self.springs.capacity() + 2 * st.slots);
+            self.entered = Vec::with_capacity(st.slots);
+        }
+        self.stitch = stitch;
+        self
+    }
+
+    /// Takes stitch wire `id`'s slot for it if another held it (recorded in `entered`).
+    fn claim(&mut self, ring: &mut DropperRing, id: i64) -> Option<&super::stitch::MovingStitch> {
+        let st = self.stitch.as_ref()?;
+        let slot = st.slot(id);
+        if ring.stitch[slot] != id {
+            ring.stitch[slot] = id;
+            self.entered.push(slot);
+        }
+        self.stitch.as_ref()
     }
 
     /// Removes the constrained DOFs (the clamped domain ends) from every support's vectors.
@@ -223,6 +251,7 @@ impl Travelling {
         self.springs.clear();
         self.droppers.clear();
         self.masses.clear();
+        self.entered.clear();
         let (start, end) = (mesh.start(), mesh.end());
         let shift = self.speed * t;
         match self.period {
@@ -291,6 +320,18 @@ impl Travelling {
             }),
             // Static only: in the line's statics, not the dynamics about them.
             SupportKind::Weight { .. } => {}
+            SupportKind::StitchTie { tie } => {
+                let span = first_id / self.droppers_per_span.max(1) as i64;
+                let (_, rel, node, t) = self.stitch.as_ref().expect("ties come with the stitch wire").ties[tie];
+                let st = self.claim(ring, span + rel).expect("a stitch wire");
+                // Its elongation z - w_m(zeta): the messenger's vector negated, and the node.
+                let mut g = mesh.displacement_at(loc, Wire::Carrier);
+                g.coef[..g.len].iter_mut().for_each(|c| *c = -*c);
+                g.dofs[g.len] = st.dof(span + rel, node);
+                g.coef[g.len] = 1.0;
+                g.len += 1;
+                self.springs.push(SpringCoupling { g, stiffness: f * t });
+            }
             SupportKind::Dropper { index } => {
                 let id = first_id + index as i64;
                 let slot = id.rem_euclid(ring.id.len() as i64) as usize;
@@ -302,8 +343,23 @@ impl Travelling {
                 // A hard spot's weight adds to the tension of the droppers near it (taut: its
                 // static tension is its linear force).
                 let change = super::hard_spots::HardSpots::dropper_force_change(&self.dropper_force_change, id);
+                let span = first_id / self.droppers_per_span.max(1) as i64;
+                let hang = self.stitch.as_ref().and_then(|st| st.hang[index]);
+                let elongation = match hang {
+                    None => mesh.relative_displacement_at(loc),
+                    // Hanging from a stitch wire: its node above, the contact wire below.
+                    Some((rel, node)) => {
+                        let dof = self.claim(ring, span + rel).expect("a stitch wire").dof(span + rel, node);
+                        let mut e = mesh.displacement_at(loc, Wire::Contact);
+                        e.coef[..e.len].iter_mut().for_each(|c| *c = -*c);
+                        e.dofs[e.len] = dof;
+                        e.coef[e.len] = 1.0;
+                        e.len += 1;
+                        e
+                    }
+                };
                 let law = Dropper {
-                    elongation: mesh.relative_displacement_at(loc),
+                    elongation,
                     stiffness: f * self.dropper_stiffness[index],
                     linear_static_force: f * (self.linear_force[index] + change),
                     static_force: f * (self.static_force[index] + if self.static_slack[index] { 0.0 } else { change }),

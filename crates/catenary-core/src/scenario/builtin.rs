@@ -13,6 +13,8 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("en50318-2002-moving", include_str!("../../scenarios/en50318-2002-moving.toml")),
     ("simple-55m", include_str!("../../scenarios/simple-55m.toml")),
     ("simple-55m-moving", include_str!("../../scenarios/simple-55m-moving.toml")),
+    ("re330-stitched", include_str!("../../scenarios/re330-stitched.toml")),
+    ("re330-stitched-moving", include_str!("../../scenarios/re330-stitched-moving.toml")),
 ];
 
 /// Names of the built-in scenarios.

@@ -248,8 +248,8 @@ pub struct Catenary {
     pub steady_arm: Option<SteadyArm>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub irregularity: Option<super::irregularity::Irregularity>,
-    /// A stitch wire at every interior support (statics, elasticity and the resting frame; not yet
-    /// the moving frame).
+    /// A stitch wire at every interior support (both frames; in the moving frame on identical
+    /// spans, not yet on a `line`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stitch_wire: Option<super::stitch::StitchWire>,
     /// Spans that differ from each other, in place of `spans` identical ones (both frames).

@@ -54,6 +54,20 @@ impl Dynamics {
     }
 
     /// Steps taken.
+    /// Zeroes the DOFs `range` (a stitch-wire slot a new stitch wire takes) in the state and the
+    /// history.
+    pub(crate) fn clear(&mut self, range: std::ops::Range<usize>) {
+        for v in [
+            &mut self.displacement,
+            &mut self.velocity,
+            &mut self.acceleration,
+            &mut self.history.mass_acceleration,
+            &mut self.history.internal_force,
+        ] {
+            v[range.clone()].fill(0.0);
+        }
+    }
+
     pub fn step(&self) -> u64 {
         self.step
     }

@@ -10,12 +10,19 @@ pub struct DropperRing {
     pub(crate) id: Vec<i64>,
     pub(crate) slack: Vec<bool>,
     pub(crate) last_switch: Vec<u64>,
+    /// The stitch wire (its support's number) in each stitch-wire slot (-1: none).
+    pub(crate) stitch: Vec<i64>,
 }
 
 impl DropperRing {
-    /// `slots` empty slots.
-    pub(crate) fn new(slots: usize) -> Self {
-        DropperRing { id: vec![-1; slots], slack: vec![false; slots], last_switch: vec![0; slots] }
+    /// `slots` empty dropper slots and `stitch_slots` empty stitch-wire slots.
+    pub(crate) fn new(slots: usize, stitch_slots: usize) -> Self {
+        DropperRing {
+            id: vec![-1; slots],
+            slack: vec![false; slots],
+            last_switch: vec![0; slots],
+            stitch: vec![-1; stitch_slots],
+        }
     }
 
     pub(crate) fn slots(&self) -> usize {
@@ -50,6 +57,7 @@ impl MovingState {
             ("dropper ring slots", self.ring.slots(), other.ring.slots()),
             ("dropper ring slack flags", self.ring.slack.len(), other.ring.slack.len()),
             ("dropper ring switch steps", self.ring.last_switch.len(), other.ring.last_switch.len()),
+            ("stitch-wire slots", self.ring.stitch.len(), other.ring.stitch.len()),
         ] {
             StateError::check(what, a, b)?;
         }
@@ -62,6 +70,7 @@ impl MovingState {
         self.ring.id.copy_from_slice(&other.ring.id);
         self.ring.slack.copy_from_slice(&other.ring.slack);
         self.ring.last_switch.copy_from_slice(&other.ring.last_switch);
+        self.ring.stitch.copy_from_slice(&other.ring.stitch);
         self.last_force = other.last_force;
         self.low_rank_fallbacks = other.low_rank_fallbacks;
     }

@@ -41,3 +41,16 @@ pub fn prescribed_force_tables(element_length: f64, start: f64, duration: f64) -
          {start:?}\n[integrator]\ntime_step = 0.002\nduration = {duration:?}\n"
     )
 }
+
+/// Contact-point displacement (m) of a run, one per step.
+pub fn contact_displacement(s: &Scenario) -> Vec<f64> {
+    let mut sim = catenary_core::run::build(s).unwrap();
+    let mut o = catenary_core::simulation::Observation::with_widths(sim.output_widths());
+    let mut out = Vec::new();
+    while sim.step_index() < sim.planned_steps() {
+        sim.step().unwrap();
+        sim.observe(&mut o);
+        out.push(o.contact_point_displacement);
+    }
+    out
+}
