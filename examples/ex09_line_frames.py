@@ -67,6 +67,8 @@ LINES = {
     "Re330-like, 18 m stitch wires (65 m)": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0), {}),
     "Re330-like, no stitch wires": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0),
                                     {"catenary.stitch_wire": None}),
+    "Re330-like, 18 m stitch wires, 5 mm irregularity": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0),
+                                                          IRREGULARITY),
 }
 #: The lines whose convergence is shown.
 CONVERGED = ("simple 55 m", "line of differing spans, low bridge, hinged arms, 5 mm irregularity",

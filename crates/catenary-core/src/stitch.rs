@@ -103,16 +103,15 @@ impl StitchWires {
     }
 }
 
-/// Stitch wires are in the statics, the elasticity, the resting frame and the moving frame of a
-/// periodic line; on a `[catenary.line]` the moving frame does not carry them yet: a named error
-/// rather than a line without them.
+/// Stitch wires are in the statics, the elasticity and both frames; on a repeated line the moving
+/// frame does not carry them yet: a named error rather than a line without them.
 pub fn dynamics_not_yet(scenario: &crate::Scenario) -> Result<(), crate::ModelError> {
-    let line = scenario.catenary.line.is_some();
+    let repeated = scenario.catenary.line.as_ref().is_some_and(|l| l.repeat);
     match (scenario.catenary.stitch_wire, scenario.frame) {
-        (Some(_), crate::scenario::Frame::Moving) if line => Err(crate::ModelError::NotYet {
+        (Some(_), crate::scenario::Frame::Moving) if repeated => Err(crate::ModelError::NotYet {
             key: "catenary.stitch_wire",
-            reason: "stitch wires travel in the moving frame on a periodic line of identical spans, not yet on a \
-                     [catenary.line]; use frame = \"resting\", or identical spans",
+            reason: "stitch wires travel in the moving frame on identical spans and on a line run once, not yet on \
+                     a repeated line (catenary.line.repeat = true); use repeat = false or the resting frame",
         }),
         _ => Ok(()),
     }

@@ -359,3 +359,39 @@ fn a_repeated_line_loops_in_the_moving_frame() {
     eprintln!("repeated line, moving against resting: {:.2} % RMS; statics {worst:.1e} m", 100.0 * relative);
     assert!(relative < 0.02, "{:.2} % RMS", 100.0 * relative);
 }
+
+/// The six-span bridge line with 18 m stitch wires, hinged steady arms and a 5 mm irregularity:
+/// both frames carry them (statics solved whole, each stitch wire with its own nodes).
+#[test]
+fn a_stitched_line_of_differing_spans_in_both_frames() {
+    let extra = [
+        ("catenary.stitch_wire", "{ length = 18.0, tension = 3500.0, mass_per_length = 0.31, clamp_mass = 0.2 }"),
+        (
+            "catenary.steady_arm",
+            "{ stiffness = 2000.0, arm_length = 1.0, arm_mass_per_length = 1.0, arm_clamp_mass = 0.5 }",
+        ),
+        (
+            "catenary.irregularity",
+            "{ spectrum = { wavelengths = [50.0, 10.0, 2.0], densities = [2e-5, 8e-5, 8e-5], seed = 3 } }",
+        ),
+        ("load.start_position", "100.0"),
+        ("integrator.duration", "1.2"),
+        // The presets' integrator: travelling point masses (the arms') on strings need its
+        // dissipation and step. At 2 ms they cross an element in 2.5 steps, and the frames
+        // differ by 4 % with the arms' mass, with or without stitch wires (0.1 % without it).
+        ("integrator.scheme", "\"generalized_alpha\""),
+        ("integrator.spectral_radius", "0.8"),
+        ("integrator.time_step", "0.0005"),
+    ];
+    let with = |frame: &str| {
+        let o: Vec<(String, String)> = extra.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Scenario::from_toml_with_overrides(&bridge_line(frame, 0.25).to_toml(), &o).unwrap()
+    };
+    let (resting, moving) = (with("resting"), with("moving"));
+    let a = contact_displacement(&resting);
+    let b = contact_displacement(&moving);
+    let mut plain = resting.clone();
+    plain.catenary.stitch_wire = None;
+    let c = contact_displacement(&plain);
+    common::scenarios::assert_frames_carry_stitch_wires("stitched bridge line", &a, &b, &c);
+}

@@ -341,9 +341,9 @@ fn bad_stitch_wires_are_named_and_the_dynamics_say_not_yet() {
     assert!(format!("{e}").contains("catenary.droppers.positions[0]"), "a dropper at the clamp: {e}");
     let e = err("catenary.stitch_wire.tension", "0.0");
     assert!(format!("{e}").contains("catenary.stitch_wire.tension"), "{e}");
-    // The moving frame does not carry them on a [catenary.line] yet: it says so rather than run
+    // The moving frame does not carry them on a repeated line yet: it says so rather than run
     // the line without them.
-    let ten = "{ spans = [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}] }";
+    let ten = "{ spans = [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}], repeat = true }";
     let s = re330("moving", &[("catenary.line", ten)]);
     match catenary_core::run::build(&s) {
         Ok(_) => panic!("a stitched line ran without its stitch wires"),
@@ -372,20 +372,8 @@ fn both_frames_carry_the_stitch_wires() {
     // frame's (the bar), and the stitch wires matter: without them the line moves
     // differently by far more.
     let run = common::scenarios::contact_displacement;
-    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
     let resting = run(&re330("resting", &[]));
     let moving = run(&re330("moving", &[]));
     let plain = run(&re330("resting", &[("catenary.stitch_wire", "")]));
-    let differ = |a: &[f64], b: &[f64]| {
-        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-        rms(&d) / rms(a)
-    };
-    let (frames, stitch) = (differ(&resting, &moving), differ(&resting, &plain));
-    eprintln!(
-        "stitched line, moving against resting: {:.2} % RMS; without stitch wires: {:.1} %",
-        100.0 * frames,
-        100.0 * stitch
-    );
-    assert!(frames < 0.02, "{:.2} % RMS", 100.0 * frames);
-    assert!(stitch > 5.0 * frames, "the stitch wires must matter: {stitch} against {frames}");
+    common::scenarios::assert_frames_carry_stitch_wires("stitched line", &resting, &moving, &plain);
 }

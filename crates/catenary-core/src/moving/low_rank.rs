@@ -65,11 +65,13 @@ pub struct LowRank {
 #[derive(Clone, Debug)]
 pub struct StitchBlock {
     pub wire_dofs: usize,
+    /// Nodes per slot (the most of any stitch wire), and slots.
     pub nodes: usize,
     pub slots: usize,
-    pub lu: BandedLu,
-    /// Column-major, nodes x nodes.
-    pub inverse: Vec<f64>,
+    /// Per stitch-wire layout: its block's LU and inverse (column-major, n x n), and n.
+    pub layouts: Vec<(BandedLu, Vec<f64>, usize)>,
+    /// The layout of the stitch wire in each slot now (from the supports).
+    pub slot_layout: Vec<usize>,
     /// The stitch wire's length (m): couplings this far apart interact through it.
     pub length: f64,
     /// The same in nodes of the domain's mesh, rounded up, plus one.
@@ -147,6 +149,9 @@ impl LowRank {
     /// stitch-wire node taken off u and v.
     fn collect(&mut self, supports: &Travelling, coefficients: (f64, f64, f64)) {
         self.couplings.clear();
+        if let Some(st) = &mut self.stitch {
+            st.slot_layout.copy_from_slice(&supports.slot_layout);
+        }
         let couplings = &mut self.couplings;
         let stitch = &self.stitch;
         supports.for_each_term(coefficients, |mut t| {
@@ -220,7 +225,10 @@ impl LowRank {
                 let cj = &self.couplings[j];
                 // Through a stitch wire's slot: v_j's node entry (1) on z_l's slot column (1).
                 let through = match (&self.stitch, cj.stitch, cl.stitch) {
-                    (Some(st), Some((sj, kj)), Some((sl, kl))) if sj == sl => st.inverse[kl * st.nodes + kj],
+                    (Some(st), Some((sj, kj)), Some((sl, kl))) if sj == sl => {
+                        let (_, inverse, n) = &st.layouts[st.slot_layout[sl]];
+                        inverse[kl * n + kj]
+                    }
                     _ => 0.0,
                 };
                 if cj.last_node < cl.start || cj.first_node >= cl.end {
@@ -270,8 +278,10 @@ impl LowRank {
             Some(st) => {
                 let (wires, slots) = rhs.split_at_mut(st.wire_dofs);
                 self.base.solve_in_place(wires);
-                for slot in slots.chunks_mut(st.nodes) {
-                    st.lu.solve_in_place(slot);
+                for (slot, &layout) in slots.chunks_mut(st.nodes).zip(&st.slot_layout) {
+                    // A slot's padding beyond its stitch wire's nodes: identity rows (zero).
+                    let (lu, _, n) = &st.layouts[layout];
+                    lu.solve_in_place(&mut slot[..*n]);
                 }
             }
         }
@@ -309,7 +319,8 @@ impl LowRank {
                 // The Z column's slot part: column k of the slot's inverse; reported as every
                 // node to the end (the slots follow the wires).
                 let base = st.wire_dofs + slot * st.nodes;
-                for (xi, inv) in x[base..base + st.nodes].iter_mut().zip(&st.inverse[k * st.nodes..]) {
+                let (_, inverse, n) = &st.layouts[st.slot_layout[slot]];
+                for (xi, inv) in x[base..base + n].iter_mut().zip(&inverse[k * n..(k + 1) * n]) {
                     *xi -= a * inv;
                 }
                 hi = usize::MAX;

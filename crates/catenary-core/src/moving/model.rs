@@ -17,7 +17,7 @@ use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{EndCondition, Scenario, WireSpec};
+use crate::scenario::{Catenary, EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
 use crate::supports::{pattern_with_dropper_masses, with_dropper_masses, PatternEntry};
 
@@ -191,10 +191,14 @@ impl MovingModel {
             return (None, pattern);
         }
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
-        let mut section = cat.clone();
-        section.spans = Some(5);
+        // A periodic line's stitch wire from a five-span section; a line's from the line.
+        let section = match &cat.line {
+            Some(_) => cat.clone(),
+            None => Catenary { spans: Some(5), ..cat.clone() },
+        };
         let mesh = crate::resting::RestingModel::section_mesh(&section, scenario.mesh.target_element_length);
-        let slots = (spec.domain_length() / cat.span_length).ceil() as usize + 3;
+        let masts: Vec<(f64, f64)> = LineLayout::of(&section).supports.iter().map(|s| (s.position, 0.0)).collect();
+        let slots = HardSpots::most_within(&masts, spec.domain_length()) + 3;
         let mut stitch = MovingStitch::build(cat, &section, &mesh, wire_dofs, slots).expect("a stitch wire");
         let pattern = stitch.adapt_pattern(pattern);
         (Some(stitch), pattern)
@@ -205,12 +209,13 @@ impl MovingModel {
         let st = self.stitch.as_ref()?;
         let (cm, _, ck) = self.stepping.scheme.effective_coefficients(self.stepping.time_step);
         let length = self.stitch_length;
+        let blocks = st.blocks(cm, ck).expect("a string with positive lumped masses factors");
         Some(super::low_rank::StitchBlock {
             wire_dofs: st.wire_dofs,
             nodes: st.nodes,
             slots: st.slots,
-            lu: st.block(cm, ck).expect("a string with positive lumped masses factors"),
-            inverse: st.block_inverse(cm, ck).expect("a string with positive lumped masses factors"),
+            layouts: blocks.into_iter().zip(&st.layouts).map(|((lu, inv), l)| (lu, inv, l.mass.len())).collect(),
+            slot_layout: vec![0; st.slots],
             length,
             reach_nodes: (length / self.mesh.element_length(0)).ceil() as usize + 2,
         })
@@ -234,7 +239,7 @@ impl MovingModel {
 
     /// The supports that travel (a span's pattern, or the whole line's), the droppers' positions
     /// (in the span, or along the line) and the masts' line positions (a line's only), in m.
-    fn supports(cat: &crate::scenario::Catenary, statics: &LineStatics) -> (Vec<PatternEntry>, Vec<f64>, Vec<f64>) {
+    fn supports(cat: &Catenary, statics: &LineStatics) -> (Vec<PatternEntry>, Vec<f64>, Vec<f64>) {
         match &cat.line {
             None => {
                 (pattern_with_dropper_masses(cat, &statics.unstretched_length), cat.droppers.positions.clone(), vec![])

@@ -70,7 +70,7 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     m.products.internal_force_from(&m.damping, &m.stiffness, known, u, v, weight, &mut w.rhs_base[..wires]);
     if let Some(stitch) = &m.stitch {
         w.rhs_base[wires..].copy_from_slice(&w.known[wires..]);
-        stitch.sub_string_force(&w.u_pred, weight, &mut w.rhs_base);
+        stitch.sub_string_force(&supports.slot_layout, &w.u_pred, weight, &mut w.rhs_base);
     }
     for sp in &supports.springs {
         sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
@@ -160,7 +160,7 @@ impl MovingSimulation {
             let wires = m.mesh.dof_count();
             m.products.mass_product(&m.mass, &a[..wires], &mut ma[..wires]);
             if let Some(stitch) = &m.stitch {
-                stitch.mass_product(a, ma);
+                stitch.mass_product(&supports.slot_layout, a, ma);
             }
             for pm in &supports.masses {
                 pm.g.scatter_add(pm.mass * pm.g.dot(a), ma);

@@ -18,9 +18,9 @@
 //! C += c g g^T      K += -v c g g'^T
 //! ```
 
+use super::stitch::MovingStitch;
 use crate::dropper::Dropper;
-use crate::mesh::SparseVector;
-use crate::mesh::{Mesh, Wire, DOFS_PER_NODE};
+use crate::mesh::{Mesh, SparseVector, Wire, DOFS_PER_NODE};
 use crate::state::DropperRing;
 use crate::supports::{PatternEntry, SupportKind};
 
@@ -60,9 +60,11 @@ pub struct Travelling {
     /// Slots of the dropper ring: more than the droppers the domain can hold plus a span's.
     ring_slots: usize,
     /// The line's stitch wire, if it has one (periodic lines).
-    pub stitch: Option<super::stitch::MovingStitch>,
+    pub stitch: Option<MovingStitch>,
     /// Stitch-wire slots taken by a new stitch wire in the last update (their DOFs to clear).
     pub entered: Vec<usize>,
+    /// The layout of the stitch wire in each slot ([`MovingStitch::layout_of`]).
+    pub slot_layout: Vec<usize>,
 }
 
 impl Travelling {
@@ -129,6 +131,7 @@ impl Travelling {
             ring_slots: ring,
             stitch: None,
             entered: Vec::new(),
+            slot_layout: Vec::new(),
         }
     }
 
@@ -137,21 +140,21 @@ impl Travelling {
         DropperRing::new(self.ring_slots, self.stitch.as_ref().map_or(0, |s| s.slots))
     }
 
-    /// Adds the line's stitch wire (its ties must be in the pattern: `MovingStitch::adapt_pattern`).
-    pub fn with_stitch(mut self, stitch: Option<super::stitch::MovingStitch>) -> Self {
+    /// Adds the line's stitch wire (its ties in the pattern: `MovingStitch::adapt_pattern`).
+    pub fn with_stitch(mut self, stitch: Option<MovingStitch>) -> Self {
         if let Some(st) = &stitch {
             // Each tie is one more spring in the domain, two a span.
             self.springs.reserve_exact(self.springs.capacity() + 2 * st.slots);
             self.entered = Vec::with_capacity(st.slots);
+            self.slot_layout = vec![0; st.slots];
         }
         self.stitch = stitch;
         self
     }
 
     /// Takes stitch wire `id`'s slot for it if another held it (recorded in `entered`).
-    fn claim(&mut self, ring: &mut DropperRing, id: i64) -> Option<&super::stitch::MovingStitch> {
-        let st = self.stitch.as_ref()?;
-        let slot = st.slot(id);
+    fn claim(&mut self, ring: &mut DropperRing, id: i64) -> Option<&MovingStitch> {
+        let slot = self.stitch.as_ref()?.slot(id);
         if ring.stitch[slot] != id {
             ring.stitch[slot] = id;
             self.entered.push(slot);
@@ -286,6 +289,11 @@ impl Travelling {
         }
         self.add_hard_spots(mesh, shift);
         self.exclude();
+        if let Some(st) = &self.stitch {
+            for (layout, &id) in self.slot_layout.iter_mut().zip(&ring.stitch) {
+                *layout = st.layout_of(id);
+            }
+        }
     }
 
     /// Adds the support `entry` at line position x if it is inside the domain; a dropper `index`
@@ -322,14 +330,11 @@ impl Travelling {
             SupportKind::Weight { .. } => {}
             SupportKind::StitchTie { tie } => {
                 let span = first_id / self.droppers_per_span.max(1) as i64;
-                let (_, rel, node, t) = self.stitch.as_ref().expect("ties come with the stitch wire").ties[tie];
-                let st = self.claim(ring, span + rel).expect("a stitch wire");
-                // Its elongation z - w_m(zeta): the messenger's vector negated, and the node.
-                let mut g = mesh.displacement_at(loc, Wire::Carrier);
-                g.coef[..g.len].iter_mut().for_each(|c| *c = -*c);
-                g.dofs[g.len] = st.dof(span + rel, node);
-                g.coef[g.len] = 1.0;
-                g.len += 1;
+                let st = self.stitch.as_ref().expect("ties come with the stitch wire");
+                let (_, rel, node, t) = st.ties[tie];
+                let id = st.stitch_id(span, rel);
+                // Its elongation z - w_m(zeta).
+                let g = self.claim(ring, id).expect("a stitch wire").node_less_wire(mesh, loc, Wire::Carrier, id, node);
                 self.springs.push(SpringCoupling { g, stiffness: f * t });
             }
             SupportKind::Dropper { index } => {
@@ -344,18 +349,15 @@ impl Travelling {
                 // static tension is its linear force).
                 let change = super::hard_spots::HardSpots::dropper_force_change(&self.dropper_force_change, id);
                 let span = first_id / self.droppers_per_span.max(1) as i64;
-                let hang = self.stitch.as_ref().and_then(|st| st.hang[index]);
+                let hang = self
+                    .stitch
+                    .as_ref()
+                    .and_then(|st| st.hang[index].map(|(rel, node)| (st.stitch_id(span, rel), node)));
                 let elongation = match hang {
                     None => mesh.relative_displacement_at(loc),
                     // Hanging from a stitch wire: its node above, the contact wire below.
-                    Some((rel, node)) => {
-                        let dof = self.claim(ring, span + rel).expect("a stitch wire").dof(span + rel, node);
-                        let mut e = mesh.displacement_at(loc, Wire::Contact);
-                        e.coef[..e.len].iter_mut().for_each(|c| *c = -*c);
-                        e.dofs[e.len] = dof;
-                        e.coef[e.len] = 1.0;
-                        e.len += 1;
-                        e
+                    Some((id, node)) => {
+                        self.claim(ring, id).expect("a stitch wire").node_less_wire(mesh, loc, Wire::Contact, id, node)
                     }
                 };
                 let law = Dropper {

@@ -54,3 +54,25 @@ pub fn contact_displacement(s: &Scenario) -> Vec<f64> {
     }
     out
 }
+
+/// RMS of `reference - other` over the RMS of `reference` (1).
+pub fn relative_rms_difference(reference: &[f64], other: &[f64]) -> f64 {
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+        (sum / n as f64).sqrt()
+    };
+    rms(&mut reference.iter().zip(other).map(|(a, b)| a - b)) / rms(&mut reference.iter().copied())
+}
+
+/// Both frames on a stitched line against the resting frame without its stitch wires: the
+/// frames within 2 % RMS (the bar), and the stitch wires matter by far more.
+pub fn assert_frames_carry_stitch_wires(what: &str, resting: &[f64], moving: &[f64], plain: &[f64]) {
+    let (frames, stitch) = (relative_rms_difference(resting, moving), relative_rms_difference(resting, plain));
+    eprintln!(
+        "{what}, moving against resting: {:.2} % RMS; without stitch wires {:.1} %",
+        100.0 * frames,
+        100.0 * stitch
+    );
+    assert!(frames < 0.02, "{:.2} % RMS", 100.0 * frames);
+    assert!(stitch > 5.0 * frames, "the stitch wires must matter: {stitch} against {frames}");
+}
