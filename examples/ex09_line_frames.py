@@ -56,6 +56,8 @@ LINE_OF_SPANS = {
     "load.start_position": 120.0, "integrator.duration": 3.72,
     **IRREGULARITY,
 }
+#: The Re330-like presets' stitch wire (an assumption on the EN 50318 wires: 18 m, 3.5 kN).
+STITCH_WIRE = {"length": 18.0, "tension": 3500.0, "mass_per_length": 0.31, "clamp_mass": 0.2}
 #: Line: (resting preset, moving preset, evaluated line positions (m): two central spans, overrides).
 LINES = {
     "EN 50318:2002 (60 m)": ("en50318-2002", "en50318-2002-moving", (240.0, 360.0), {}),
@@ -64,6 +66,8 @@ LINES = {
     "simple 55 m": ("simple-55m", "simple-55m-moving", (275.0, 385.0), {}),
     "line of differing spans, low bridge, hinged arms, 5 mm irregularity":
         ("en50318-2002", "en50318-2002-moving", (294.0, 420.0), LINE_OF_SPANS),
+    "the same line with 18 m stitch wires": ("en50318-2002", "en50318-2002-moving", (294.0, 420.0),
+                                             {**LINE_OF_SPANS, "catenary.stitch_wire": STITCH_WIRE}),
     "Re330-like, 18 m stitch wires (65 m)": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0), {}),
     "Re330-like, no stitch wires": ("re330-stitched", "re330-stitched-moving", (260.0, 390.0),
                                     {"catenary.stitch_wire": None}),
