@@ -112,11 +112,7 @@ fn dropper_couplings(layout: &LineLayout, stitch: &StitchWires, mesh: &Mesh) -> 
                 }
                 Some(k) => {
                     let upper = mesh.dof_count() + k;
-                    let mut elongation = mesh.displacement_at(at, Wire::Contact);
-                    elongation.coef.iter_mut().for_each(|c| *c = -*c);
-                    elongation.dofs[elongation.len] = upper;
-                    elongation.coef[elongation.len] = 1.0;
-                    elongation.len += 1;
+                    let elongation = mesh.displacement_at(at, Wire::Contact).node_less(upper);
                     DropperCoupling { position: d.position, elongation, upper }
                 }
             }

@@ -229,6 +229,19 @@ impl SparseVector {
         (nodes.clone().min().unwrap_or(0), nodes.max().unwrap_or(0))
     }
 
+    /// `e_dof - self`: a stitch-wire node above this wire point, the elongation of what joins
+    /// them (a tie at a clamp, a dropper hanging from the node).
+    #[inline]
+    pub fn node_less(mut self, dof: usize) -> SparseVector {
+        for c in &mut self.coef[..self.len] {
+            *c = -*c;
+        }
+        self.dofs[self.len] = dof;
+        self.coef[self.len] = 1.0;
+        self.len += 1;
+        self
+    }
+
     /// g . q
     #[inline]
     pub fn dot(&self, q: &[f64]) -> f64 {

@@ -105,7 +105,7 @@ impl StitchWires {
 
 /// Stitch wires are in the statics, the elasticity and both frames; on a repeated line the moving
 /// frame does not carry them yet: a named error rather than a line without them.
-pub fn dynamics_not_yet(scenario: &crate::Scenario) -> Result<(), crate::ModelError> {
+pub fn stitch_on_repeated_line_not_yet(scenario: &crate::Scenario) -> Result<(), crate::ModelError> {
     let repeated = scenario.catenary.line.as_ref().is_some_and(|l| l.repeat);
     match (scenario.catenary.stitch_wire, scenario.frame) {
         (Some(_), crate::scenario::Frame::Moving) if repeated => Err(crate::ModelError::NotYet {
@@ -128,14 +128,7 @@ impl StitchWires {
             visit(&e, t);
         }
         for (node, g, t) in &self.ties {
-            let mut e = *g;
-            for c in &mut e.coef[..e.len] {
-                *c = -*c;
-            }
-            e.dofs[e.len] = n + node;
-            e.coef[e.len] = 1.0;
-            e.len += 1;
-            visit(&e, *t);
+            visit(&g.node_less(n + node), *t);
         }
     }
 

@@ -101,7 +101,7 @@ impl MovingModel {
 
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
-        crate::stitch::dynamics_not_yet(scenario)?;
+        crate::stitch::stitch_on_repeated_line_not_yet(scenario)?;
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
         let mesh = Self::mesh_for(scenario);

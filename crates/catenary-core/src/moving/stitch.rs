@@ -233,11 +233,6 @@ impl MovingStitch {
         id: i64,
         node: usize,
     ) -> crate::mesh::SparseVector {
-        let mut g = mesh.displacement_at(loc, wire);
-        g.coef[..g.len].iter_mut().for_each(|c| *c = -*c);
-        g.dofs[g.len] = self.dof(id, node);
-        g.coef[g.len] = 1.0;
-        g.len += 1;
-        g
+        mesh.displacement_at(loc, wire).node_less(self.dof(id, node))
     }
 }

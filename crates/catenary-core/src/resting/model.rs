@@ -1,13 +1,14 @@
 //! The compiled resting-frame model: the section's structure, its statics, the droppers, the
 //! effective matrix with every dropper taut, and the load's path; no scenario inside.
 
+use super::effective::EffectiveMatrix;
 use crate::assemble::Structure;
 use crate::divergence::PhysicalBounds;
 use crate::dropper::Dropper;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
 use crate::irregularity::HeightDeviation;
-use crate::linalg::{BandedMatrix, BorderedMatrix};
+use crate::linalg::BandedMatrix;
 use crate::mesh::SparseVector;
 use crate::mesh::{Mesh, Wire};
 use crate::pantograph::PantographModel;
@@ -26,11 +27,8 @@ pub struct RestingModel {
     /// Distance from each pantograph to the next one behind it (m), and how many there are.
     pub(crate) pantograph_spacing: f64,
     pub(crate) pantograph_count: usize,
-    /// Effective matrix `cm M + cc C + ck K` with every dropper taut (on a stitched line, the
-    /// wires' band of `effective_bordered`).
-    pub(crate) effective_all_taut: BandedMatrix,
-    /// On a stitched line, the effective matrix bordered by the stitch wires' nodes.
-    pub(crate) effective_bordered: Option<BorderedMatrix>,
+    /// Effective matrix `cm M + cc C + ck K` with every dropper taut.
+    pub(crate) effective: EffectiveMatrix,
     /// The pantograph design, when the scenario has one (else a force is prescribed).
     pub(crate) pantograph: Option<PantographModel>,
     /// The step's M, C, K products (compact where the matrices allow).
@@ -66,7 +64,6 @@ impl RestingModel {
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
-        crate::stitch::dynamics_not_yet(scenario)?;
         let mesh = Self::mesh_for(scenario);
         let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
         let droppers: Vec<Dropper> = structure
@@ -83,22 +80,9 @@ impl RestingModel {
             .collect();
         let stepping = Stepping::of(scenario);
         let (cm, cc, ck) = stepping.scheme.effective_coefficients(stepping.time_step);
-        let mut effective_all_taut = structure.mass.clone();
-        effective_all_taut.set_linear_combination(&[
-            (cm, &structure.mass),
-            (cc, &structure.damping),
-            (ck, &structure.stiffness),
-        ]);
-        let effective_bordered = Self::bordered(&structure, &effective_all_taut, &droppers, (cm, ck));
-        match &effective_bordered {
-            Some(b) => effective_all_taut = b.band.clone(),
-            None => {
-                for d in &droppers {
-                    let g = &d.elongation;
-                    effective_all_taut.add_outer(g.dofs(), g.coefs(), g.dofs(), g.coefs(), ck * d.stiffness);
-                }
-            }
-        }
+        let mut band = structure.mass.clone();
+        band.set_linear_combination(&[(cm, &structure.mass), (cc, &structure.damping), (ck, &structure.stiffness)]);
+        let effective = EffectiveMatrix::all_taut(&structure, band, &droppers, (cm, ck));
         let pantograph = PantographModel::for_scenario(scenario)?;
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
         let (pantograph_spacing, pantograph_count) =
@@ -116,29 +100,8 @@ impl RestingModel {
             structure,
             statics,
             droppers,
-            effective_all_taut,
-            effective_bordered,
+            effective,
         })
-    }
-
-    /// A stitched line's effective matrix with every dropper taut: the wires' `band` (without
-    /// droppers) bordered by the stitch wires' nodes; `None` without stitch wires.
-    fn bordered(
-        s: &Structure,
-        band: &BandedMatrix,
-        droppers: &[Dropper],
-        (cm, ck): (f64, f64),
-    ) -> Option<BorderedMatrix> {
-        if s.stitch.node_count() == 0 {
-            return None;
-        }
-        let mut m = BorderedMatrix::new(band.clone(), s.stitch.node_count());
-        for d in droppers {
-            let g = &d.elongation;
-            m.add_outer(g.dofs(), g.coefs(), ck * d.stiffness);
-        }
-        s.stitch.add_effective(s.dof_count(), cm, ck, &mut m);
-        Some(m)
     }
 
     /// Unknowns of the dynamics: the wires' DOFs, then the stitch wires' nodes.
