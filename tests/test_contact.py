@@ -126,8 +126,12 @@ def test_pantograph_and_force_are_exclusive():
     with pytest.raises(crt.ScenarioError) as err:
         crt.Scenario.builtin("en50318-2002").with_overrides({"load.force": 100.0})
     assert err.value.key == "load.force"
+    # The moving frame holds several pantographs now; two need a spacing, and at most eight fit.
     with pytest.raises(crt.ScenarioError) as err:
         crt.Scenario.builtin("en50318-2002-moving").with_overrides({"pantograph.count": 2})
+    assert err.value.key == "pantograph.spacing"
+    with pytest.raises(crt.ScenarioError) as err:
+        crt.Scenario.builtin("en50318-2002-moving").with_overrides({"pantograph.count": 9})
     assert err.value.key == "pantograph.count"
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from catenary_rt import hil, load_record
+from catenary_rt import Scenario, hil, load_record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))  # the lab's session runner
 import hil_session  # noqa: E402
@@ -69,6 +69,31 @@ def test_closed_loop_agrees_with_the_monolithic_simulation(monolithic, tmp_path)
     assert np.isin(record.commanded_height, log.height).all()
 
 
+#: Two EN 50318 pantographs 200 m apart: the rig drives the trailing one, the server simulates the leading one.
+TWO_PANTOGRAPHS = ("--set", "pantograph.count=2", "--set", "pantograph.spacing=200")
+
+
+def test_the_rig_drives_the_trailing_pantograph_behind_a_virtual_leading_one():
+    reference = hil.monolithic(
+        Scenario.builtin("en50318-2002-moving").with_overrides({"pantograph.count": 2, "pantograph.spacing": 200.0}),
+        RATE, DURATION, SETTLE, pantograph=1,
+    )
+    leading = hil.monolithic(
+        Scenario.builtin("en50318-2002-moving").with_overrides({"pantograph.count": 2, "pantograph.spacing": 200.0}),
+        RATE, DURATION, SETTLE, pantograph=0,
+    )
+    rig, server = closed_loop(server_args=(*TWO_PANTOGRAPHS, "--rig-pantograph", "trailing"))
+    got = rig["contact_statistics"]
+    print("closed loop", got, "monolithic trailing", reference, "leading", leading)
+    assert server["pantographs"] == 2 and server["rig_pantograph"] == 1
+    # The bounds of the single-pantograph loop above: the rig's pantograph is the trailing one of
+    # the monolithic pair, not the leading one (whose sigma is far lower at 200 m: tests/pantographs.rs).
+    assert got["mean_contact_force_N"] == pytest.approx(reference["mean_contact_force_N"], rel=0.02)
+    assert got["standard_deviation_N"] == pytest.approx(reference["standard_deviation_N"], rel=0.10)
+    assert abs(got["standard_deviation_N"] / leading["standard_deviation_N"] - 1.0) > 0.2
+    assert server["divergences"] == 0 and sum(server["frames"]["rejected"].values()) == 0
+
+
 def test_delay_compensation_reduces_the_sigma_error(monolithic):
     reference = monolithic["standard_deviation_N"]
     plain, _ = closed_loop("--delay", "0.002")
@@ -85,6 +110,11 @@ def test_rig_and_server_reject_bad_options():
     assert out.returncode == 2 and "moving" in out.stderr and "Traceback" not in out.stderr
     out = subprocess.run(["catenary-rt", "serve", "paper-linear", "--bind", "nonsense"], capture_output=True, text=True)
     assert out.returncode == 2 and "HOST:PORT" in out.stderr
+    out = subprocess.run(["catenary-rt", "serve", "en50318-2002-moving", *TWO_PANTOGRAPHS, "--rig-pantograph", "third"],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "--rig-pantograph 'third'" in out.stderr and "0 ..= 1" in out.stderr
+    out = subprocess.run(["catenary-rt", "serve", "paper-linear", "--rig-pantograph", "trailing"], capture_output=True, text=True)
+    assert out.returncode == 2 and "no [pantograph]" in out.stderr
     out = subprocess.run(["catenary-rt", "rig", "--rate", "0"], capture_output=True, text=True)
     assert out.returncode == 2 and "rate" in out.stderr
 

@@ -155,8 +155,11 @@ def rig(
     return RigResult(json.loads(text), dict(record), scenario.toml)
 
 
-def monolithic(scenario: Scenario | str, rate_hz: float, duration_s: float, settle_s: float = 2.0) -> dict:
-    """The same pantograph and catenary in one simulation at the loop's step: the HiL reference."""
+def monolithic(
+    scenario: Scenario | str, rate_hz: float, duration_s: float, settle_s: float = 2.0, pantograph: int = 0
+) -> dict:
+    """The same pantograph and catenary in one simulation at the loop's step: the HiL reference
+    (the statistics of pantograph ``pantograph``, 0 the leading one: the rig's)."""
     from .simulate import simulate
 
     if not isinstance(scenario, Scenario):
@@ -165,5 +168,5 @@ def monolithic(scenario: Scenario | str, rate_hz: float, duration_s: float, sett
         {"integrator.time_step": 1.0 / rate_hz, "integrator.duration": duration_s, "outputs.signals": ["contact_force"]}
     )
     result = simulate(s)
-    force = np.asarray(result.contact_force).reshape(len(result.time), -1)[:, 0]
+    force = np.asarray(result.contact_force).reshape(len(result.time), -1)[:, pantograph]
     return force_statistics(result.time, force, settle_s)

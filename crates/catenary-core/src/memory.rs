@@ -47,8 +47,8 @@ impl MemoryEstimate {
                 (RestingModel::mesh_for(scenario).dof_count(), RESTING_BYTES_PER_DOF, widths)
             }
             Frame::Moving => {
-                let spec = scenario.moving_frame.expect("validated: moving frame has its table");
-                let spans_in_domain = (spec.domain_length() / cat.span_length).ceil() as usize + 2;
+                let domain = scenario.moving_domain().expect("validated: moving frame has its table");
+                let spans_in_domain = (domain.length() / cat.span_length).ceil() as usize + 2;
                 let widths = OutputWidths { supports: 1, droppers: spans_in_domain * droppers_per_span, pantographs };
                 (MovingModel::mesh_for(scenario).dof_count(), MOVING_BYTES_PER_DOF, widths)
             }

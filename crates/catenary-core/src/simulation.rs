@@ -192,7 +192,7 @@ macro_rules! shared_simulation_methods {
             }
         }
         fn contact_force(&self) -> f64 {
-            self.state.dynamics.leading_contact_force()
+            Self::leading_contact_force(self)
         }
         fn snapshot(&self) -> crate::state::State {
             crate::state::State::$frame(self.state.clone())

@@ -31,9 +31,27 @@ def _print_warnings(stats: dict) -> None:
         typer.echo(f"warning: {warning}", err=True)
 
 
+def _with_rig_pantograph(chosen, which: str):
+    """The scenario with ``pantograph.external`` set to the rig's pantograph (exit 2 if unknown)."""
+    pantograph = chosen.data.get("pantograph")
+    if pantograph is None:
+        _fail("--rig-pantograph: the scenario has no [pantograph]; the rig's pantograph is its only one", EXIT_BAD_INPUT)
+    count = int(pantograph.get("count", 1))
+    index = {"leading": 0, "trailing": count - 1}.get(which)
+    if index is None:
+        try:
+            index = int(which)
+        except ValueError:
+            index = -1
+    if not 0 <= index < count:
+        _fail(f"--rig-pantograph {which!r}: 'leading', 'trailing' or an index 0 ..= {count - 1} of the "
+              f"scenario's {count} pantographs", EXIT_BAD_INPUT)
+    return chosen.with_overrides({"pantograph.external": index})
+
+
 @app.command()
 def serve(
-    scenario: Annotated[str, typer.Argument(help="Moving-frame scenario (file or built-in); a \\[pantograph] in it is the rig's and is removed.")],
+    scenario: Annotated[str, typer.Argument(help="Moving-frame scenario (file or built-in); a single \\[pantograph] in it is the rig's and is removed; of several, the server simulates all but the rig's (--rig-pantograph).")],
     bind: Annotated[str, typer.Option("--bind", help="Address to listen on, HOST:PORT (loopback by default).")] = "127.0.0.1:50000",
     rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz); the model's time step is one period.")] = 1000.0,
     duration: Annotated[Optional[float], typer.Option("--duration", help="Stop this long (s) after the start, whatever happens; default: until SIGINT/SIGTERM.")] = None,
@@ -48,6 +66,7 @@ def serve(
     realtime: RealtimeOption = False,
     cpu: CpuOption = None,
     log: Annotated[Optional[Path], typer.Option("--log", help="Per-period log as HDF5, written when the session ends (checked before the start).")] = None,
+    rig_pantograph: Annotated[Optional[str], typer.Option("--rig-pantograph", help="With several pantographs: which is the rig's, 'leading', 'trailing' or an index (0: leading); the server simulates the others. Default: leading.")] = None,
     force: ForceOption = False,
     set_: SetOption = None,
 ) -> None:
@@ -55,6 +74,8 @@ def serve(
     from .. import hil
 
     chosen = _scenario(scenario, set_)
+    if rig_pantograph is not None:
+        chosen = _with_rig_pantograph(chosen, rig_pantograph)
     log = _output(log, force, (scenario,), option="--log")
     with _exit_codes():
         try:
@@ -76,6 +97,8 @@ def serve(
         typer.echo(f"  compute          p50 {c['p50_us']:.0f} us, p99 {c['p99_us']:.0f} us, max {c['max_us']:.0f} us ({stats['dof']} DOF)")
         typer.echo(f"  model steps      {stats['model_steps']}, missed periods {stats['missed_periods']}, divergences {stats['divergences']}")
         typer.echo(f"  session          peer {stats['peer'] or 'none'}, authenticated {stats['authenticated']}, force bound {stats['max_contact_force_n']:g} N")
+        if stats["pantographs"] > 1:
+            typer.echo(f"  pantographs      {stats['pantographs']}: the rig's is {stats['rig_pantograph']} (0: leading), the server simulates the others")
         typer.echo(
             f"  frames           received {f['received']}, foreign {f['foreign']}, used {f['used']}, superseded {f['superseded']}, "
             f"late {f['late']}, lost {f['lost']}"

@@ -20,6 +20,7 @@ pub mod line_statics;
 pub mod low_rank;
 pub mod model;
 mod observe;
+pub mod pantographs;
 pub mod sponge;
 mod step;
 pub mod stitch;
@@ -81,15 +82,20 @@ impl MovingSimulation {
         // statically slack droppers, which carry no static force) act.
         // With a pantograph the contact force is internal to the coupled system: f_int,0 = -g F_u.
         let force = model.load.initial_force;
-        let height = model.static_contact_height(model.pantograph);
-        let pantographs: Vec<_> = model.pantograph_model.iter().map(|p| p.at_rest(height)).collect();
+        let group = &model.pantographs;
+        let heights: Vec<f64> =
+            group.chained.iter().map(|&j| model.static_contact_height(group.positions[j])).collect();
+        let pantographs: Vec<_> =
+            model.pantograph_model.iter().flat_map(|p| heights.iter().map(|&h| p.at_rest(h))).collect();
         let contacts = model.pantograph_model.as_ref().map(|p| {
-            let mut c = Contacts::new(p.uplift, &[height], n);
-            c.points[0] = model.contact_point;
+            let mut c = Contacts::new(p.uplift, &heights, n);
+            for (point, &j) in c.points.iter_mut().zip(&group.chained) {
+                *point = group.points[j];
+            }
             c
         });
         let mut a0 = vec![0.0; n];
-        model.contact_point.scatter_add(force, &mut a0);
+        model.contact_point().scatter_add(force, &mut a0);
         let mut contact = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| contact_load(&c.points, &pantographs, n));
         model.zero_constrained(&mut a0);
         model.zero_constrained(&mut contact);

@@ -4,6 +4,7 @@
 
 use super::hard_spots::HardSpots;
 use super::line_statics::LineStatics;
+use super::pantographs::PantographGroup;
 use super::sponge::SpongeDamping;
 use super::stitch::MovingStitch;
 use super::travelling::Travelling;
@@ -38,8 +39,10 @@ fn nearest(points: &[f64], x: f64) -> f64 {
 pub struct MovingModel {
     /// Uniform mesh over the domain (zeta, m).
     pub(crate) mesh: Mesh,
-    /// Pantograph position zeta_p (m) = the load's line position at t = 0.
+    /// The leading pantograph's position zeta_p (m) = the load's line position at t = 0.
     pub(crate) pantograph: f64,
+    /// Every pantograph's fixed point and contact vector, and which the model simulates.
+    pub(crate) pantographs: PantographGroup,
     /// Mass, damping (wire + sponge + gyroscopic) and stiffness (beams) matrices; constrained
     /// rows identity (M, K) or zero (C).
     pub(crate) mass: BandedMatrix,
@@ -75,8 +78,6 @@ pub struct MovingModel {
     pub(crate) wire_factors: Option<WireLu>,
     /// The step's M, C, K products (compact where the matrices allow).
     pub(crate) products: BeamProducts,
-    /// Displacement vector at the pantograph (contact wire).
-    pub(crate) contact_point: SparseVector,
     /// The pantograph design, when the scenario has one (else a force is prescribed).
     pub(crate) pantograph_model: Option<PantographModel>,
     /// What a physically sound step stays within.
@@ -90,19 +91,18 @@ pub struct MovingModel {
 }
 
 impl MovingModel {
-    /// The domain's uniform mesh, centred on the pantograph.
+    /// The domain's uniform mesh, covering the pantographs ([`Scenario::moving_domain`]).
     pub fn mesh_for(scenario: &Scenario) -> Mesh {
-        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
-        let half = 0.5 * spec.domain_length();
-        let elements = ((spec.domain_length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
-        let pantograph = scenario.load.start_position;
-        Mesh::uniform(pantograph - half, pantograph + half, elements)
+        let domain = scenario.moving_domain().expect("validated: moving frame has its table");
+        let elements = ((domain.length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
+        Mesh::uniform(domain.start, domain.end, elements)
     }
 
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
         crate::stitch::stitch_on_repeated_line_not_yet(scenario)?;
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let domain = scenario.moving_domain().expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
         let mesh = Self::mesh_for(scenario);
         // The nominal length, the same for every element of the uniform mesh (node differences
@@ -116,8 +116,8 @@ impl MovingModel {
             leading_max: spec.leading_sponge_damping,
             leading_exponent: spec.leading_sponge_exponent,
             length: spec.sponge_length,
-            inner_left: pantograph - 0.5 * spec.interior_length,
-            inner_right: pantograph + 0.5 * spec.interior_length,
+            inner_left: domain.inner_start,
+            inner_right: domain.inner_end,
             variant: spec.sponge_variant,
             element_start: mesh.nodes[e],
         };
@@ -139,9 +139,8 @@ impl MovingModel {
             BlockTridiagonal::from_banded(&effective_base).expect("catenary matrices are block tridiagonal");
         let wire_factors = WireLu::factor(&effective_base)
             .map_err(|source| ModelError::Factor { matrix: "effective matrix without supports", source })?;
-        let contact_point = mesh.displacement_at(mesh.locate(pantograph), Wire::Contact);
         let products = BeamProducts::new(&mass, &damping, &stiffness);
-        let pantograph_model = PantographModel::for_scenario(scenario)?;
+        let (pantographs, pantograph_model, load) = PantographGroup::compile(scenario, &mesh)?;
         let compression_ratio = statics.stiffness.iter().map(|&k| cat.droppers.compression_ratio(k)).collect();
         let (irregularity, hard_spots) = Self::irregularities(scenario, &mesh)?;
         let (pattern, dropper_positions, mast_positions) = Self::supports(cat, &statics);
@@ -154,12 +153,13 @@ impl MovingModel {
             pantograph_model,
             mesh,
             pantograph,
+            pantographs,
             mass,
             damping,
             stiffness,
             constrained,
             stepping,
-            load: LoadPath::of(scenario),
+            load,
             period: statics.period,
             span_length: cat.span_length,
             stitch_length: cat.stitch_wire.map_or(0.0, |w| w.length),
@@ -170,11 +170,10 @@ impl MovingModel {
             statics,
             compression_ratio,
             fade_length: spec.fade_length,
-            domain_length: spec.domain_length(),
+            domain_length: domain.length(),
             effective_base,
             wire_factors,
             products,
-            contact_point,
         })
     }
 
@@ -190,7 +189,7 @@ impl MovingModel {
         if cat.stitch_wire.is_none() {
             return (None, pattern);
         }
-        let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+        let domain = scenario.moving_domain().expect("validated: moving frame has its table");
         // A periodic line's stitch wire from a five-span section; a line's from the line.
         let section = match &cat.line {
             Some(_) => cat.clone(),
@@ -198,7 +197,7 @@ impl MovingModel {
         };
         let mesh = crate::resting::RestingModel::section_mesh(&section, scenario.mesh.target_element_length);
         let masts: Vec<(f64, f64)> = LineLayout::of(&section).supports.iter().map(|s| (s.position, 0.0)).collect();
-        let slots = HardSpots::most_within(&masts, spec.domain_length()) + 3;
+        let slots = HardSpots::most_within(&masts, domain.length()) + 3;
         let mut stitch = MovingStitch::build(cat, &section, &mesh, wire_dofs, slots).expect("a stitch wire");
         let pattern = stitch.adapt_pattern(pattern);
         (Some(stitch), pattern)
@@ -312,9 +311,21 @@ impl MovingModel {
         self.wire_factors.as_ref()
     }
 
-    /// Displacement vector of the contact wire at the pantograph's fixed point.
+    /// Displacement vector of the contact wire where a prescribed force acts: the load point, or
+    /// the external pantograph's fixed point.
     pub fn contact_point(&self) -> &SparseVector {
-        &self.contact_point
+        self.pantographs.driven_point()
+    }
+
+    /// The pantographs' fixed points and which of them the model simulates.
+    pub fn pantographs(&self) -> &PantographGroup {
+        &self.pantographs
+    }
+
+    /// Line position of pantograph `j` (0: the leading one; the load point without pantographs)
+    /// at time t (m).
+    pub fn pantograph_position(&self, j: usize, t: f64) -> f64 {
+        self.pantographs.positions[j] + self.load.speed * t
     }
 
     /// The contact wire's height deviation at line position x: (m, 1, 1/m); zero without one.

@@ -7,7 +7,7 @@ use crate::simulation::{
     shared_simulation_methods, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
 };
 
-/// The contact wire at the pantograph's contact point, as a rig sees it.
+/// The contact wire at a pantograph's contact point, as a rig sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactWireMotion {
     /// Height above the reference line (m).
@@ -18,12 +18,19 @@ pub struct ContactWireMotion {
 }
 
 impl MovingSimulation {
-    /// The contact wire at the contact point now, static sag plus dynamic displacement: the sag's
-    /// rates along the path are `v w_s'` and `v^2 w_s''`, exact from the periodic statics; the
-    /// dynamic part's are the frame's time derivatives (zeta_p is fixed). Allocates nothing.
+    /// The contact wire now where the prescribed force acts (the load point, or the external
+    /// pantograph's contact point: what a rig reproduces). Allocates nothing.
     pub fn contact_wire_motion(&self) -> ContactWireMotion {
-        let (g, st) = (&self.model.contact_point, &self.state.dynamics);
-        let s = self.static_contact_wire_motion();
+        self.contact_wire_motion_of(self.model.pantographs.driven)
+    }
+
+    /// The contact wire now at pantograph `j`'s contact point (0: the leading one), static sag
+    /// plus dynamic displacement: the sag's rates along the path are `v w_s'` and `v^2 w_s''`,
+    /// exact from the statics; the dynamic part's are the frame's time derivatives (zeta_j is
+    /// fixed). Allocates nothing.
+    pub fn contact_wire_motion_of(&self, j: usize) -> ContactWireMotion {
+        let (g, st) = (&self.model.pantographs.points[j], &self.state.dynamics);
+        let s = self.static_contact_wire_motion_of(j);
         ContactWireMotion {
             height: s.height + g.dot(&st.displacement),
             velocity: s.velocity + g.dot(&st.velocity),
@@ -34,8 +41,12 @@ impl MovingSimulation {
     /// The static sag's part of [`MovingSimulation::contact_wire_motion`] alone: what the line
     /// would show without the dynamics (m, m/s, m/s^2).
     pub fn static_contact_wire_motion(&self) -> ContactWireMotion {
+        self.static_contact_wire_motion_of(self.model.pantographs.driven)
+    }
+
+    fn static_contact_wire_motion_of(&self, j: usize) -> ContactWireMotion {
         let m = &self.model;
-        let x = m.load_position(self.state.dynamics.time);
+        let x = m.pantograph_position(j, self.state.dynamics.time);
         let (sag, slope, curvature) = m.statics.profile(Wire::Contact, x);
         let (d, d_slope, d_curvature) = m.deviation(x);
         let v = m.load.speed;
@@ -47,15 +58,30 @@ impl MovingSimulation {
     }
 }
 
+impl MovingSimulation {
+    /// The force on the wire at the leading contact point (N): the leading pantograph's contact
+    /// force, or the prescribed force where it acts there.
+    pub fn leading_contact_force(&self) -> f64 {
+        let (group, st) = (&self.model.pantographs, &self.state.dynamics);
+        match st.pantographs.first() {
+            // The leading pantograph is chained unless it is the driven one (chained is in order).
+            Some(p) if !(group.force_driven && group.driven == 0) => p.contact_force,
+            _ => st.contact_force,
+        }
+    }
+}
+
 impl Simulation for MovingSimulation {
     shared_simulation_methods!(Moving);
     fn output_widths(&self) -> OutputWidths {
-        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs: 1 }
+        let pantographs = self.model.pantographs.positions.len();
+        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs }
     }
     fn observe_contact_point(&self, out: &mut Observation) {
         let m = &self.model;
         let st = &self.state.dynamics;
-        let g = &m.contact_point;
+        // The leading pantograph's contact point (the load point without pantographs).
+        let g = &m.pantographs.points[0];
         let x = m.load_position(st.time);
         out.time = st.time;
         out.pantograph_position = x;
@@ -64,7 +90,7 @@ impl Simulation for MovingSimulation {
         out.contact_point_height = out.contact_point_displacement + m.static_contact_height(x);
         out.contact_point_velocity = g.dot(&st.velocity);
         out.contact_point_acceleration = g.dot(&st.acceleration);
-        let motion = self.contact_wire_motion();
+        let motion = self.contact_wire_motion_of(0);
         out.contact_point_height_rate = motion.velocity;
         out.contact_point_height_acceleration = motion.acceleration;
         // Contact wire at the mast nearest the pantograph.
@@ -72,7 +98,9 @@ impl Simulation for MovingSimulation {
         let mast = mast.clamp(m.mesh.start(), m.mesh.end());
         out.support_uplift[0] = m.mesh.displacement_at(m.mesh.locate(mast), Wire::Contact).dot(&st.displacement);
         out.nearest_support_uplift = out.support_uplift[0];
-        st.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+        let chains = st.pantographs.iter().map(|p| (p.contact_force, p.displacement[0]));
+        let (force, head) = (&mut out.contact_force, &mut out.pantograph_head_displacement);
+        m.pantographs.observe(st.contact_force, chains, force, head);
     }
     fn observe(&self, out: &mut Observation) {
         self.observe_contact_point(out);
@@ -118,7 +146,7 @@ impl Simulation for MovingSimulation {
                 out.push((d.law.elongation, d.law.stiffness));
             }
         }
-        (out, self.model.contact_point)
+        (out, *self.model.contact_point())
     }
     fn describe(&self) -> ModelDescription {
         let m = &self.model;

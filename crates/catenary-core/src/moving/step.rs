@@ -64,7 +64,7 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     let s = &m.stepping.scheme;
     let weight = s.new_force_weight();
     st.dynamics.history.set_old(s, &mut w.known);
-    m.contact_point.scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
+    m.contact_point().scatter_add(weight * st.dynamics.contact_force + s.alpha_f * st.last_force, &mut w.known);
     let wires = m.mesh.dof_count();
     let (known, u, v) = (&w.known[..wires], &w.u_pred[..wires], &w.v_pred[..wires]);
     m.products.internal_force_from(&m.damping, &m.stiffness, known, u, v, weight, &mut w.rhs_base[..wires]);
@@ -135,7 +135,9 @@ impl MovingSimulation {
         w.trial_slack.clear();
         w.trial_slack.extend(supports.droppers.iter().map(|d| st.ring.slack[d.slot]));
         if let Some(c) = &mut w.contacts {
-            c.static_height[0] = m.static_contact_height(m.load_position(t_new));
+            for (height, &j) in c.static_height.iter_mut().zip(&m.pantographs.chained) {
+                *height = m.static_contact_height(m.pantograph_position(j, t_new));
+            }
         }
         let cx = StepContext {
             scheme: s,

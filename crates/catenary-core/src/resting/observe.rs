@@ -7,6 +7,14 @@ use crate::simulation::{
     shared_simulation_methods, LinearSystem, ModelDescription, Observation, OutputWidths, Simulation,
 };
 
+impl RestingSimulation {
+    /// The force on the wire at the leading contact point (N): the leading pantograph's contact
+    /// force, or the prescribed force without pantographs.
+    pub fn leading_contact_force(&self) -> f64 {
+        self.state.dynamics.leading_contact_force()
+    }
+}
+
 impl Simulation for RestingSimulation {
     shared_simulation_methods!(Resting);
     fn output_widths(&self) -> OutputWidths {

@@ -25,7 +25,7 @@ pub use integrator::{Integrator, Scheme};
 pub use irregularity::{HardSpot, Irregularity, Spectrum};
 pub use line::{Line, LineSpan};
 pub use load::Load;
-pub use moving_frame::{EndCondition, MovingFrameSpec, SpongeVariant};
+pub use moving_frame::{EndCondition, MovingDomain, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
 pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage};
 pub use parse::toml_value_from_json;
@@ -115,6 +115,22 @@ impl Scenario {
     }
 
     /// Time steps in the run: duration / time_step, rounded.
+    /// Line positions of the pantographs at t = 0, leading first (m): `load.start_position`, then
+    /// one `pantograph.spacing` behind each other; the load point alone without a pantograph.
+    pub fn pantograph_positions(&self) -> Vec<f64> {
+        // Clamped to the valid counts: validation may ask before it has checked the count.
+        let (count, spacing) = self.pantograph.as_ref().map_or((1, 0.0), |p| (p.count, p.spacing));
+        let count = count.clamp(1, pantograph::MAX_PANTOGRAPHS);
+        (0..count).map(|j| self.load.start_position - j as f64 * spacing).collect()
+    }
+
+    /// The moving frame's domain at t = 0, covering every pantograph (`None` in the resting frame).
+    pub fn moving_domain(&self) -> Option<moving_frame::MovingDomain> {
+        let spec = self.moving_frame.as_ref().filter(|_| self.frame == Frame::Moving)?;
+        let positions = self.pantograph_positions();
+        Some(spec.domain(*positions.last().expect("at least the load point"), positions[0]))
+    }
+
     pub fn step_count(&self) -> u64 {
         (self.integrator.duration / self.integrator.time_step).round() as u64
     }

@@ -1,7 +1,8 @@
 //! `[moving_frame]`: the pantograph-fixed computational domain (docs/theory.md section 2).
 //!
-//! The domain is the interior (centred on the pantograph) with a sponge layer on either side:
-//! `zeta in [zeta_p - interior/2 - sponge, zeta_p + interior/2 + sponge]`.
+//! The domain is the interior (half `interior_length` ahead of the leading pantograph and behind
+//! the trailing one) with a sponge layer on either side:
+//! `zeta in [zeta_trailing - interior/2 - sponge, zeta_leading + interior/2 + sponge]`.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -31,7 +32,8 @@ pub enum EndCondition {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MovingFrameSpec {
-    /// Length of the undamped interior around the pantograph (m).
+    /// Length of the undamped interior around the pantograph (m); with several pantographs, the
+    /// interior reaches half of it ahead of the leading one and behind the trailing one.
     #[schemars(extend("x-unit" = "m", "x-range" = "2 × mesh.target_element_length ..= 100 × catenary.span_length"))]
     pub interior_length: f64,
     /// Length of each sponge layer L_sponge (m).
@@ -96,8 +98,32 @@ fn default_end_condition() -> EndCondition {
 }
 
 impl MovingFrameSpec {
+    /// The domain at t = 0 around pantographs from `trailing` to `leading` (line positions, m).
+    pub fn domain(&self, trailing: f64, leading: f64) -> MovingDomain {
+        let inner_start = trailing - 0.5 * self.interior_length;
+        let inner_end = leading + 0.5 * self.interior_length;
+        MovingDomain {
+            start: inner_start - self.sponge_length,
+            inner_start,
+            inner_end,
+            end: inner_end + self.sponge_length,
+        }
+    }
+}
+
+/// Where the moving frame's domain lies at t = 0 (line positions, m): the sponges are
+/// `start..inner_start` and `inner_end..end`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MovingDomain {
+    pub start: f64,
+    pub inner_start: f64,
+    pub inner_end: f64,
+    pub end: f64,
+}
+
+impl MovingDomain {
     /// Whole domain length: interior plus two sponges (m).
-    pub fn domain_length(&self) -> f64 {
-        self.interior_length + 2.0 * self.sponge_length
+    pub fn length(&self) -> f64 {
+        self.end - self.start
     }
 }

@@ -86,15 +86,24 @@ pub struct PantographSpec {
     #[serde(default)]
     #[schemars(extend("x-range" = "\"prescribed\" with count = 1"))]
     pub head: HeadDrive,
-    /// Pantographs on the train (resting frame; 1 in the moving frame).
+    /// Pantographs on the train, all of this design. In the moving frame the domain covers them
+    /// all: its interior reaches half `moving_frame.interior_length` ahead of the leading one and
+    /// behind the trailing one.
     #[serde(default = "default_count")]
-    #[schemars(extend("x-unit" = "1", "x-range" = "1 in the moving frame"), range(min = 1, max = 8))]
+    #[schemars(extend("x-unit" = "1"), range(min = 1, max = 8))]
     pub count: usize,
     /// Distance between neighbouring pantographs (m); the trailing ones follow the leading one,
     /// which starts at `load.start_position`.
     #[serde(default)]
-    #[schemars(extend("x-unit" = "m", "x-range" = "> 0 with count > 1, and the trailing pantograph starts on the section"), range(min = 0.0))]
+    #[schemars(extend("x-unit" = "m", "x-range" = ">= 2 m and >= mesh.target_element_length with count > 1; resting frame: the trailing pantograph starts on the section"), range(min = 0.0))]
     pub spacing: f64,
+    /// The pantograph (0: the leading one) simulated outside the model, by a HiL rig
+    /// (`catenary-rt serve --rig-pantograph`) or a co-simulation: its contact force is set through
+    /// the step API before each step, starting at its uplift, and the model simulates the others.
+    /// Moving frame only. Default: none (the model simulates every pantograph).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "1", "x-range" = "0 ..= count - 1; frame = \"moving\""))]
+    pub external: Option<usize>,
 }
 
 /// Most pantographs on a train (the contact solve is dense in their number).

@@ -37,9 +37,11 @@ use config::bind_warnings;
 pub use config::{ServerConfig, DEFAULT_FORCE_BOUND_FACTOR, MIN_DEFAULT_FORCE_BOUND_N};
 pub use statistics::{FrameCounts, ServerStatistics};
 
-/// The scenario the server runs: the moving frame at the loop's period, driven by a force. A
-/// `[pantograph]` in the scenario is the rig's: it is removed and its uplift becomes the initial
-/// force (the rig's pantograph presses with it at rest).
+/// The scenario the server runs: the moving frame at the loop's period, driven by the rig's force.
+/// A single `[pantograph]` in the scenario is the rig's: it is removed and its uplift becomes the
+/// initial force (the rig's pantograph presses with it at rest). With several, the rig's is
+/// `pantograph.external` (the leading one, 0, unless the scenario names another: `serve
+/// --rig-pantograph`); the server simulates the others (docs/hil-protocol.md, "Virtual pantographs").
 pub fn prepare_scenario(scenario: &Scenario, rate_hz: f64, duration_s: Option<f64>) -> Result<Scenario, HilError> {
     crate::check_rate(rate_hz)?;
     if scenario.frame != catenary_core::scenario::Frame::Moving {
@@ -48,8 +50,15 @@ pub fn prepare_scenario(scenario: &Scenario, rate_hz: f64, duration_s: Option<f6
         ));
     }
     let mut s = scenario.clone();
-    if let Some(p) = s.pantograph.take() {
-        s.load.force = Some(p.total_uplift(s.load.speed));
+    match &mut s.pantograph {
+        Some(p) if p.count > 1 => {
+            p.external.get_or_insert(0);
+        }
+        _ => {
+            if let Some(p) = s.pantograph.take() {
+                s.load.force = Some(p.total_uplift(s.load.speed));
+            }
+        }
     }
     s.integrator.time_step = 1.0 / rate_hz;
     // The model's own step count only sizes recorders; the loop decides when to stop.
@@ -70,7 +79,9 @@ impl Server {
     pub fn new(config: ServerConfig, scenario: &Scenario) -> Result<Self, HilError> {
         config.check()?;
         let scenario = prepare_scenario(scenario, config.rate_hz, config.duration_s)?;
-        let static_force = scenario.load.force.unwrap_or(0.0).abs();
+        // The rig's pantograph's static force: the load's, or (virtual pantographs) its uplift.
+        let uplift = scenario.pantograph.as_ref().map(|p| p.total_uplift(scenario.load.speed));
+        let static_force = scenario.load.force.or(uplift).unwrap_or(0.0).abs();
         let max_force = config
             .max_contact_force_n
             .unwrap_or((DEFAULT_FORCE_BOUND_FACTOR * static_force).max(MIN_DEFAULT_FORCE_BOUND_N));
@@ -129,6 +140,8 @@ impl Server {
             stats: ServerStatistics {
                 rate_hz: self.config.rate_hz,
                 dof: self.sim.dof_count(),
+                pantographs: self.sim.model().pantographs().positions().len(),
+                rig_pantograph: self.sim.model().pantographs().driven(),
                 authenticated: self.config.auth.enabled(),
                 max_contact_force_n: self.max_force,
                 busy_poll: self.config.busy_poll,

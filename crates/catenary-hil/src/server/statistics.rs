@@ -30,6 +30,10 @@ pub struct FrameCounts {
 pub struct ServerStatistics {
     pub rate_hz: f64,
     pub dof: usize,
+    /// Pantographs on the train (the rig's and those the server simulates), and which is the
+    /// rig's (0: the leading one).
+    pub pantographs: usize,
+    pub rig_pantograph: usize,
     /// The session's peer (HOST:PORT), once locked.
     pub peer: Option<String>,
     /// Whether frames were authenticated (HMAC-SHA256 tags).

@@ -225,7 +225,7 @@ pub(super) fn mesh(s: &Scenario) -> Check {
         ));
     }
     let length = match (s.frame, &s.moving_frame) {
-        (Frame::Moving, Some(m)) => m.domain_length(),
+        (Frame::Moving, Some(_)) => s.moving_domain().expect("the moving frame").length(),
         _ => s.catenary.length(),
     };
     if length / h > 2.0e6 {

@@ -134,7 +134,7 @@ fn count(key: &str, values: usize, droppers: usize) -> Check {
 /// A moving-frame domain travels along the line: it must be on the line from start to end, unless
 /// the line repeats (then hard spots, which are not periodic, are not yet supported on it).
 fn moving_run(s: &Scenario) -> Check {
-    let (Frame::Moving, Some(m)) = (s.frame, &s.moving_frame) else { return Ok(()) };
+    let (Frame::Moving, Some(_)) = (s.frame, &s.moving_frame) else { return Ok(()) };
     if s.catenary.line.as_ref().is_some_and(|l| l.repeat) {
         if s.catenary.irregularity.as_ref().is_some_and(|i| !i.hard_spots.is_empty()) {
             return Err(ScenarioError::inconsistent(
@@ -146,18 +146,19 @@ fn moving_run(s: &Scenario) -> Check {
         return Ok(());
     }
     let length = s.catenary.length();
-    let half = 0.5 * m.domain_length();
+    let domain = s.moving_domain().expect("the moving frame");
     let p = s.load.start_position;
+    let (behind, ahead) = (p - domain.start, domain.end - p);
     within(
         "load.start_position",
         p,
-        half,
-        (length - half).max(half),
-        &format!("m (the {:.1} m domain on the {length} m line)", 2.0 * half),
+        behind,
+        (length - ahead).max(behind),
+        &format!("m (the {:.1} m domain on the {length} m line)", domain.length()),
     )?;
-    let end = p + half + s.load.speed * s.integrator.duration;
+    let end = domain.end + s.load.speed * s.integrator.duration;
     if end > length {
-        let longest = if s.load.speed > 0.0 { (length - half - p) / s.load.speed } else { f64::INFINITY };
+        let longest = if s.load.speed > 0.0 { (length - domain.end) / s.load.speed } else { f64::INFINITY };
         return Err(ScenarioError::out_of_range(
             "integrator.duration",
             s.integrator.duration,

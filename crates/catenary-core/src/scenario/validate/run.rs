@@ -68,11 +68,28 @@ pub(super) fn pantograph(s: &Scenario) -> Check {
         ));
     }
     within("pantograph.contact_stiffness", p.contact_stiffness, 1.0, 1.0e9, "N/m")?;
-    let max_count = if s.frame == Frame::Moving { 1 } else { MAX_PANTOGRAPHS };
-    if p.count == 0 || p.count > max_count {
-        let why =
-            if s.frame == Frame::Moving { " (the moving frame holds one pantograph at its fixed point)" } else { "" };
-        return Err(ScenarioError::out_of_range("pantograph.count", p.count, format!("1 ..= {max_count}{why}")));
+    train(s, p)
+}
+
+/// The pantographs of the train: how many, how far apart, and the one driven from outside.
+fn train(s: &Scenario, p: &crate::scenario::PantographSpec) -> Check {
+    if p.count == 0 || p.count > MAX_PANTOGRAPHS {
+        return Err(ScenarioError::out_of_range("pantograph.count", p.count, format!("1 ..= {MAX_PANTOGRAPHS}")));
+    }
+    if let Some(r) = p.external {
+        if s.frame != Frame::Moving {
+            return Err(ScenarioError::inconsistent(
+                "pantograph.external",
+                "only with frame = \"moving\" (the real-time model a rig or a co-simulation drives)",
+            ));
+        }
+        if r >= p.count {
+            return Err(ScenarioError::out_of_range(
+                "pantograph.external",
+                r,
+                format!("0 ..= {} (an index of the {} pantographs, 0 the leading one)", p.count - 1, p.count),
+            ));
+        }
     }
     if p.head == HeadDrive::Prescribed && p.count != 1 {
         return Err(ScenarioError::out_of_range(
@@ -82,9 +99,22 @@ pub(super) fn pantograph(s: &Scenario) -> Check {
         ));
     }
     if p.count > 1 {
-        positive("pantograph.spacing", p.spacing, "m")?;
+        // Contact points closer than a pantograph's frame (about 2 m along the track) would be
+        // pantographs built into each other; closer than an element, they would share one.
+        let closest = MIN_PANTOGRAPH_SPACING.max(s.mesh.target_element_length);
+        if p.spacing.is_nan() || p.spacing < closest {
+            return Err(ScenarioError::out_of_range(
+                "pantograph.spacing",
+                p.spacing,
+                format!(
+                    ">= {closest} m with count > 1: the contact points would overlap (at least {MIN_PANTOGRAPH_SPACING} m, \
+                     a pantograph frame's length, and one element, mesh.target_element_length)"
+                ),
+            ));
+        }
         let last = s.load.start_position - (p.count - 1) as f64 * p.spacing;
-        if last < 0.0 {
+        // The moving frame's domain covers the group; on a line its extent is checked with the line.
+        if s.frame == Frame::Resting && last < 0.0 {
             return Err(ScenarioError::out_of_range(
                 "pantograph.spacing",
                 p.spacing,
@@ -99,6 +129,10 @@ pub(super) fn pantograph(s: &Scenario) -> Check {
     }
     Ok(())
 }
+
+/// Closest spacing of two pantographs on a train (m): about the length of a pantograph's frame
+/// along the track, so two contact points never coincide.
+pub const MIN_PANTOGRAPH_SPACING: f64 = 2.0;
 
 pub(super) fn integrator(s: &Scenario) -> Check {
     let i = &s.integrator;

@@ -1,0 +1,179 @@
+//! Several pantographs in the moving frame: two at 200 m on the EN 50318 catenary agree with the
+//! resting-frame section per pantograph; a pantograph driven from outside (a rig) leaves the
+//! others to the model; bad groups are named errors.
+
+mod common;
+use catenary_core::simulation::{Observation, Simulation};
+use catenary_core::{Scenario, ScenarioError};
+use common::scenarios::paper;
+
+/// Two EN 50318 pantographs 200 m apart, the leading one from 200 m (the trailing one from the
+/// first mast), until the trailing one is one span past the evaluated spans 360-480 m.
+const TWO_AT_200_M: [(&str, &str); 4] = [
+    ("pantograph.count", "2"),
+    ("pantograph.spacing", "200.0"),
+    ("load.start_position", "200.0"),
+    ("integrator.duration", "6.96"),
+];
+
+/// Each pantograph's contact force (N) while it passes line positions `window` (m).
+fn forces_over(s: &Scenario, window: (f64, f64)) -> Vec<Vec<f64>> {
+    let mut sim = catenary_core::run::build(s).unwrap();
+    let widths = sim.output_widths();
+    let mut o = Observation::with_widths(widths);
+    let spacing = s.pantograph.as_ref().unwrap().spacing;
+    let mut out = vec![Vec::new(); widths.pantographs];
+    while sim.step_index() < sim.planned_steps() {
+        sim.step().unwrap();
+        sim.observe(&mut o);
+        for (j, forces) in out.iter_mut().enumerate() {
+            let x = o.pantograph_position - j as f64 * spacing;
+            if (window.0..=window.1).contains(&x) {
+                forces.push(o.contact_force[j]);
+            }
+        }
+    }
+    out
+}
+
+fn mean_and_deviation(v: &[f64]) -> (f64, f64) {
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (mean, (v.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt())
+}
+
+#[test]
+fn two_pantographs_at_200_m_agree_in_both_frames() {
+    // The resting section: 16 spans (960 m), so the leading pantograph is still 220 m from the far
+    // anchor when the trailing one leaves the window. The moving domain: the three-span interior
+    // around each pantograph, 428 m in all.
+    let window = (360.0, 480.0);
+    let mut resting = TWO_AT_200_M.to_vec();
+    resting.push(("catenary.spans", "16"));
+    let reference = forces_over(&paper("en50318-2002", &resting), window);
+    let moving = forces_over(&paper("en50318-2002-moving", &TWO_AT_200_M), window);
+    let mut deviations = Vec::new();
+    for (j, (r, m)) in reference.iter().zip(&moving).enumerate() {
+        // Same time step and line positions: the same samples (2880 at 0.5 ms over 120 m at 300 km/h).
+        assert_eq!(r.len(), m.len(), "pantograph {j}");
+        assert!(r.len() > 2800, "pantograph {j}: {} samples", r.len());
+        let ((rm, rs), (mm, ms)) = (mean_and_deviation(r), mean_and_deviation(m));
+        eprintln!(
+            "pantograph {j}: mean {rm:.2} -> {mm:.2} N, sigma {rs:.2} -> {ms:.2} N ({:+.2} %)",
+            100.0 * (ms / rs - 1.0)
+        );
+        // The bars, on the unfiltered force (its sigma holds the high frequencies the
+        // standard's 20 Hz filter removes: the harder comparison).
+        assert!((mm - rm).abs() < 2.0, "pantograph {j}: mean {rm} vs {mm} N");
+        assert!((ms / rs - 1.0).abs() < 0.05, "pantograph {j}: sigma {rs} vs {ms} N");
+        deviations.push(rs);
+    }
+    // The trailing pantograph rides on the leading one's waves: at 200 m and 300 km/h its force
+    // varies far more (the literature's finding, and the reason multiple operation is assessed).
+    assert!(deviations[1] > 1.3 * deviations[0], "sigma leading {} N, trailing {} N", deviations[0], deviations[1]);
+}
+
+#[test]
+fn the_domain_covers_every_pantograph() {
+    let s = paper("en50318-2002-moving", &TWO_AT_200_M);
+    let sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
+    let mesh = sim.model().mesh();
+    // Half the 180 m interior ahead of the leading one (200 m) and behind the trailing one (0 m),
+    // and a 24 m sponge beyond each.
+    assert!((mesh.start() - (0.0 - 90.0 - 24.0)).abs() < 1e-9, "{}", mesh.start());
+    assert!((mesh.end() - (200.0 + 90.0 + 24.0)).abs() < 1e-9, "{}", mesh.end());
+    assert_eq!(sim.model().pantographs().positions(), &[200.0, 0.0]);
+    assert_eq!(sim.model().pantographs().chained(), &[0, 1]);
+    assert_eq!(sim.output_widths().pantographs, 2);
+}
+
+#[test]
+fn an_external_pantograph_is_driven_by_its_force_and_the_others_by_the_model() {
+    // The rig drives the trailing pantograph: the model integrates the leading one alone, the
+    // prescribed force acts at the trailing contact point, and the rig is answered the wire there.
+    let mut o = TWO_AT_200_M.to_vec();
+    o.push(("pantograph.external", "1"));
+    o[3] = ("integrator.duration", "0.5");
+    let s = paper("en50318-2002-moving", &o);
+    let sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
+    assert_eq!(sim.model().pantographs().chained(), &[0]);
+    assert_eq!(sim.state().dynamics().pantographs().len(), 1);
+    // At rest the external pantograph presses with its uplift, like the simulated one.
+    let uplift = s.pantograph.as_ref().unwrap().total_uplift(s.load.speed);
+    assert_eq!(sim.state().dynamics().prescribed_force(), uplift);
+    let mut obs = Observation::with_widths(sim.output_widths());
+    sim.observe(&mut obs);
+    assert_eq!(obs.contact_force[1], uplift);
+    assert!(obs.pantograph_head_displacement[1].is_nan());
+    assert!((obs.contact_force[0] - uplift).abs() < 1e-9, "{}", obs.contact_force[0]);
+    // The rig's wire is the trailing contact point's: a harder push there lifts it, not the leading one.
+    let lifted = |force: f64| {
+        let mut sim = sim.clone();
+        for _ in 0..200 {
+            sim.set_contact_force(force);
+            sim.step().unwrap();
+        }
+        (sim.contact_wire_motion().height, sim.contact_wire_motion_of(0).height)
+    };
+    let ((rig_low, lead_low), (rig_high, lead_high)) = (lifted(uplift), lifted(uplift + 100.0));
+    assert!(rig_high - rig_low > 0.01, "the rig's wire rose {} m", rig_high - rig_low);
+    // The leading pantograph is 200 m ahead: after 0.1 s no wave from the rig's point has reached it
+    // (the fastest travels 122 m/s forward less the 83 m/s of the frame).
+    assert!((lead_high - lead_low).abs() < 1e-9, "the leading wire moved {} m", lead_high - lead_low);
+}
+
+#[test]
+fn bad_pantograph_groups_are_named() {
+    let expect = |name: &str, extra: &[(&str, &str)], key: &str, says: &str| {
+        let o: Vec<(String, String)> = extra.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        let text = catenary_core::scenario::builtin::text(name).unwrap();
+        let err = Scenario::from_toml_with_overrides(text, &o).unwrap_err();
+        let message = err.to_string();
+        let named = match &err {
+            ScenarioError::OutOfRange { key: k, .. } | ScenarioError::Inconsistent { key: k, .. } => k == key,
+            _ => false,
+        };
+        assert!(named && message.contains(says), "{extra:?}: {message}");
+    };
+    let two = [("pantograph.count", "2")];
+    // Overlapping contact points: closer than a pantograph frame, or within one element.
+    expect("en50318-2002-moving", &[two[0], ("pantograph.spacing", "0.0")], "pantograph.spacing", ">= 2 m");
+    expect("en50318-2002-moving", &[two[0], ("pantograph.spacing", "1.5")], "pantograph.spacing", "overlap");
+    expect(
+        "en50318-2002-moving",
+        &[two[0], ("pantograph.spacing", "3.0"), ("mesh.target_element_length", "4.0")],
+        "pantograph.spacing",
+        ">= 4 m",
+    );
+    // An external pantograph that is not one of the train's, or outside the real-time model.
+    expect(
+        "en50318-2002-moving",
+        &[two[0], ("pantograph.spacing", "200.0"), ("pantograph.external", "2")],
+        "pantograph.external",
+        "0 ..= 1",
+    );
+    expect("en50318-2002", &[("pantograph.external", "0")], "pantograph.external", "frame = \"moving\"");
+    expect("en50318-2002-moving", &[("pantograph.count", "9")], "pantograph.count", "1 ..= 8");
+}
+
+#[test]
+fn pantographs_that_would_leave_a_line_are_named() {
+    // A 480 m line of eight 60 m spans: a domain around two pantographs 200 m apart needs 428 m of
+    // it, so the leading one must start at 314 m or later and the run is short.
+    let spans = (0..8).map(|_| "{ length = 60.0 }").collect::<Vec<_>>().join(", ");
+    let line = format!("{{ spans = [{spans}] }}");
+    let o = |start: &str, duration: &str| {
+        vec![
+            ("catenary.line".to_string(), line.clone()),
+            ("pantograph.count".to_string(), "2".to_string()),
+            ("pantograph.spacing".to_string(), "200.0".to_string()),
+            ("load.start_position".to_string(), start.to_string()),
+            ("integrator.duration".to_string(), duration.to_string()),
+        ]
+    };
+    let text = catenary_core::scenario::builtin::text("en50318-2002-moving").unwrap();
+    let err = Scenario::from_toml_with_overrides(text, &o("250.0", "0.1")).unwrap_err().to_string();
+    assert!(err.contains("load.start_position") && err.contains("314"), "{err}");
+    let err = Scenario::from_toml_with_overrides(text, &o("320.0", "2.0")).unwrap_err().to_string();
+    assert!(err.contains("integrator.duration") && err.contains("0.552"), "{err}");
+    assert!(Scenario::from_toml_with_overrides(text, &o("320.0", "0.05")).is_ok());
+}
