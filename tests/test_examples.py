@@ -194,3 +194,18 @@ def test_ex10_irregularity_monte_carlo(tmp_path):
     # realisation, and the realisations differ from each other.
     assert rows["standard_deviation_N"]["min"] > rows["standard_deviation_N"]["smooth"]
     assert rows["standard_deviation_N"]["std"] > 1.0
+
+
+def test_ex11_multiple_pantographs_matches_the_page():
+    ex11 = load("ex11_multiple_pantographs")
+    # Two of the page's rows (the full table is 14 runs): 300 km/h at 100 m and 200 m.
+    table = ex11.rows(speeds=(300,), spacings=(100.0, 200.0))
+    fresh = ex11.markdown(table)
+    page = _generated.published(ex11.PAGE, *ex11.BLOCK)
+    published = "\n".join(line for line in page.splitlines() if line.startswith(("| 300 | 100 |", "| 300 | 200 |")))
+    body = "\n".join(line for line in fresh.splitlines() if line.startswith("| 300 |"))
+    # Deterministic runs: the page's last digit (0.11 N, 0.02 in the ratio and the percentages).
+    assert_same_table(body, published, lambda cell, value: 0.02 if re.fullmatch(r"-?\d+\.\d\d", cell) else 0.11)
+    # The literature's finding at these spacings: the trailing pantograph's sigma is far higher.
+    for row in table:
+        assert row["trailing"]["standard_deviation_N"] > 1.3 * row["leading"]["standard_deviation_N"]

@@ -3,7 +3,8 @@ three-span domain), the EN 50318 line, the 55 m line (EA / length droppers with 
 steady-arm springs), the 55 m line with support dampers, a hinged steady arm and a generated
 irregularity, the twelve-span line of differing spans of examples/ex09_line_frames.py (its
 statics solved whole, its supports travelling from the line's list), and the Re330-like stitched
-line with and without its stitch wires (the same domain). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
+line with and without its stitch wires (the same domain), and the EN 50318 line with two
+pantographs 200 m apart (both simulated, or the trailing one a rig's). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
 per DOF against the paper case's, and the budgets of 1 kHz and 10 kHz loops. The cases run
 interleaved, `--repeats` rounds, and the figures are the medians over rounds (one run, side by
 side: the machine is shared and noisy). Writes docs/benchmarks/line-step-time.md and .json.
@@ -47,6 +48,10 @@ CASES = [
      LINE_OF_SPANS),
     ("Re330-like, stitched (re330-stitched-moving)", "re330-stitched-moving", {}),
     ("Re330-like, the same without stitch wires", "re330-stitched-moving", {"catenary.stitch_wire": None}),
+    ("EN 50318:2002, two pantographs 200 m apart (en50318-2002-two-pantographs-moving)",
+     "en50318-2002-two-pantographs-moving", {}),
+    ("the same, the trailing pantograph the rig's (pantograph.external = 1)", "en50318-2002-two-pantographs-moving",
+     {"pantograph.external": 1}),
 ]
 
 

@@ -45,6 +45,11 @@ fn pantograph_contact_step_loop_does_not_allocate() {
     let resting = common::scenarios::two_pantographs_pressing(&[]);
     assert_no_allocation(&resting);
     assert_no_allocation(&common::scenarios::paper("en50318-2002-moving", &[("integrator.duration", "1.5")]));
+    // Two moving-frame pantographs 200 m apart, and the same with the trailing one driven by a force.
+    let two = [("integrator.duration", "1.0"), ("pantograph.count", "2"), ("pantograph.spacing", "200.0")];
+    assert_no_allocation(&common::scenarios::paper("en50318-2002-moving", &two));
+    let external = [two[0], two[1], two[2], ("pantograph.external", "1")];
+    assert_no_allocation(&common::scenarios::paper("en50318-2002-moving", &external));
 }
 
 #[test]

@@ -7,14 +7,10 @@ use catenary_core::simulation::{Observation, Simulation};
 use catenary_core::{Scenario, ScenarioError};
 use common::scenarios::paper;
 
-/// Two EN 50318 pantographs 200 m apart, the leading one from 200 m (the trailing one from the
-/// first mast), until the trailing one is one span past the evaluated spans 360-480 m.
-const TWO_AT_200_M: [(&str, &str); 4] = [
-    ("pantograph.count", "2"),
-    ("pantograph.spacing", "200.0"),
-    ("load.start_position", "200.0"),
-    ("integrator.duration", "6.96"),
-];
+/// The presets of two EN 50318 pantographs 200 m apart: the leading one from 200 m, the trailing
+/// one from the first mast, until the trailing one is one span past the evaluated spans 480-600 m.
+const RESTING: &str = "en50318-2002-two-pantographs";
+const MOVING: &str = "en50318-2002-two-pantographs-moving";
 
 /// Each pantograph's contact force (N) while it passes line positions `window` (m).
 fn forces_over(s: &Scenario, window: (f64, f64)) -> Vec<Vec<f64>> {
@@ -43,14 +39,13 @@ fn mean_and_deviation(v: &[f64]) -> (f64, f64) {
 
 #[test]
 fn two_pantographs_at_200_m_agree_in_both_frames() {
-    // The resting section: 16 spans (960 m), so the leading pantograph is still 220 m from the far
-    // anchor when the trailing one leaves the window. The moving domain: the three-span interior
-    // around each pantograph, 428 m in all.
-    let window = (360.0, 480.0);
-    let mut resting = TWO_AT_200_M.to_vec();
-    resting.push(("catenary.spans", "16"));
-    let reference = forces_over(&paper("en50318-2002", &resting), window);
-    let moving = forces_over(&paper("en50318-2002-moving", &TWO_AT_200_M), window);
+    // The resting section: 18 spans (1080 m), so that the leading pantograph has four spans of
+    // run-in before the window, as in the standard's single-pantograph case; the waves it sends
+    // ahead, reflected at the far anchor, reach the trailing one only after it has left the
+    // window. The moving domain: the three-span interior around each pantograph, 428 m in all.
+    let window = (480.0, 600.0);
+    let reference = forces_over(&paper(RESTING, &[]), window);
+    let moving = forces_over(&paper(MOVING, &[]), window);
     let mut deviations = Vec::new();
     for (j, (r, m)) in reference.iter().zip(&moving).enumerate() {
         // Same time step and line positions: the same samples (2880 at 0.5 ms over 120 m at 300 km/h).
@@ -74,7 +69,7 @@ fn two_pantographs_at_200_m_agree_in_both_frames() {
 
 #[test]
 fn the_domain_covers_every_pantograph() {
-    let s = paper("en50318-2002-moving", &TWO_AT_200_M);
+    let s = paper(MOVING, &[]);
     let sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
     let mesh = sim.model().mesh();
     // Half the 180 m interior ahead of the leading one (200 m) and behind the trailing one (0 m),
@@ -90,10 +85,7 @@ fn the_domain_covers_every_pantograph() {
 fn an_external_pantograph_is_driven_by_its_force_and_the_others_by_the_model() {
     // The rig drives the trailing pantograph: the model integrates the leading one alone, the
     // prescribed force acts at the trailing contact point, and the rig is answered the wire there.
-    let mut o = TWO_AT_200_M.to_vec();
-    o.push(("pantograph.external", "1"));
-    o[3] = ("integrator.duration", "0.5");
-    let s = paper("en50318-2002-moving", &o);
+    let s = paper(MOVING, &[("pantograph.external", "1"), ("integrator.duration", "0.5")]);
     let sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
     assert_eq!(sim.model().pantographs().chained(), &[0]);
     assert_eq!(sim.state().dynamics().pantographs().len(), 1);

@@ -42,10 +42,17 @@ def evaluation(base: Scenario) -> Evaluation:
     (masts N/2 - 1 to N/2 + 1 of N spans), ending the run one span past it, and later by the
     trailing pantographs' spacing so that each of them covers the window too. Equal to 240-360 m
     (ending at 420 m) for the preset; re-derived, with a note, when the span length or the number
-    of spans is changed. Raises ValueError for a section without two central spans."""
+    of spans is changed. In the moving frame (an endless line) the section is the one a resting
+    twin needs: ten spans, and two more per span between the leading and the trailing pantograph. Raises ValueError for a section without two central spans."""
     catenary = base.data["catenary"]
     span = float(catenary["span_length"])
-    spans = catenary.get("spans", 10)  # the moving frame's line is endless: the preset's ten spans
+    pantograph = base.data.get("pantograph", {})
+    behind = (int(pantograph.get("count", 1)) - 1) * float(pantograph.get("spacing", 0.0))
+    # The moving frame's line is endless: the section its resting twin has, the preset's ten spans
+    # and two more per span the trailing pantograph runs behind the leading one, so that the
+    # leading one (starting that far ahead of the trailing one) has the standard's four spans of
+    # run-in before the window too.
+    spans = catenary.get("spans", 10 + 2 * math.ceil(behind / span - 1e-9))
     if spans < 4 or spans % 2:
         raise ValueError(
             f"catenary.spans = {spans}: EN 50318 evaluates the two central spans of the section with a span "
@@ -53,8 +60,6 @@ def evaluation(base: Scenario) -> Evaluation:
         )
     centre = spans // 2
     window = ((centre - 1) * span, (centre + 1) * span)
-    pantograph = base.data.get("pantograph", {})
-    behind = (int(pantograph.get("count", 1)) - 1) * float(pantograph.get("spacing", 0.0))
     end = window[1] + span + behind
     if base.frame == "resting" and end > spans * span + 1e-9:
         raise ValueError(
