@@ -32,7 +32,8 @@ SPACINGS_M = (50.0, 100.0, 200.0, 300.0, 400.0, 600.0)
 def two_pantographs(speed_kmh: int, spacing: float) -> tuple[int, list[crt.ContactStatistics]]:
     """DOF and the statistics of both pantographs (leading first) at one speed and spacing: the
     trailing one starts at the first mast, the leading one ``spacing`` ahead."""
-    base = crt.Scenario.builtin(PRESET).with_overrides({"pantograph.spacing": spacing, "load.start_position": spacing})
+    base = crt.Scenario.builtin(PRESET).with_overrides({"pantograph.trailing": [{"distance": spacing}],
+                                                         "load.start_position": spacing})
     result, statistics = en50318.run(speed_kmh, base)
     return int(result.statistics["dof"]), statistics
 

@@ -21,6 +21,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .result import Result
+from .scenario import pantograph_distances
 
 #: Cut-off of the contact-force low-pass filter (Hz), EN 50317 / EN 50318.
 CUTOFF_HZ = 20.0
@@ -65,14 +66,19 @@ def lowpass(force: np.ndarray, time_step: float, cutoff_hz: float = CUTOFF_HZ) -
 EN50318_WINDOW_M = (240.0, 360.0)
 
 
+def _distance(data: dict, pantograph: int) -> float:
+    """Pantograph ``pantograph``'s distance behind the leading one (m; 0 for the leading one)."""
+    distances = pantograph_distances(data)
+    return distances[pantograph] if pantograph < len(distances) else 0.0
+
+
 def default_window(result: Result, pantograph: int = 0) -> tuple[float, float]:
     """The window used when none is given (line positions of the pantograph's path, m): for the
     EN 50318 presets the standard's, while it still lines up with the masts; otherwise the whole
     spans travelled after a first span of run-in."""
     data = result.scenario_data()
     span = float(data["catenary"]["span_length"])
-    spacing = float(data.get("pantograph", {}).get("spacing", 0.0))
-    x = np.asarray(result.pantograph_position, dtype=float) - pantograph * spacing
+    x = np.asarray(result.pantograph_position, dtype=float) - _distance(data, pantograph)
     if str(data.get("name", "")).startswith("en50318-2002"):
         lo, hi = EN50318_WINDOW_M
         aligned = all(abs(v / span - round(v / span)) < 1e-9 for v in (lo, hi))
@@ -98,8 +104,7 @@ def contact_statistics(
     time = np.asarray(result.time, dtype=float)
     force = np.asarray(result.contact_force, dtype=float)
     force = force[:, pantograph] if force.ndim > 1 else force
-    spacing = float(result.scenario_data().get("pantograph", {}).get("spacing", 0.0))
-    position = np.asarray(result.pantograph_position, dtype=float) - pantograph * spacing
+    position = np.asarray(result.pantograph_position, dtype=float) - _distance(result.scenario_data(), pantograph)
     inside = (position >= lo) & (position <= hi)
     if inside.sum() < 10:
         raise ValueError(f"evaluation window {lo}..{hi} m holds {inside.sum()} samples; the run does not cover it")

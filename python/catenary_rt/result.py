@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from .scenario import pantograph_distances
 from .signals import MODEL_UNITS, signal_table
 
 #: File format version of the HDF5 results layout (docs/results.md). 2: CF-style ``units`` and
@@ -146,7 +147,7 @@ class Result:
         if "pantograph" not in data or "contact_force" not in self.signals or self.time.size < 2:
             return []
         out = []
-        for j in range(int(data["pantograph"].get("count", 1))):
+        for j in range(len(pantograph_distances(data))):
             try:
                 out.append(contact_statistics(self, window, j).as_dict())
             except ValueError as err:

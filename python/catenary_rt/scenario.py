@@ -12,6 +12,20 @@ from ._native import core
 from .errors import ScenarioError
 
 
+def pantograph_distances(data: dict) -> list[float]:
+    """Each pantograph's distance behind the leading one (m), leading first, from a scenario's
+    data: ``pantograph.trailing``'s distances, or ``count`` of them ``spacing`` apart; empty
+    without a ``[pantograph]``."""
+    pantograph = data.get("pantograph")
+    if pantograph is None:
+        return []
+    trailing = pantograph.get("trailing") or []
+    if trailing:
+        return [0.0] + [float(t["distance"]) for t in trailing]
+    spacing = float(pantograph.get("spacing", 0.0))
+    return [j * spacing for j in range(int(pantograph.get("count", 1)))]
+
+
 def builtin_scenarios() -> dict[str, str]:
     """Built-in scenario names with their one-line descriptions."""
     return {name: Scenario.builtin(name).description for name in core().builtin_names()}

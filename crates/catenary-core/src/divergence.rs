@@ -49,7 +49,10 @@ impl PhysicalBounds {
     pub fn new(scenario: &Scenario, static_dropper_forces: &[f64]) -> Self {
         let largest_static_dropper_force = static_dropper_forces.iter().fold(0.0f64, |a, &f| a.max(f.abs()));
         let static_contact = match &scenario.pantograph {
-            Some(p) => p.total_uplift(scenario.load.speed).abs(),
+            // The strongest pantograph's uplift.
+            Some(p) => (0..p.pantograph_count())
+                .map(|j| p.design(j).total_uplift(scenario.load.speed).abs())
+                .fold(0.0, f64::max),
             None => scenario.load.force.unwrap_or(0.0).abs(),
         };
         let c = &scenario.catenary;

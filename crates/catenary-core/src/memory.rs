@@ -39,7 +39,7 @@ impl MemoryEstimate {
     pub fn for_scenario(scenario: &Scenario) -> MemoryEstimate {
         let cat = &scenario.catenary;
         let droppers_per_span = cat.droppers.positions.len();
-        let pantographs = scenario.pantograph.as_ref().map_or(1, |p| p.count);
+        let pantographs = scenario.pantograph.as_ref().map_or(1, |p| p.pantograph_count());
         let (dof, per_dof, widths) = match scenario.frame {
             Frame::Resting => {
                 let spans = cat.section_spans();

@@ -169,3 +169,145 @@ fn pantographs_that_would_leave_a_line_are_named() {
     assert!(err.contains("integrator.duration") && err.contains("0.552"), "{err}");
     assert!(Scenario::from_toml_with_overrides(text, &o("320.0", "0.05")).is_ok());
 }
+
+/// Contact-force histories of every pantograph over the whole run (N), one row per step.
+fn contact_forces(s: &Scenario) -> Vec<Vec<f64>> {
+    let mut sim = catenary_core::run::build(s).unwrap();
+    let mut o = Observation::with_widths(sim.output_widths());
+    let mut out = Vec::new();
+    while sim.step_index() < sim.planned_steps() {
+        sim.step().unwrap();
+        sim.observe(&mut o);
+        out.push(o.contact_force.clone());
+    }
+    out
+}
+
+#[test]
+fn a_trailing_list_of_the_same_design_is_count_and_spacing() {
+    // The presets' [[pantograph.trailing]] entry (the leading pantograph's design at 200 m) is the
+    // count = 2, spacing = 200 m train, to the last bit, in both frames.
+    for name in [RESTING, MOVING] {
+        let short = [("integrator.duration", "0.4")];
+        let counted =
+            [short[0], ("pantograph.trailing", "[]"), ("pantograph.count", "2"), ("pantograph.spacing", "200.0")];
+        let listed = paper(name, &short);
+        assert_eq!(listed.pantograph.as_ref().unwrap().trailing.len(), 1);
+        assert_eq!(contact_forces(&listed), contact_forces(&paper(name, &counted)), "{name}");
+    }
+}
+
+#[test]
+fn each_pantograph_has_its_own_design_and_distance() {
+    // Three pantographs at 0, 30 m (a coupled unit) and 230 m, the second pressing 90 N, the third
+    // 150 N with a stiffer head suspension. Each chain's momentum balance over a window of T,
+    // summed over its stages (the springs between stages cancel):
+    //   mean(F_contact) = F_uplift - k_roof mean(y_roof) - c_roof mean(v_roof) - sum_i m_i dv_i / T
+    // with its own uplift, roof spring and masses. Newmark's weighted force points and the sample
+    // mean differ by O(dt max F / T) ~ 0.05 N: a pantograph integrated with another's design
+    // misses by the 30 N between uplifts.
+    let trailing = "[{ distance = 30.0, static_uplift_force = 90.0 }, { distance = 230.0, static_uplift_force = \
+                    150.0, stages = [{ mass = 7.2, stiffness = 6000.0, damping = 10.0 }, { mass = 15.0, stiffness = \
+                    80.0, damping = 120.0 }] }]";
+    let o = [("pantograph.trailing", trailing), ("load.start_position", "230.0"), ("integrator.duration", "4.0")];
+    let s = paper(MOVING, &o);
+    let spec = s.pantograph.as_ref().unwrap();
+    assert_eq!(spec.distances(), vec![0.0, 30.0, 230.0]);
+    let mut sim = catenary_core::moving::MovingSimulation::from_scenario(&s).unwrap();
+    assert_eq!(sim.model().pantographs().positions(), &[230.0, 200.0, 0.0]);
+    // After 1 s of run-in from rest, over 3 s (250 m, four spans).
+    let (start, steps) = (2000, 6000);
+    let momentum = |sim: &catenary_core::moving::MovingSimulation, j: usize| -> f64 {
+        let p = &sim.state().dynamics().pantographs()[j];
+        spec.design(j).stages.iter().zip(p.velocity()).map(|(stage, v)| stage.mass * v).sum()
+    };
+    let mut sums = [[0.0; 3]; 3]; // per pantograph: contact force, roof displacement, roof velocity
+    let mut before = [0.0; 3];
+    for step in 0..start + steps {
+        if step == start {
+            before = [0, 1, 2].map(|j| momentum(&sim, j));
+        }
+        sim.step().unwrap();
+        if step >= start {
+            for (j, sum) in sums.iter_mut().enumerate() {
+                let p = &sim.state().dynamics().pantographs()[j];
+                let last = p.stage_count() - 1;
+                sum[0] += p.contact_force();
+                sum[1] += p.displacement()[last];
+                sum[2] += p.velocity()[last];
+            }
+        }
+    }
+    let duration = steps as f64 * s.integrator.time_step;
+    for (j, sum) in sums.iter().enumerate() {
+        let design = spec.design(j);
+        let roof = design.stages.last().unwrap();
+        let [force, rise, rate] = sum.map(|v| v / steps as f64);
+        let balance = design.total_uplift(s.load.speed)
+            - roof.stiffness * rise
+            - roof.damping * rate
+            - (momentum(&sim, j) - before[j]) / duration;
+        eprintln!("pantograph {j}: mean contact force {force:.3} N, momentum balance {balance:.3} N");
+        assert!((force - balance).abs() < 0.5, "pantograph {j}: {force} N against its own balance {balance} N");
+    }
+}
+
+#[test]
+fn bad_trailing_lists_are_named() {
+    let expect = |extra: &[(&str, &str)], key: &str, says: &str| {
+        let mut o: Vec<(String, String)> = vec![("load.start_position".into(), "300.0".into())];
+        o.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+        let err = Scenario::from_toml_with_overrides(catenary_core::scenario::builtin::text(MOVING).unwrap(), &o)
+            .unwrap_err();
+        let named = match &err {
+            ScenarioError::OutOfRange { key: k, .. } | ScenarioError::Inconsistent { key: k, .. } => k == key,
+            _ => false,
+        };
+        assert!(named && err.to_string().contains(says), "{extra:?}: {err}");
+    };
+    let one = [("pantograph.count", "1"), ("pantograph.spacing", "0.0")];
+    // Beside count and spacing: one way of listing the train, not both.
+    expect(
+        &[("pantograph.count", "2"), ("pantograph.spacing", "100.0")],
+        "pantograph.count",
+        "not with pantograph.trailing",
+    );
+    // Distances must grow by a pantograph frame's length at least.
+    expect(
+        &[one[0], one[1], ("pantograph.trailing", "[{ distance = 100.0 }, { distance = 101.0 }]")],
+        "pantograph.trailing[1].distance",
+        "100 m + >= 2 m",
+    );
+    expect(
+        &[one[0], one[1], ("pantograph.trailing", "[{ distance = 0.0 }]")],
+        "pantograph.trailing[0].distance",
+        "overlap",
+    );
+    // A trailing pantograph's own design is checked under its own key.
+    expect(
+        &[
+            one[0],
+            one[1],
+            (
+                "pantograph.trailing",
+                "[{ distance = 100.0, stages = [{ mass = -1.0, stiffness = 1.0, damping = 1.0 }] }]",
+            ),
+        ],
+        "pantograph.trailing[0].stages[0].mass",
+        "",
+    );
+    expect(
+        &[one[0], one[1], ("pantograph.trailing", "[{ distance = 100.0, contact_stiffness = 0.0 }]")],
+        "pantograph.trailing[0].contact_stiffness",
+        "",
+    );
+    let eight = (1..=8).map(|k| format!("{{ distance = {} }}", 10 * k)).collect::<Vec<_>>().join(", ");
+    expect(&[one[0], one[1], ("pantograph.trailing", &format!("[{eight}]"))], "pantograph.trailing", "at most 7");
+    // Off the resting section: the trailing pantograph would start before the first mast.
+    let err = Scenario::from_toml_with_overrides(
+        catenary_core::scenario::builtin::text(RESTING).unwrap(),
+        &[("pantograph.trailing".into(), "[{ distance = 250.0 }]".into())],
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("load.start_position") && err.to_string().contains(">= 250 m"), "{err}");
+}

@@ -67,6 +67,21 @@ fn prepare(scenario: &mut Value, key: &str) {
         scenario["catenary"].as_object_mut().unwrap().remove("spans");
         scenario["catenary"]["line"] = serde_json::json!({ "spans": [{}, {}, {}] });
     }
+    if key.starts_with("pantograph.trailing[") && scenario.get("pantograph").is_some() {
+        let pantograph = scenario["pantograph"].as_object_mut().unwrap();
+        pantograph.remove("count");
+        pantograph.remove("spacing");
+        pantograph.insert(
+            "trailing".into(),
+            serde_json::json!([{
+                "distance": 50.0,
+                "stages": [{ "mass": 7.2, "stiffness": 4200.0, "damping": 10.0 }],
+                "static_uplift_force": 120.0,
+                "aerodynamic_uplift": { "quadratic": 0.0, "linear": 0.0, "constant": 0.0 },
+                "contact_stiffness": 50000.0,
+            }]),
+        );
+    }
     if key == "catenary.droppers.compression_stiffness" {
         scenario["catenary"]["droppers"]["kind"] = "bilinear".into();
     }

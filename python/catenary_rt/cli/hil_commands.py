@@ -7,6 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from ..scenario import pantograph_distances
 from .common import EXIT_BAD_INPUT, EXIT_DIVERGED, ForceOption, SetOption, _exit_codes, _fail, _output, _print_json, _scenario, app
 
 
@@ -36,7 +37,7 @@ def _with_rig_pantograph(chosen, which: str):
     pantograph = chosen.data.get("pantograph")
     if pantograph is None:
         _fail("--rig-pantograph: the scenario has no [pantograph]; the rig's pantograph is its only one", EXIT_BAD_INPUT)
-    count = int(pantograph.get("count", 1))
+    count = len(pantograph_distances(chosen.data))
     index = {"leading": 0, "trailing": count - 1}.get(which)
     if index is None:
         try:

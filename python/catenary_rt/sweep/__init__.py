@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..scenario import Scenario
+from ..scenario import Scenario, pantograph_distances
 from . import plan as plans
 from .plan import Plan, cases, grid, parse_spec, samples
 from .point import WindowRule, failed_result, run_point
@@ -49,7 +49,7 @@ def _series_shapes(scenarios: list[Scenario], series: tuple[str, ...]) -> dict[s
     shapes = {}
     for name in widths:
         if name in ("contact_force", "pantograph_head_displacement"):
-            width = max(int(s.data.get("pantograph", {}).get("count", 1)) for s in scenarios)
+            width = max(max(1, len(pantograph_distances(s.data))) for s in scenarios)
             shapes[name] = (samples_count, width)
         elif name in ("support_uplift", "dropper_force", "dropper_slack", "dropper_position"):
             raise ValueError(f"--series {name}: only signals with one value (or one per pantograph) per sample")
@@ -94,8 +94,7 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
     """Runs the pending points of ``plan`` into ``store``; see :func:`sweep`."""
     store = Path(store)
     scenarios = plans.validate(base, plan)  # every point's errors, before anything runs
-    pantographs = max(int(s.data.get("pantograph", {}).get("count", 1)) if "pantograph" in s.data else 0
-                      for s in scenarios)
+    pantographs = max(len(pantograph_distances(s.data)) for s in scenarios)
     shapes = _series_shapes(scenarios, tuple(series))
     windows = _windows(window, plan, scenarios)
     pending = pending_points(store, plan, base.toml, shapes)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from ..contact import EN50318_WINDOW_M, ContactStatistics, contact_statistics
 from ..result import Result
-from ..scenario import Scenario
+from ..scenario import Scenario, pantograph_distances
 from ..simulate import ProgressCallback, simulate
 
 __all__ = ["RANGES", "Evaluation", "Row", "evaluation", "rows", "run", "scenario", "simulate"]
@@ -46,8 +46,7 @@ def evaluation(base: Scenario) -> Evaluation:
     twin needs: ten spans, and two more per span between the leading and the trailing pantograph. Raises ValueError for a section without two central spans."""
     catenary = base.data["catenary"]
     span = float(catenary["span_length"])
-    pantograph = base.data.get("pantograph", {})
-    behind = (int(pantograph.get("count", 1)) - 1) * float(pantograph.get("spacing", 0.0))
+    behind = max(pantograph_distances(base.data), default=0.0)
     # The moving frame's line is endless: the section its resting twin has, the preset's ten spans
     # and two more per span the trailing pantograph runs behind the leading one, so that the
     # leading one (starting that far ahead of the trailing one) has the standard's four spans of
@@ -140,5 +139,5 @@ def run(
     run_scenario = scenario(speed_kmh, base, **overrides)
     window = evaluation(run_scenario).window_m
     result = simulate(run_scenario, progress=progress)
-    count = int(run_scenario.data.get("pantograph", {}).get("count", 1))
+    count = max(1, len(pantograph_distances(run_scenario.data)))
     return result, [contact_statistics(result, window, j) for j in range(count)]

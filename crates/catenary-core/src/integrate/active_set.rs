@@ -115,7 +115,7 @@ pub fn solve_step<'d, I>(
     b: &mut StepBuffers,
     solver: &mut impl FrameSolver,
     droppers: impl Fn() -> I,
-    pantographs: Option<(&PantographModel, &[PantographState])>,
+    pantographs: Option<(&[PantographModel], &[PantographState])>,
     statistics: &mut ActiveSetStatistics,
 ) -> Result<(), StepError>
 where
@@ -142,10 +142,10 @@ where
         if factored {
             statistics.factorizations += 1;
         }
-        if let (Some(c), Some((model, states))) = (contacts.as_mut(), pantographs) {
+        if let (Some(c), Some((models, states))) = (contacts.as_mut(), pantographs) {
             // The contact points moved, or the matrix changed: new influences, then the forces.
             c.update_influence(solver.local(), cx.constrained);
-            if c.solve(model, states, cx.scheme, cx.dt, u_pred, rhs) {
+            if c.solve(models, states, cx.scheme, cx.dt, u_pred, rhs) {
                 statistics.contact_extra_passes += 1;
             }
         }

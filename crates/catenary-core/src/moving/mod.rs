@@ -85,10 +85,10 @@ impl MovingSimulation {
         let group = &model.pantographs;
         let heights: Vec<f64> =
             group.chained.iter().map(|&j| model.static_contact_height(group.positions[j])).collect();
-        let pantographs: Vec<_> =
-            model.pantograph_model.iter().flat_map(|p| heights.iter().map(|&h| p.at_rest(h))).collect();
-        let contacts = model.pantograph_model.as_ref().map(|p| {
-            let mut c = Contacts::new(p.uplift, &heights, n);
+        let models = &model.pantograph_model;
+        let pantographs: Vec<_> = models.iter().zip(&heights).map(|(p, &h)| p.at_rest(h)).collect();
+        let contacts = (!models.is_empty()).then(|| {
+            let mut c = Contacts::new(models, &heights, n);
             for (point, &j) in c.points.iter_mut().zip(&group.chained) {
                 *point = group.points[j];
             }

@@ -78,8 +78,9 @@ pub struct MovingModel {
     pub(crate) wire_factors: Option<WireLu>,
     /// The step's M, C, K products (compact where the matrices allow).
     pub(crate) products: BeamProducts,
-    /// The pantograph design, when the scenario has one (else a force is prescribed).
-    pub(crate) pantograph_model: Option<PantographModel>,
+    /// The designs of the pantographs the model integrates, in the order of `pantographs.chained`
+    /// (none without a `[pantograph]`, or with only an external one).
+    pub(crate) pantograph_model: Vec<PantographModel>,
     /// What a physically sound step stays within.
     pub(crate) bounds: PhysicalBounds,
     /// The contact wire's height deviation along the line positions the run covers, if any.

@@ -27,20 +27,20 @@ pub struct PantographGroup {
 }
 
 impl PantographGroup {
-    /// The group, the design of the pantographs the model integrates (none if the only one is
-    /// external) and the load's path, whose initial force is the external pantograph's uplift
-    /// (it presses with it at rest, like the simulated ones).
+    /// The group, the designs of the pantographs the model integrates (in the order of
+    /// `chained`) and the load's path, whose initial force is the external pantograph's uplift (it
+    /// presses with it at rest, like the simulated ones).
     pub(crate) fn compile(
         scenario: &Scenario,
         mesh: &Mesh,
-    ) -> Result<(Self, Option<PantographModel>, LoadPath), ModelError> {
+    ) -> Result<(Self, Vec<PantographModel>, LoadPath), ModelError> {
         let group = Self::of(scenario, mesh);
-        let model = if group.chained.is_empty() { None } else { PantographModel::for_scenario(scenario)? };
+        let models = PantographModel::for_scenario(scenario, group.chained.iter().copied())?;
         let mut load = LoadPath::of(scenario);
-        if let Some(p) = scenario.pantograph.as_ref().filter(|p| p.external.is_some()) {
-            load.initial_force = p.total_uplift(scenario.load.speed);
+        if let Some((p, r)) = scenario.pantograph.as_ref().and_then(|p| Some(p).zip(p.external)) {
+            load.initial_force = p.design(r).total_uplift(scenario.load.speed);
         }
-        Ok((group, model, load))
+        Ok((group, models, load))
     }
 
     fn of(scenario: &Scenario, mesh: &Mesh) -> Self {

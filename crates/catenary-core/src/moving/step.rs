@@ -130,7 +130,7 @@ impl MovingSimulation {
         }
         stitch_wires_need_low_rank(m, low_rank_ready, step, t_new)?;
         let supports = &self.supports;
-        st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, m.pantograph_model.as_ref());
+        st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, &m.pantograph_model);
         right_hand_side(m, supports, st, w);
         w.trial_slack.clear();
         w.trial_slack.extend(supports.droppers.iter().map(|d| st.ring.slack[d.slot]));
@@ -154,7 +154,8 @@ impl MovingSimulation {
             supports,
             coefficients,
         };
-        let pantographs = m.pantograph_model.as_ref().map(|p| (p, st.dynamics.pantographs.as_slice()));
+        let models = m.pantograph_model.as_slice();
+        let pantographs = (!models.is_empty()).then_some((models, st.dynamics.pantographs.as_slice()));
         let laws = || supports.droppers.iter().map(|d| &d.law);
         solve_step(&cx, w, &mut solver, laws, pantographs, &mut st.dynamics.statistics)?;
         // M(t') a' with the travelling point masses at their new positions.
@@ -174,7 +175,7 @@ impl MovingSimulation {
             step,
             (&w.u_pred, &w.v_pred),
             &mut w.rhs,
-            w.contacts.as_ref().zip(m.pantograph_model.as_ref()),
+            w.contacts.as_ref().map(|c| (c, m.pantograph_model.as_slice())),
             mass_product,
             &w.known,
         );

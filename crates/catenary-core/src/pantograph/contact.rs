@@ -49,9 +49,9 @@ pub fn largest_contact_force(pantographs: &[PantographState]) -> f64 {
     pantographs.iter().fold(0.0, |a, p| crate::integrate::nan_max(a, p.contact_force.abs()))
 }
 
-/// Predicts every chain for the coming step.
-pub fn predict(model: &PantographModel, pantographs: &mut [PantographState], scheme: &Newmark, dt: f64) {
-    for p in pantographs {
+/// Predicts every chain (one design per pantograph) for the coming step.
+pub fn predict(models: &[PantographModel], pantographs: &mut [PantographState], scheme: &Newmark, dt: f64) {
+    for (p, model) in pantographs.iter_mut().zip(models) {
         p.predict(model, scheme, dt);
     }
 }
@@ -67,13 +67,15 @@ pub fn contact_load(points: &[SparseVector], pantographs: &[PantographState], do
 }
 
 impl Contacts {
-    /// The coupling of `count` pantographs to a catenary with `dofs` unknowns, each at rest with
-    /// contact force `uplift` (N) on a wire of static height `wire_heights` (m).
-    pub fn new(uplift: f64, wire_heights: &[f64], dofs: usize) -> Self {
+    /// The coupling of pantographs `models` to a catenary with `dofs` unknowns, each at rest
+    /// with its uplift as contact force on a wire of static height `wire_heights` (m).
+    pub fn new(models: &[PantographModel], wire_heights: &[f64], dofs: usize) -> Self {
         let count = wire_heights.len();
-        assert!(count <= N, "validated: at most {N} pantographs");
+        assert!(count <= N && models.len() == count, "validated: at most {N} pantographs, one design each");
         let mut force = [0.0; N];
-        force[..count].fill(uplift);
+        for (f, model) in force.iter_mut().zip(models) {
+            *f = model.uplift;
+        }
         Contacts {
             points: vec![SparseVector::EMPTY; count],
             static_height: wire_heights.to_vec(),
@@ -113,7 +115,7 @@ impl Contacts {
     /// Returns whether the contact set needed more than one pass.
     pub fn solve(
         &mut self,
-        model: &PantographModel,
+        models: &[PantographModel],
         pantographs: &[PantographState],
         scheme: &Newmark,
         dt: f64,
@@ -123,7 +125,6 @@ impl Contacts {
         let n = self.count();
         let du_da = scheme.displacement_coefficient(dt);
         let ck = scheme.new_force_weight() * du_da;
-        let kc = model.contact_stiffness;
         let mut b = [0.0; N];
         let mut h = [[0.0; N]; N];
         for j in 0..n {
@@ -134,7 +135,7 @@ impl Contacts {
             for k in 0..n {
                 h[j][k] = ck * g.dot(&self.influence[k]);
             }
-            h[j][j] += ck * model.head_compliance() + 1.0 / kc;
+            h[j][j] += ck * models[j].head_compliance() + 1.0 / models[j].contact_stiffness;
         }
         let extra_passes = solve_complementarity(n, &h, &b, &mut self.force) > 1;
         let w = scheme.new_force_weight();
@@ -153,13 +154,13 @@ impl Contacts {
     /// Correctors of every chain with the step's forces; returns max |y| (m).
     pub fn correct(
         &self,
-        model: &PantographModel,
+        models: &[PantographModel],
         pantographs: &mut [PantographState],
         scheme: &Newmark,
         dt: f64,
     ) -> f64 {
         let mut largest = 0.0_f64;
-        for (p, &f) in pantographs.iter_mut().zip(&self.force) {
+        for ((p, &f), model) in pantographs.iter_mut().zip(&self.force).zip(models) {
             largest = nan_max(largest, p.correct(model, scheme, dt, f));
         }
         largest

@@ -23,7 +23,7 @@ use crate::integrate::{AlphaHistory, Newmark};
 use crate::linalg::{BandedLu, BandedMatrix, FactorError};
 use crate::scenario::{HeadDrive, PantographSpec};
 
-/// Everything fixed about one pantograph design (shared by the pantographs of a train).
+/// Everything fixed about one pantograph's design.
 #[derive(Clone, Debug)]
 pub struct PantographModel {
     /// Diagonal mass (kg), tridiagonal damping (N s/m) and stiffness (N/m) of the chain, head first.
@@ -108,13 +108,20 @@ impl PantographModel {
         })
     }
 
-    /// The scenario's pantograph with its integrator, or None without a `[pantograph]`.
-    pub fn for_scenario(scenario: &crate::Scenario) -> Result<Option<Self>, crate::ModelError> {
-        let Some(spec) = &scenario.pantograph else { return Ok(None) };
+    /// The designs of the scenario's pantographs `which` (0: the leading one) with its
+    /// integrator, in that order; none without a `[pantograph]`.
+    pub fn for_scenario(
+        scenario: &crate::Scenario,
+        which: impl Iterator<Item = usize>,
+    ) -> Result<Vec<Self>, crate::ModelError> {
+        let Some(spec) = &scenario.pantograph else { return Ok(vec![]) };
         let (scheme, dt) = (scenario.integrator.newmark(), scenario.integrator.time_step);
-        Self::build(spec, &scheme, dt, scenario.load.speed)
-            .map(Some)
-            .map_err(|source| crate::ModelError::Factor { matrix: "pantograph effective matrix", source })
+        which
+            .map(|j| {
+                Self::build(&spec.design(j), &scheme, dt, scenario.load.speed)
+                    .map_err(|source| crate::ModelError::Factor { matrix: "pantograph effective matrix", source })
+            })
+            .collect()
     }
 
     pub fn stage_count(&self) -> usize {

@@ -81,14 +81,13 @@ impl RestingSimulation {
         let force = model.load.initial_force;
         let (load, hint) = model.load_vector(0.0, hint, force);
         // Pantographs at rest on the static wire.
-        let located: Vec<_> = (0..model.pantograph.as_ref().map_or(0, |_| model.pantograph_count))
-            .map(|j| model.contact_point(model.pantograph_position(j, 0.0), 0))
-            .collect();
+        let located: Vec<_> =
+            (0..model.pantograph.len()).map(|j| model.contact_point(model.pantograph_position(j, 0.0), 0)).collect();
         let heights: Vec<f64> = located.iter().map(|l| l.1).collect();
-        let pantographs: Vec<_> =
-            model.pantograph.as_ref().map_or_else(Vec::new, |p| heights.iter().map(|&h| p.at_rest(h)).collect());
-        let contacts = model.pantograph.as_ref().map(|p| {
-            let mut c = Contacts::new(p.uplift, &heights, n);
+        let models = &model.pantograph;
+        let pantographs: Vec<_> = models.iter().zip(&heights).map(|(p, &h)| p.at_rest(h)).collect();
+        let contacts = (!models.is_empty()).then(|| {
+            let mut c = Contacts::new(models, &heights, n);
             for (j, l) in located.iter().enumerate() {
                 c.points[j] = l.0;
             }
@@ -199,7 +198,7 @@ impl RestingSimulation {
         // (u, v, a) -> (u*, v*); known = (1-af) F' + af F - am M a - af f_int;
         // rhs_base = known - (1-af) (C v* + K u*).
         let weight = s.new_force_weight();
-        st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, m.pantograph.as_ref());
+        st.dynamics.predict(s, dt, &mut w.u_pred, &mut w.v_pred, &m.pantograph);
         let (load, hint) = m.load_vector(t_new, st.load_element, st.dynamics.contact_force);
         st.load_element = hint;
         w.known.fill(0.0);
@@ -231,7 +230,8 @@ impl RestingSimulation {
             max_iterations: m.stepping.max_active_set_iterations,
         };
         let mut solver = RestingSolver { model: m, lu, factored };
-        let pantographs = m.pantograph.as_ref().map(|p| (p, st.dynamics.pantographs.as_slice()));
+        let models = m.pantograph.as_slice();
+        let pantographs = (!models.is_empty()).then_some((models, st.dynamics.pantographs.as_slice()));
         solve_step(&cx, w, &mut solver, || m.droppers.iter(), pantographs, &mut st.dynamics.statistics)?;
         let mass = &m.structure.mass;
         let largest = st.dynamics.correct(
@@ -240,7 +240,7 @@ impl RestingSimulation {
             step,
             (&w.u_pred, &w.v_pred),
             &mut w.rhs,
-            w.contacts.as_ref().zip(m.pantograph.as_ref()),
+            w.contacts.as_ref().map(|c| (c, models)),
             |a, ma| {
                 m.products.mass_product(mass, &a[..wires], &mut ma[..wires]);
                 m.structure.stitch.mass_product(wires, a, ma);

@@ -24,13 +24,12 @@ pub struct RestingModel {
     pub(crate) droppers: Vec<Dropper>,
     pub(crate) stepping: Stepping,
     pub(crate) load: LoadPath,
-    /// Distance from each pantograph to the next one behind it (m), and how many there are.
-    pub(crate) pantograph_spacing: f64,
-    pub(crate) pantograph_count: usize,
+    /// Each pantograph's distance behind the leading one (m), leading first (none without one).
+    pub(crate) pantograph_distances: Vec<f64>,
     /// Effective matrix `cm M + cc C + ck K` with every dropper taut.
     pub(crate) effective: EffectiveMatrix,
-    /// The pantograph design, when the scenario has one (else a force is prescribed).
-    pub(crate) pantograph: Option<PantographModel>,
+    /// Each pantograph's design, leading first (none: a force is prescribed).
+    pub(crate) pantograph: Vec<PantographModel>,
     /// The step's M, C, K products (compact where the matrices allow).
     pub(crate) products: BeamProducts,
     /// What a physically sound step stays within.
@@ -83,18 +82,16 @@ impl RestingModel {
         let mut band = structure.mass.clone();
         band.set_linear_combination(&[(cm, &structure.mass), (cc, &structure.damping), (ck, &structure.stiffness)]);
         let effective = EffectiveMatrix::all_taut(&structure, band, &droppers, (cm, ck));
-        let pantograph = PantographModel::for_scenario(scenario)?;
+        let pantograph_distances = scenario.pantograph.as_ref().map_or_else(Vec::new, |p| p.distances());
+        let pantograph = PantographModel::for_scenario(scenario, 0..pantograph_distances.len())?;
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
-        let (pantograph_spacing, pantograph_count) =
-            scenario.pantograph.as_ref().map_or((0.0, 0), |p| (p.spacing, p.count));
         let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, (0.0, cat.length())));
         Ok(RestingModel {
             irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.dropper_force),
             products,
             pantograph,
-            pantograph_spacing,
-            pantograph_count,
+            pantograph_distances,
             load: LoadPath::of(scenario),
             stepping,
             structure,
@@ -127,9 +124,13 @@ impl RestingModel {
     pub fn bounds(&self) -> &PhysicalBounds {
         &self.bounds
     }
-    /// The pantograph design, when the scenario has one.
+    /// The leading pantograph's design, when the scenario has one.
     pub fn pantograph(&self) -> Option<&PantographModel> {
-        self.pantograph.as_ref()
+        self.pantograph.first()
+    }
+    /// Each pantograph's design, leading first.
+    pub fn pantographs(&self) -> &[PantographModel] {
+        &self.pantograph
     }
     /// Time step dt (s).
     pub fn time_step(&self) -> f64 {
@@ -143,7 +144,7 @@ impl RestingModel {
 
     /// Position of pantograph `j` (0: the leading one) at time t (m).
     pub fn pantograph_position(&self, j: usize, t: f64) -> f64 {
-        self.load_position(t) - j as f64 * self.pantograph_spacing
+        self.load_position(t) - self.pantograph_distances.get(j).copied().unwrap_or(0.0)
     }
 
     /// Contact point at x (m) from element `hint`: load vector, static contact-wire height (m;

@@ -27,7 +27,7 @@ pub use line::{Line, LineSpan};
 pub use load::Load;
 pub use moving_frame::{EndCondition, MovingDomain, MovingFrameSpec, SpongeVariant};
 pub use outputs::{Outputs, Signal};
-pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage};
+pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage, TrailingPantograph};
 pub use parse::toml_value_from_json;
 pub use stitch::StitchWire;
 
@@ -116,12 +116,15 @@ impl Scenario {
 
     /// Time steps in the run: duration / time_step, rounded.
     /// Line positions of the pantographs at t = 0, leading first (m): `load.start_position`, then
-    /// one `pantograph.spacing` behind each other; the load point alone without a pantograph.
+    /// each at its distance behind it; the load point alone without a pantograph.
     pub fn pantograph_positions(&self) -> Vec<f64> {
-        // Clamped to the valid counts: validation may ask before it has checked the count.
-        let (count, spacing) = self.pantograph.as_ref().map_or((1, 0.0), |p| (p.count, p.spacing));
-        let count = count.clamp(1, pantograph::MAX_PANTOGRAPHS);
-        (0..count).map(|j| self.load.start_position - j as f64 * spacing).collect()
+        let mut distances = self.pantograph.as_ref().map_or_else(|| vec![0.0], |p| p.distances());
+        // One to the valid count: validation may ask before it has checked the count.
+        distances.truncate(pantograph::MAX_PANTOGRAPHS);
+        if distances.is_empty() {
+            distances.push(0.0);
+        }
+        distances.iter().map(|d| self.load.start_position - d).collect()
     }
 
     /// The moving frame's domain at t = 0, covering every pantograph (`None` in the resting frame).

@@ -108,12 +108,10 @@ impl Dynamics {
         dt: f64,
         u_pred: &mut [f64],
         v_pred: &mut [f64],
-        pantograph: Option<&PantographModel>,
+        pantographs: &[PantographModel],
     ) {
         scheme.predict(dt, &self.displacement, &self.velocity, &self.acceleration, u_pred, v_pred);
-        if let Some(model) = pantograph {
-            contact::predict(model, &mut self.pantographs, scheme, dt);
-        }
+        contact::predict(pantographs, &mut self.pantographs, scheme, dt);
     }
 
     /// The corrector of a solved step `step`: the new acceleration is swapped in from `solved`
@@ -128,15 +126,15 @@ impl Dynamics {
         step: u64,
         (u_pred, v_pred): (&[f64], &[f64]),
         solved: &mut Vec<f64>,
-        coupling: Option<(&Contacts, &PantographModel)>,
+        coupling: Option<(&Contacts, &[PantographModel])>,
         mass_product: impl FnOnce(&[f64], &mut [f64]),
         known: &[f64],
     ) -> f64 {
         std::mem::swap(&mut self.acceleration, solved);
         let mut largest =
             scheme.correct(dt, u_pred, v_pred, &self.acceleration, &mut self.displacement, &mut self.velocity);
-        if let Some((contacts, model)) = coupling {
-            largest = nan_max(largest, contacts.correct(model, &mut self.pantographs, scheme, dt));
+        if let Some((contacts, models)) = coupling {
+            largest = nan_max(largest, contacts.correct(models, &mut self.pantographs, scheme, dt));
         }
         self.history.advance_with(scheme, mass_product, known, &self.acceleration);
         self.step = step;

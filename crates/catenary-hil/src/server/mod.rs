@@ -51,7 +51,7 @@ pub fn prepare_scenario(scenario: &Scenario, rate_hz: f64, duration_s: Option<f6
     }
     let mut s = scenario.clone();
     match &mut s.pantograph {
-        Some(p) if p.count > 1 => {
+        Some(p) if p.pantograph_count() > 1 => {
             p.external.get_or_insert(0);
         }
         _ => {
@@ -80,7 +80,8 @@ impl Server {
         config.check()?;
         let scenario = prepare_scenario(scenario, config.rate_hz, config.duration_s)?;
         // The rig's pantograph's static force: the load's, or (virtual pantographs) its uplift.
-        let uplift = scenario.pantograph.as_ref().map(|p| p.total_uplift(scenario.load.speed));
+        let uplift =
+            scenario.pantograph.as_ref().map(|p| p.design(p.external.unwrap_or(0)).total_uplift(scenario.load.speed));
         let static_force = scenario.load.force.or(uplift).unwrap_or(0.0).abs();
         let max_force = config
             .max_contact_force_n

@@ -4,6 +4,7 @@
 
 mod catenary;
 mod line;
+mod pantograph;
 mod run;
 mod stitch;
 
@@ -109,7 +110,7 @@ pub fn validate(s: &Scenario) -> Check {
     }
     catenary::mesh(s)?;
     run::load(s)?;
-    run::pantograph(s)?;
+    pantograph::pantograph(s)?;
     run::integrator(s)?;
     run::outputs(s)
 }

@@ -1,7 +1,6 @@
 //! The run's checks: load, pantograph, integrator, outputs.
 
-use super::{non_negative, positive, within, Check};
-use crate::scenario::pantograph::{HeadDrive, MAX_PANTOGRAPHS, MAX_STAGES};
+use super::{positive, within, Check};
 use crate::scenario::{Frame, Scenario, Scheme};
 use crate::ScenarioError;
 
@@ -40,99 +39,6 @@ pub(super) fn load(s: &Scenario) -> Check {
     }
     Ok(())
 }
-
-pub(super) fn pantograph(s: &Scenario) -> Check {
-    let Some(p) = &s.pantograph else { return Ok(()) };
-    if p.stages.is_empty() || p.stages.len() > MAX_STAGES {
-        return Err(ScenarioError::out_of_range(
-            "pantograph.stages",
-            format!("{} stages", p.stages.len()),
-            format!("1 ..= {MAX_STAGES} stages (head first)"),
-        ));
-    }
-    for (i, stage) in p.stages.iter().enumerate() {
-        positive(&format!("pantograph.stages[{i}].mass"), stage.mass, "kg")?;
-        within(&format!("pantograph.stages[{i}].stiffness"), stage.stiffness, 0.0, 1.0e9, "N/m")?;
-        non_negative(&format!("pantograph.stages[{i}].damping"), stage.damping, "N s/m")?;
-    }
-    within("pantograph.static_uplift_force", p.static_uplift_force, 0.0, 1.0e4, "N")?;
-    let a = &p.aerodynamic_uplift;
-    for (key, value) in [("quadratic", a.quadratic), ("linear", a.linear), ("constant", a.constant)] {
-        within(&format!("pantograph.aerodynamic_uplift.{key}"), value, -1.0e4, 1.0e4, "")?;
-    }
-    let total = p.total_uplift(s.load.speed);
-    if !(total.is_finite() && total >= 0.0) {
-        return Err(ScenarioError::inconsistent(
-            "pantograph.aerodynamic_uplift",
-            format!("static plus aerodynamic uplift at {} m/s is {total} N; it must be >= 0 N", s.load.speed),
-        ));
-    }
-    within("pantograph.contact_stiffness", p.contact_stiffness, 1.0, 1.0e9, "N/m")?;
-    train(s, p)
-}
-
-/// The pantographs of the train: how many, how far apart, and the one driven from outside.
-fn train(s: &Scenario, p: &crate::scenario::PantographSpec) -> Check {
-    if p.count == 0 || p.count > MAX_PANTOGRAPHS {
-        return Err(ScenarioError::out_of_range("pantograph.count", p.count, format!("1 ..= {MAX_PANTOGRAPHS}")));
-    }
-    if let Some(r) = p.external {
-        if s.frame != Frame::Moving {
-            return Err(ScenarioError::inconsistent(
-                "pantograph.external",
-                "only with frame = \"moving\" (the real-time model a rig or a co-simulation drives)",
-            ));
-        }
-        if r >= p.count {
-            return Err(ScenarioError::out_of_range(
-                "pantograph.external",
-                r,
-                format!("0 ..= {} (an index of the {} pantographs, 0 the leading one)", p.count - 1, p.count),
-            ));
-        }
-    }
-    if p.head == HeadDrive::Prescribed && p.count != 1 {
-        return Err(ScenarioError::out_of_range(
-            "pantograph.count",
-            p.count,
-            "1 with head = \"prescribed\" (the step API drives one head)",
-        ));
-    }
-    if p.count > 1 {
-        // Contact points closer than a pantograph's frame (about 2 m along the track) would be
-        // pantographs built into each other; closer than an element, they would share one.
-        let closest = MIN_PANTOGRAPH_SPACING.max(s.mesh.target_element_length);
-        if p.spacing.is_nan() || p.spacing < closest {
-            return Err(ScenarioError::out_of_range(
-                "pantograph.spacing",
-                p.spacing,
-                format!(
-                    ">= {closest} m with count > 1: the contact points would overlap (at least {MIN_PANTOGRAPH_SPACING} m, \
-                     a pantograph frame's length, and one element, mesh.target_element_length)"
-                ),
-            ));
-        }
-        let last = s.load.start_position - (p.count - 1) as f64 * p.spacing;
-        // The moving frame's domain covers the group; on a line its extent is checked with the line.
-        if s.frame == Frame::Resting && last < 0.0 {
-            return Err(ScenarioError::out_of_range(
-                "pantograph.spacing",
-                p.spacing,
-                format!(
-                    "<= {} m: the trailing pantograph would start at {last} m, off the section",
-                    s.load.start_position / (p.count - 1) as f64
-                ),
-            ));
-        }
-    } else {
-        non_negative("pantograph.spacing", p.spacing, "m")?;
-    }
-    Ok(())
-}
-
-/// Closest spacing of two pantographs on a train (m): about the length of a pantograph's frame
-/// along the track, so two contact points never coincide.
-pub const MIN_PANTOGRAPH_SPACING: f64 = 2.0;
 
 pub(super) fn integrator(s: &Scenario) -> Check {
     let i = &s.integrator;
