@@ -12,6 +12,9 @@ use catenary_core::scenario::PantographSpec;
 use common::scenarios::paper;
 use proptest::prelude::*;
 
+/// The contact solver's fixed size.
+const M: usize = catenary_core::pantograph::contact::MAX_CONTACTS;
+
 /// The EN 50318 preset shortened to 4 spans (0.5 m elements), pantograph(s) from 120 m.
 fn short_reference(extra: &[(&str, &str)]) -> catenary_core::Scenario {
     let mut o = vec![
@@ -152,9 +155,9 @@ fn low_uplift_at_high_speed_loses_and_regains_contact() {
 }
 
 /// The small complementarity problem against brute-force enumeration of all 2^n active sets.
-fn enumerate(n: usize, h: &[[f64; 8]; 8], b: &[f64; 8]) -> [f64; 8] {
+fn enumerate(n: usize, h: &[[f64; M]; M], b: &[f64; M]) -> [f64; M] {
     for mask in 0..(1u32 << n) {
-        let mut f = [0.0; 8];
+        let mut f = [0.0; M];
         // Solve H_SS F_S = b_S with nalgebra.
         let idx: Vec<usize> = (0..n).filter(|j| mask & (1 << j) != 0).collect();
         if !idx.is_empty() {
@@ -187,13 +190,13 @@ proptest! {
         n in 1usize..=8, entries in proptest::collection::vec(-1.0f64..1.0, 64), rhs in proptest::collection::vec(-1.0f64..1.0, 8),
     ) {
         // H = L L^T + 0.1 I: symmetric positive definite, like the contact compliance matrix.
-        let mut h = [[0.0; 8]; 8];
+        let mut h = [[0.0; M]; M];
         for i in 0..n { for j in 0..n {
             h[i][j] = (0..n).map(|k| entries[i * 8 + k] * entries[j * 8 + k]).sum::<f64>() + if i == j { 0.1 } else { 0.0 };
         }}
-        let mut b = [0.0; 8];
+        let mut b = [0.0; M];
         b[..n].copy_from_slice(&rhs[..n]);
-        let mut f = [0.0; 8];
+        let mut f = [0.0; M];
         solve_complementarity(n, &h, &b, &mut f);
         let expected = enumerate(n, &h, &b);
         for j in 0..n {

@@ -96,7 +96,7 @@ impl MovingSimulation {
         });
         let mut a0 = vec![0.0; n];
         model.contact_point().scatter_add(force, &mut a0);
-        let mut contact = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| contact_load(&c.points, &pantographs, n));
+        let mut contact = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| contact_load(c, n));
         model.zero_constrained(&mut a0);
         model.zero_constrained(&mut contact);
         let history = AlphaHistory::at_rest_coupled(&a0, &contact);

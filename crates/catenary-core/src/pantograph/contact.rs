@@ -2,9 +2,10 @@
 //! catenary's step by a Schur complement on the few contact forces (a bordered system), so the
 //! catenary keeps its banded O(n) solve.
 //!
-//! Contact j pushes the wire up at its contact point (load vector `g_j`, static wire height `s_j`)
-//! and the head down with `F_j = k_c max(0, d_j)`, the penetration being
-//! `d_j = y_head,j + offset_j - (s_j + g_j . u)`. With Newmark, `u' = u* + beta dt^2 a'`, and the
+//! Contact j (a head on one contact wire: a head touches one wire, or two at an overlap between
+//! tension sections) pushes the wire up at its contact point (load vector `g_j`, static wire
+//! height `s_j`) and its head down with `F_j = k_c max(0, d_j)`, the penetration being
+//! `d_j = y_head(j) + offset_head(j) - (s_j + g_j . u)`; a head carries the sum of its contacts. With Newmark, `u' = u* + beta dt^2 a'`, and the
 //! catenary's and chains' accelerations are
 //! ```text
 //! a_c = x0 + (1-af) sum_k F_k r_k        r_k = A_c^-1 g_k   (influence of contact k)
@@ -12,7 +13,7 @@
 //! ```
 //! where x0 and p0 are the accelerations without contact. Substituting into d_j gives
 //! `d_j' = b_j - sum_k H_jk F_k`, with `b_j = d_j* + beta dt^2 (p0_j,head - g_j . x0)` and
-//! `H_jk = c_k (g_j . r_k + [j = k] h_j,head)`, `c_k = (1-af) beta dt^2`. The forces solve the
+//! `H_jk = c_k (g_j . r_k + [head(j) = head(k)] h_head(j))`, `c_k = (1-af) beta dt^2`. The forces solve the
 //! small linear complementarity problem `F >= 0, F/k_c + H F - b` zero where F > 0 and >= 0 where
 //! F = 0; its matrix is symmetric positive definite (a compliance matrix), and the active-set
 //! iteration below finds the solution in one pass when contacts do not interact (one pantograph)
@@ -24,23 +25,41 @@ use crate::linalg::LocalSolve;
 use crate::mesh::SparseVector;
 use crate::scenario::pantograph::MAX_PANTOGRAPHS;
 
-const N: usize = MAX_PANTOGRAPHS;
+/// Most contacts: two wires under each pantograph (an overlap).
+pub const MAX_CONTACTS: usize = 2 * MAX_PANTOGRAPHS;
+const N: usize = MAX_CONTACTS;
 
 /// The coupling of the pantographs to the catenary for the step being solved: contact points,
 /// influences and forces. Scratch memory sized once; the pantographs' own states are carried in
 /// the simulation's state ([`crate::state::Dynamics`]), their design in its model.
 #[derive(Clone, Debug)]
 pub struct Contacts {
-    /// Contact point of each pantograph at the new time: load vector on the catenary DOFs.
+    /// Contact point of each contact at the new time: load vector on the catenary DOFs.
     pub points: Vec<SparseVector>,
     /// Static contact-wire height at each contact point at the new time (m).
     pub static_height: Vec<f64>,
+    /// The pantograph (index into the states) whose head each contact is.
+    pub head: Vec<usize>,
+    /// Whether each contact's wire is there at the new time (a contact on a tension section the
+    /// head is not under carries no force).
+    pub present: Vec<bool>,
     /// r_j = A_c^-1 g_j for the current effective matrix, (n_pantographs x n_dofs), zero outside
     /// `influence_window[j]` (rows lo..hi).
     pub influence: Vec<Vec<f64>>,
     pub influence_window: Vec<(usize, usize)>,
     /// Contact forces of the step being solved (N).
     pub force: [f64; N],
+}
+
+/// The pantograph states' slots of `contacts`' heads (N).
+fn head_forces(contacts: &Contacts, pantographs: usize) -> [f64; MAX_PANTOGRAPHS] {
+    let mut total = [0.0; MAX_PANTOGRAPHS];
+    for ((&j, &f), &here) in contacts.head.iter().zip(&contacts.force).zip(&contacts.present) {
+        if here && j < pantographs {
+            total[j] += f;
+        }
+    }
+    total
 }
 
 /// Largest |contact force| of `pantographs` now (N; NaN if one is NaN).
@@ -56,29 +75,42 @@ pub fn predict(models: &[PantographModel], pantographs: &mut [PantographState], 
     }
 }
 
-/// The contact forces of `pantographs` on the catenary's DOFs at `points`, `sum_j g_j F_j` (N)
+/// The contact forces on the catenary's DOFs, `sum_j g_j F_j` over the present contacts (N)
 /// (allocates; start-up).
-pub fn contact_load(points: &[SparseVector], pantographs: &[PantographState], dofs: usize) -> Vec<f64> {
+pub fn contact_load(contacts: &Contacts, dofs: usize) -> Vec<f64> {
     let mut f = vec![0.0; dofs];
-    for (g, p) in points.iter().zip(pantographs) {
-        g.scatter_add(p.contact_force, &mut f);
+    for ((g, &force), &here) in contacts.points.iter().zip(&contacts.force).zip(&contacts.present) {
+        if here {
+            g.scatter_add(force, &mut f);
+        }
     }
     f
 }
 
 impl Contacts {
     /// The coupling of pantographs `models` to a catenary with `dofs` unknowns, each at rest
-    /// with its uplift as contact force on a wire of static height `wire_heights` (m).
+    /// with its uplift as contact force on a wire of static height `wire_heights` (m): one
+    /// contact per pantograph.
     pub fn new(models: &[PantographModel], wire_heights: &[f64], dofs: usize) -> Self {
-        let count = wire_heights.len();
-        assert!(count <= N && models.len() == count, "validated: at most {N} pantographs, one design each");
+        Self::with_wires(models, wire_heights, 1, dofs)
+    }
+
+    /// As [`Contacts::new`] with `wires` contacts per pantograph (contact `wires j + w` is
+    /// pantograph j's on its w-th wire), the first present at rest with the uplift, the others
+    /// absent until the step places them.
+    pub fn with_wires(models: &[PantographModel], wire_heights: &[f64], wires: usize, dofs: usize) -> Self {
+        let pantographs = wire_heights.len();
+        let count = pantographs * wires;
+        assert!(count <= N && models.len() == pantographs, "validated: at most {N} contacts, one design each");
         let mut force = [0.0; N];
-        for (f, model) in force.iter_mut().zip(models) {
-            *f = model.uplift;
+        for (j, model) in models.iter().enumerate() {
+            force[wires * j] = model.uplift;
         }
         Contacts {
             points: vec![SparseVector::EMPTY; count],
-            static_height: wire_heights.to_vec(),
+            static_height: (0..count).map(|c| wire_heights[c / wires]).collect(),
+            head: (0..count).map(|c| c / wires).collect(),
+            present: (0..count).map(|c| c % wires == 0).collect(),
             influence: vec![vec![0.0; dofs]; count],
             influence_window: vec![(0, 0); count],
             force,
@@ -94,6 +126,9 @@ impl Contacts {
     /// solve ([`LocalSolve`]): O(window), not O(n).
     pub fn update_influence<L: LocalSolve + ?Sized>(&mut self, lu: &mut L, constrained: &[usize]) {
         for j in 0..self.points.len() {
+            if !self.present[j] {
+                continue;
+            }
             let g = &self.points[j];
             let mut dofs = [0usize; 8];
             let mut coefs = [0.0; 8];
@@ -122,24 +157,40 @@ impl Contacts {
         u_pred: &[f64],
         acceleration: &mut [f64],
     ) -> bool {
-        let n = self.count();
         let du_da = scheme.displacement_coefficient(dt);
         let ck = scheme.new_force_weight() * du_da;
+        // The present contacts, compacted: index[i] is the i-th present one.
+        let mut index = [0usize; N];
+        let mut n = 0;
+        for (j, _) in self.present.iter().enumerate().filter(|(_, &here)| here) {
+            index[n] = j;
+            n += 1;
+        }
         let mut b = [0.0; N];
         let mut h = [[0.0; N]; N];
-        for j in 0..n {
-            let (y_head, a_head) = pantographs[j].predicted_head();
+        for (i, &j) in index[..n].iter().enumerate() {
+            let p = self.head[j];
+            let (y_head, a_head) = pantographs[p].predicted_head();
             let g = &self.points[j];
-            let penetration = y_head + pantographs[j].contact_offset - (self.static_height[j] + g.dot(u_pred));
-            b[j] = penetration + du_da * (a_head - g.dot(acceleration));
-            for k in 0..n {
-                h[j][k] = ck * g.dot(&self.influence[k]);
+            let penetration = y_head + pantographs[p].contact_offset - (self.static_height[j] + g.dot(u_pred));
+            b[i] = penetration + du_da * (a_head - g.dot(acceleration));
+            for (l, &k) in index[..n].iter().enumerate() {
+                h[i][l] = ck * g.dot(&self.influence[k]);
+                if self.head[k] == p {
+                    // Both press the same head: its compliance couples them.
+                    h[i][l] += ck * models[p].head_compliance();
+                }
             }
-            h[j][j] += ck * models[j].head_compliance() + 1.0 / models[j].contact_stiffness;
+            h[i][i] += 1.0 / models[p].contact_stiffness;
         }
-        let extra_passes = solve_complementarity(n, &h, &b, &mut self.force) > 1;
+        let mut compact = [0.0; N];
+        let extra_passes = solve_complementarity(n, &h, &b, &mut compact) > 1;
+        self.force = [0.0; N];
+        for (i, &j) in index[..n].iter().enumerate() {
+            self.force[j] = compact[i];
+        }
         let w = scheme.new_force_weight();
-        for k in 0..n {
+        for k in 0..self.count() {
             let f = self.force[k];
             let (lo, hi) = self.influence_window[k];
             if f != 0.0 {
@@ -160,7 +211,8 @@ impl Contacts {
         dt: f64,
     ) -> f64 {
         let mut largest = 0.0_f64;
-        for ((p, &f), model) in pantographs.iter_mut().zip(&self.force).zip(models) {
+        let forces = head_forces(self, pantographs.len());
+        for ((p, &f), model) in pantographs.iter_mut().zip(&forces).zip(models) {
             largest = nan_max(largest, p.correct(model, scheme, dt, f));
         }
         largest
@@ -168,7 +220,7 @@ impl Contacts {
 }
 
 /// Solves `F >= 0`, `w = H F - b >= 0`, `F_j w_j = 0` for a symmetric positive definite `H`
-/// (n <= 8) by the active-set (principal pivoting) iteration, starting from the contacts with
+/// (n <= 16) by the active-set (principal pivoting) iteration, starting from the contacts with
 /// `b > 0`. Returns the passes taken. Allocates nothing.
 pub fn solve_complementarity(n: usize, h: &[[f64; N]; N], b: &[f64; N], force: &mut [f64; N]) -> usize {
     let mut active = [false; N];

@@ -101,7 +101,7 @@ impl RestingSimulation {
         for (d, &s) in model.droppers.iter().zip(&slack) {
             d.add_load(&zero, s, 1.0, &mut a0);
         }
-        let mut contact = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| contact_load(&c.points, &pantographs, n));
+        let mut contact = contacts.as_ref().map_or_else(|| vec![0.0; n], |c| contact_load(c, n));
         model.structure.zero_constrained(&mut a0);
         model.structure.zero_constrained(&mut contact);
         let history = AlphaHistory::at_rest_coupled(&a0, &contact);
