@@ -22,7 +22,8 @@ OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "golden-histories
 STEPS = {"paper-linear": 400, "paper-nonlinear": 400, "paper-linear-resting": 400, "paper-nonlinear-resting": 400,
          "en50318-2002": 1200, "en50318-2002-moving": 1200, "simple-55m": 1200, "simple-55m-moving": 1200,
          "re330-stitched": 1200, "re330-stitched-moving": 1200,
-         "en50318-2002-two-pantographs": 1200, "en50318-2002-two-pantographs-moving": 1200}
+         "en50318-2002-two-pantographs": 1200, "en50318-2002-two-pantographs-moving": 1200,
+         "en50318-2002-tension-sections": 1200}
 SIGNALS = ("contact_point_displacement", "contact_point_height", "contact_force", "pantograph_head_displacement")
 
 

@@ -24,6 +24,7 @@ COLUMN_DIMENSIONS = {
     "dropper_position": "dropper",
     "contact_force": "pantograph",
     "pantograph_head_displacement": "pantograph",
+    "contact_force_by_section": "pantograph_section",
 }
 
 

@@ -43,13 +43,24 @@ impl MemoryEstimate {
         let (dof, per_dof, widths) = match scenario.frame {
             Frame::Resting => {
                 let spans = cat.section_spans();
-                let widths = OutputWidths { supports: spans + 1, droppers: spans * droppers_per_span, pantographs };
+                let sections = cat.tension_sections.as_ref().map_or(1, |t| t.len());
+                let widths = OutputWidths {
+                    supports: spans + sections,
+                    droppers: spans * droppers_per_span,
+                    pantographs,
+                    sections,
+                };
                 (RestingModel::mesh_for(scenario).dof_count(), RESTING_BYTES_PER_DOF, widths)
             }
             Frame::Moving => {
                 let domain = scenario.moving_domain().expect("validated: moving frame has its table");
                 let spans_in_domain = (domain.length() / cat.span_length).ceil() as usize + 2;
-                let widths = OutputWidths { supports: 1, droppers: spans_in_domain * droppers_per_span, pantographs };
+                let widths = OutputWidths {
+                    supports: 1,
+                    droppers: spans_in_domain * droppers_per_span,
+                    pantographs,
+                    sections: 1,
+                };
                 (MovingModel::mesh_for(scenario).dof_count(), MOVING_BYTES_PER_DOF, widths)
             }
         };

@@ -39,6 +39,7 @@ impl Recorder {
             Signal::SupportUplift => widths.supports,
             Signal::DropperForce | Signal::DropperSlack | Signal::DropperPosition => widths.droppers,
             Signal::ContactForce | Signal::PantographHeadDisplacement => widths.pantographs,
+            Signal::ContactForceBySection => widths.pantographs * widths.sections,
             _ => 1,
         }
     }
@@ -93,6 +94,7 @@ impl Recorder {
                 Signal::DropperPosition => ch.values.extend_from_slice(&o.dropper_position),
                 Signal::ContactForce => ch.values.extend_from_slice(&o.contact_force),
                 Signal::PantographHeadDisplacement => ch.values.extend_from_slice(&o.pantograph_head_displacement),
+                Signal::ContactForceBySection => ch.values.extend_from_slice(&o.contact_force_by_section),
             }
         }
     }

@@ -17,6 +17,8 @@ pub struct OutputWidths {
     pub droppers: usize,
     /// Values of the pantograph signals per sample (1 for a prescribed force).
     pub pantographs: usize,
+    /// Tension sections (1 without `catenary.tension_sections`).
+    pub sections: usize,
 }
 
 /// One sample of every output, written by [`Simulation::observe`].
@@ -52,6 +54,9 @@ pub struct Observation {
     /// Pantograph head displacement from its static configuration, upwards (m; NaN without a
     /// pantograph), (widths.pantographs).
     pub pantograph_head_displacement: Vec<f64>,
+    /// Each pantograph's contact force on each section's contact wire (N), pantograph-major,
+    /// (widths.pantographs x widths.sections).
+    pub contact_force_by_section: Vec<f64>,
 }
 
 impl Observation {
@@ -72,6 +77,7 @@ impl Observation {
             dropper_position: vec![0.0; w.droppers],
             contact_force: vec![0.0; w.pantographs],
             pantograph_head_displacement: vec![0.0; w.pantographs],
+            contact_force_by_section: vec![0.0; w.pantographs * w.sections],
         }
     }
 }

@@ -106,6 +106,7 @@ impl PyStepper {
         d.set_item("dropper_position", array(py, &o.dropper_position))?;
         d.set_item("contact_force", array(py, &o.contact_force))?;
         d.set_item("pantograph_head_displacement", array(py, &o.pantograph_head_displacement))?;
+        d.set_item("contact_force_by_section", array(py, &o.contact_force_by_section))?;
         Ok(d)
     }
 

@@ -75,7 +75,7 @@ impl Simulation for MovingSimulation {
     shared_simulation_methods!(Moving);
     fn output_widths(&self) -> OutputWidths {
         let pantographs = self.model.pantographs.positions.len();
-        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs }
+        OutputWidths { supports: 1, droppers: self.supports.dropper_capacity(), pantographs, sections: 1 }
     }
     fn observe_contact_point(&self, out: &mut Observation) {
         let m = &self.model;
@@ -101,6 +101,8 @@ impl Simulation for MovingSimulation {
         let chains = st.pantographs.iter().map(|p| (p.contact_force, p.displacement[0]));
         let (force, head) = (&mut out.contact_force, &mut out.pantograph_head_displacement);
         m.pantographs.observe(st.contact_force, chains, force, head);
+        // One section: its wire carries all of each pantograph's force.
+        out.contact_force_by_section.copy_from_slice(&out.contact_force);
     }
     fn observe(&self, out: &mut Observation) {
         self.observe_contact_point(out);

@@ -11,6 +11,7 @@
 mod effective;
 pub mod model;
 mod observe;
+pub mod sections;
 
 pub use model::RestingModel;
 
@@ -80,19 +81,20 @@ impl RestingSimulation {
         let hint = model.mesh().locate(model.load_position(0.0)).element;
         let force = model.load.initial_force;
         let (load, hint) = model.load_vector(0.0, hint, force);
-        // Pantographs at rest on the static wire.
-        let located: Vec<_> =
-            (0..model.pantograph.len()).map(|j| model.contact_point(model.pantograph_position(j, 0.0), 0)).collect();
-        let heights: Vec<f64> = located.iter().map(|l| l.1).collect();
+        // Pantographs at rest on the static wire (each under one contact wire: validated).
         let models = &model.pantograph;
-        let pantographs: Vec<_> = models.iter().zip(&heights).map(|(p, &h)| p.at_rest(h)).collect();
+        let wires = model.wires_per_pantograph();
+        let mut hints = vec![0; wires * models.len()];
         let contacts = (!models.is_empty()).then(|| {
-            let mut c = Contacts::new(models, &heights, n);
-            for (j, l) in located.iter().enumerate() {
-                c.points[j] = l.0;
-            }
+            let mut c = Contacts::with_wires(models, &vec![0.0; models.len()], wires, n);
+            model.place_contacts(0.0, &mut c, &mut hints);
             c
         });
+        // The wire each pantograph rests on: its first (its only) contact's.
+        let pantographs: Vec<_> = match &contacts {
+            Some(c) => models.iter().enumerate().map(|(j, p)| p.at_rest(c.static_height[wires * j])).collect(),
+            None => vec![],
+        };
         // M a0 = F0 - C v0 - K u0 with u0 = v0 = 0: only the load (or the contact forces, which are
         // internal forces of the coupled system: f_int,0 = -sum g F_u) and slack release loads.
         let mut a0 = vec![0.0; n];
@@ -125,7 +127,8 @@ impl RestingSimulation {
             last_switch: vec![0; n_d],
             load_element: hint,
             last_load: load,
-            contact_elements: located.iter().map(|l| l.2).collect(),
+            contact_elements: hints,
+            wire_forces: contacts.as_ref().map_or_else(Vec::new, |c| c.force[..c.count()].to_vec()),
         };
         let work = Workspace { buffers: StepBuffers::new(n, n_d, contacts), lu, factored_slack: slack };
         Ok(Self { model, initial: state.clone(), state, work })
@@ -214,12 +217,7 @@ impl RestingSimulation {
         w.trial_slack.clear();
         w.trial_slack.extend_from_slice(&st.dropper_slack);
         if let Some(c) = &mut w.contacts {
-            for j in 0..c.count() {
-                let (g, height, e) = m.contact_point(m.pantograph_position(j, t_new), st.contact_elements[j]);
-                c.points[j] = g;
-                c.static_height[j] = height;
-                st.contact_elements[j] = e;
-            }
+            m.place_contacts(t_new, c, &mut st.contact_elements);
         }
         let cx = StepContext {
             scheme: s,
@@ -248,6 +246,9 @@ impl RestingSimulation {
             &w.known,
         );
         st.last_load = load;
+        if let Some(c) = &w.contacts {
+            st.wire_forces.copy_from_slice(&c.force[..c.count()]);
+        }
         let statistics = &mut st.dynamics.statistics;
         commit_slack(0..m.droppers.len(), &w.trial_slack, &mut st.dropper_slack, &mut st.last_switch, statistics, step);
         let extremes = StepExtremes {

@@ -2,6 +2,7 @@
 //! effective matrix with every dropper taut, and the load's path; no scenario inside.
 
 use super::effective::EffectiveMatrix;
+use super::sections::{self, TensionSections};
 use crate::assemble::Structure;
 use crate::divergence::PhysicalBounds;
 use crate::dropper::Dropper;
@@ -36,12 +37,21 @@ pub struct RestingModel {
     pub(crate) bounds: PhysicalBounds,
     /// The contact wire's height deviation along the section, if the line has one.
     pub(crate) irregularity: Option<HeightDeviation>,
+    /// The tension sections' placements (none: one section, the whole structure).
+    pub(crate) sections: TensionSections,
 }
 
 impl RestingModel {
     /// The section's mesh: nodes at every mast and dropper, elements near the target length.
     pub fn mesh_for(scenario: &Scenario) -> Mesh {
-        Self::section_mesh(&scenario.catenary, scenario.mesh.target_element_length)
+        let (cat, h) = (&scenario.catenary, scenario.mesh.target_element_length);
+        match &cat.tension_sections {
+            None => Self::section_mesh(cat, h),
+            // The sections' meshes stacked (their node count is what sizes the model).
+            Some(list) => {
+                Mesh { nodes: list.iter().flat_map(|t| Self::section_mesh(&t.as_catenary(cat), h).nodes).collect() }
+            }
+        }
     }
 
     /// The mesh of `catenary`'s section (its `spans` or `line`), nodes at every mast and dropper, elements
@@ -63,8 +73,14 @@ impl RestingModel {
     /// Builds mesh, matrices and the static equilibrium from a validated scenario.
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
         let cat = &scenario.catenary;
-        let mesh = Self::mesh_for(scenario);
-        let (structure, _, statics) = static_line(cat, mesh, scenario.load.gravity)?;
+        let h = scenario.mesh.target_element_length;
+        let (structure, statics, sections) = match &cat.tension_sections {
+            Some(list) => sections::build(cat, list, h, scenario.load.gravity)?,
+            None => {
+                let (structure, _, statics) = static_line(cat, Self::section_mesh(cat, h), scenario.load.gravity)?;
+                (structure, statics, TensionSections::default())
+            }
+        };
         let droppers: Vec<Dropper> = structure
             .droppers
             .iter()
@@ -87,6 +103,7 @@ impl RestingModel {
         let products = BeamProducts::new(&structure.mass, &structure.damping, &structure.stiffness);
         let irregularity = cat.irregularity.as_ref().and_then(|irr| HeightDeviation::compile(irr, (0.0, cat.length())));
         Ok(RestingModel {
+            sections,
             irregularity,
             bounds: PhysicalBounds::new(scenario, &statics.dropper_force),
             products,
@@ -153,6 +170,64 @@ impl RestingModel {
         let loc = self.mesh().locate_from(hint, x);
         let g = self.mesh().displacement_at(loc, Wire::Contact);
         (g, g.dot(&self.statics.displacement) + self.deviation(x).0, loc.element)
+    }
+
+    /// Contacts per pantograph: one, or two on a line of tension sections (both wires of an
+    /// overlap).
+    pub(crate) fn wires_per_pantograph(&self) -> usize {
+        if self.sections.sections.is_empty() {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// Places every pantograph's contacts at time t in `contacts` (load vectors, static heights,
+    /// presence), `hints` holding each contact's element search hint.
+    pub(crate) fn place_contacts(
+        &self,
+        t: f64,
+        contacts: &mut crate::pantograph::contact::Contacts,
+        hints: &mut [usize],
+    ) {
+        let wires = self.wires_per_pantograph();
+        for j in 0..self.pantograph.len() {
+            let x = self.pantograph_position(j, t);
+            if wires == 1 {
+                let (g, height, e) = self.contact_point(x, hints[j]);
+                (contacts.points[j], contacts.static_height[j], hints[j]) = (g, height, e);
+                continue;
+            }
+            for w in 0..wires {
+                contacts.present[wires * j + w] = false;
+            }
+            for (w, (k, u)) in self.sections.at(x).take(wires).enumerate() {
+                let c = wires * j + w;
+                let (g, e) = sections::contact_vector(self.mesh(), u, hints[c]);
+                let height = self.sections.sections[k].anchor_height + g.dot(&self.statics.displacement);
+                (contacts.points[c], contacts.static_height[c], contacts.present[c], hints[c]) = (g, height, true, e);
+            }
+        }
+    }
+
+    /// Where the contact wire a head at line position x meets lies in the mesh, and its section's
+    /// anchor height (m): x itself and 0 on one section; on tension sections the lowest wire
+    /// there, statics and displacement `u` included (its unfolded coordinate).
+    pub(crate) fn observed_wire(&self, x: f64, u: &[f64]) -> (f64, f64) {
+        let height = |k: usize, at: f64| {
+            let g = self.mesh().displacement_at(self.mesh().locate(at), Wire::Contact);
+            self.sections.sections[k].anchor_height + g.dot(&self.statics.displacement) + g.dot(u)
+        };
+        self.sections
+            .at(x)
+            .map(|(k, at)| (height(k, at), at, self.sections.sections[k].anchor_height))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map_or((x, 0.0), |(_, at, anchor)| (at, anchor))
+    }
+
+    /// The tension sections' placements (empty on a line of one section).
+    pub fn tension_sections(&self) -> &TensionSections {
+        &self.sections
     }
 
     /// The contact wire's height deviation at line position x: (m, 1, 1/m); zero without one.

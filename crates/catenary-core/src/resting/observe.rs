@@ -15,6 +15,27 @@ impl RestingSimulation {
     }
 }
 
+impl RestingSimulation {
+    /// Each pantograph's contact force on each section's wire now (N), pantograph-major: the
+    /// contacts' forces of the last step by the section they were on; `total` (each pantograph's
+    /// force) on one section.
+    fn observe_wire_shares(&self, out: &mut [f64], total: &[f64]) {
+        let m = &self.model;
+        if m.sections.sections.is_empty() {
+            out.copy_from_slice(total);
+            return;
+        }
+        let sections = m.sections.sections.len();
+        out.fill(0.0);
+        for j in 0..m.pantograph.len() {
+            let x = m.pantograph_position(j, self.state.dynamics.time);
+            for (w, (k, _)) in m.sections.at(x).take(2).enumerate() {
+                out[j * sections + k] = self.state.wire_forces[2 * j + w];
+            }
+        }
+    }
+}
+
 impl Simulation for RestingSimulation {
     shared_simulation_methods!(Resting);
     fn output_widths(&self) -> OutputWidths {
@@ -22,6 +43,7 @@ impl Simulation for RestingSimulation {
             supports: self.model.structure.mast_nodes.len(),
             droppers: self.model.droppers.len(),
             pantographs: self.state.dynamics.pantographs.len().max(1),
+            sections: self.model.sections.sections.len().max(1),
         }
     }
     fn observe_contact_point(&self, out: &mut Observation) {
@@ -29,7 +51,9 @@ impl Simulation for RestingSimulation {
         let (st, dynamics) = (&self.state, &self.state.dynamics);
         let mesh = m.mesh();
         let x = m.load_position(dynamics.time);
-        let loc = mesh.locate_from(st.load_element, x);
+        // On tension sections, the wire the head meets: the lowest there, in the common frame.
+        let (at, anchor_height) = m.observed_wire(x, &dynamics.displacement);
+        let loc = if at == x { mesh.locate_from(st.load_element, x) } else { mesh.locate(at) };
         let g = mesh.displacement_at(loc, Wire::Contact);
         let slope = mesh.slope_at(loc, Wire::Contact);
         let curvature = mesh.curvature_at(loc, Wire::Contact);
@@ -38,7 +62,8 @@ impl Simulation for RestingSimulation {
         out.pantograph_position = x;
         out.contact_point_displacement = g.dot(&dynamics.displacement);
         let (deviation, deviation_slope, deviation_curvature) = m.deviation(x);
-        out.contact_point_height = out.contact_point_displacement + g.dot(&m.statics.displacement) + deviation;
+        out.contact_point_height =
+            anchor_height + out.contact_point_displacement + g.dot(&m.statics.displacement) + deviation;
         // Along the path x_p(t) = x0 + v t: d/dt w = w_t + v w', d2/dt2 w = w_tt + 2 v w_t' + v^2 w''.
         out.contact_point_velocity = g.dot(&dynamics.velocity) + v * slope.dot(&dynamics.displacement);
         out.contact_point_acceleration = g.dot(&dynamics.acceleration)
@@ -54,6 +79,7 @@ impl Simulation for RestingSimulation {
         }
         out.nearest_support_uplift = out.support_uplift[nearest(&m.structure.mast_positions, x)];
         dynamics.observe_pantographs(&mut out.contact_force, &mut out.pantograph_head_displacement);
+        self.observe_wire_shares(&mut out.contact_force_by_section, &out.contact_force);
     }
     fn observe(&self, out: &mut Observation) {
         self.observe_contact_point(out);

@@ -13,6 +13,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("en50318-2002-moving", include_str!("../../scenarios/en50318-2002-moving.toml")),
     ("en50318-2002-two-pantographs", include_str!("../../scenarios/en50318-2002-two-pantographs.toml")),
     ("en50318-2002-two-pantographs-moving", include_str!("../../scenarios/en50318-2002-two-pantographs-moving.toml")),
+    ("en50318-2002-tension-sections", include_str!("../../scenarios/en50318-2002-tension-sections.toml")),
     ("simple-55m", include_str!("../../scenarios/simple-55m.toml")),
     ("simple-55m-moving", include_str!("../../scenarios/simple-55m-moving.toml")),
     ("re330-stitched", include_str!("../../scenarios/re330-stitched.toml")),

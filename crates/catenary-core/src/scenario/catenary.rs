@@ -255,19 +255,32 @@ pub struct Catenary {
     /// Spans that differ from each other, in place of `spans` identical ones (both frames).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub line: Option<super::line::Line>,
+    /// Tension sections in line order, each with its own wires between its anchors, overlapping
+    /// where the pantograph passes from one contact wire to the next, in place of `spans` or
+    /// `line` (resting frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-range" = "2 ..= 100 sections; resting frame"))]
+    pub tension_sections: Option<Vec<super::tension_sections::TensionSection>>,
 }
 
 impl Catenary {
     /// Spans of the resting-frame section (validated to be present there).
     pub fn section_spans(&self) -> usize {
+        if let Some(sections) = &self.tension_sections {
+            return sections.iter().map(|t| t.spans.len()).sum();
+        }
         match &self.line {
             Some(line) => line.spans.len(),
             None => self.spans.expect("resting-frame scenarios are validated to give catenary.spans or a line"),
         }
     }
 
-    /// Length of the simulated resting-frame section, or of the line (m).
+    /// Length of the simulated resting-frame section, or of the line (m): with tension sections,
+    /// to the last one's end.
     pub fn length(&self) -> f64 {
+        if let Some(sections) = &self.tension_sections {
+            return sections.iter().map(|t| t.end(self.span_length)).fold(0.0, f64::max);
+        }
         match &self.line {
             Some(line) => line.spans.iter().map(|s| s.length.unwrap_or(self.span_length)).sum(),
             None => self.span_length * self.section_spans() as f64,

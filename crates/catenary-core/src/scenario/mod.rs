@@ -15,6 +15,7 @@ pub mod pantograph;
 mod parse;
 pub mod schema;
 pub mod stitch;
+pub mod tension_sections;
 pub mod validate;
 
 use schemars::JsonSchema;
@@ -30,6 +31,7 @@ pub use outputs::{Outputs, Signal};
 pub use pantograph::{AerodynamicUplift, HeadDrive, PantographSpec, Stage, TrailingPantograph};
 pub use parse::toml_value_from_json;
 pub use stitch::StitchWire;
+pub use tension_sections::TensionSection;
 
 /// Coordinates the catenary is simulated in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]

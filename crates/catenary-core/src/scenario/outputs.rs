@@ -31,10 +31,14 @@ pub enum Signal {
     ContactForce,
     /// Pantograph head displacement from its static configuration, upwards (m), (n_pantographs).
     PantographHeadDisplacement,
+    /// Each pantograph's contact force on each tension section's contact wire (N), (n_pantographs
+    /// x n_sections, pantograph-major; one section without `catenary.tension_sections`): the
+    /// shares whose sum is `ContactForce`.
+    ContactForceBySection,
 }
 
 impl Signal {
-    pub const ALL: [Signal; 11] = [
+    pub const ALL: [Signal; 12] = [
         Signal::PantographPosition,
         Signal::ContactPointDisplacement,
         Signal::ContactPointHeight,
@@ -46,6 +50,7 @@ impl Signal {
         Signal::DropperPosition,
         Signal::ContactForce,
         Signal::PantographHeadDisplacement,
+        Signal::ContactForceBySection,
     ];
 
     /// One value per support, dropper or pantograph (recorded as samples x columns, even for a
@@ -59,6 +64,7 @@ impl Signal {
                 | Signal::DropperPosition
                 | Signal::ContactForce
                 | Signal::PantographHeadDisplacement
+                | Signal::ContactForceBySection
         )
     }
 
@@ -76,6 +82,7 @@ impl Signal {
             Signal::DropperPosition => "dropper_position",
             Signal::ContactForce => "contact_force",
             Signal::PantographHeadDisplacement => "pantograph_head_displacement",
+            Signal::ContactForceBySection => "contact_force_by_section",
         }
     }
 
@@ -89,7 +96,7 @@ impl Signal {
             | Signal::PantographHeadDisplacement => "m",
             Signal::ContactPointVelocity => "m/s",
             Signal::ContactPointAcceleration => "m/s^2",
-            Signal::DropperForce | Signal::ContactForce => "N",
+            Signal::DropperForce | Signal::ContactForce | Signal::ContactForceBySection => "N",
             Signal::DropperSlack => "1",
         }
     }
@@ -111,6 +118,7 @@ impl Signal {
             Signal::DropperPosition => "dropper position along the line; in the moving frame the droppers in the domain, NaN-padded (samples x droppers)",
             Signal::ContactForce => "contact force on the wire, upwards, per pantograph (leading first); the prescribed force without a pantograph (samples x pantographs)",
             Signal::PantographHeadDisplacement => "pantograph head displacement from its static configuration, upwards; NaN without a pantograph (samples x pantographs)",
+            Signal::ContactForceBySection => "each pantograph's contact force on each tension section's contact wire, the shares of contact_force (samples x pantographs x sections, one section without catenary.tension_sections)",
         }
     }
 }

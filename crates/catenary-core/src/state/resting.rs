@@ -15,8 +15,12 @@ pub struct RestingState {
     pub(crate) load_element: usize,
     /// The previous step's load vector times the prescribed force (N).
     pub(crate) last_load: SparseVector,
-    /// Element holding each pantograph's contact point (search hints), (n_pantographs).
+    /// Element holding each contact point (search hints), (n_contacts: one per pantograph, two
+    /// on tension sections).
     pub(crate) contact_elements: Vec<usize>,
+    /// Each contact's force after the last step (N), (n_contacts): a pantograph's share on each
+    /// wire it touches.
+    pub(crate) wire_forces: Vec<f64>,
 }
 
 impl RestingState {
@@ -32,7 +36,8 @@ impl RestingState {
         self.dynamics.check_shape(&other.dynamics)?;
         StateError::check("droppers", self.dropper_slack.len(), other.dropper_slack.len())?;
         StateError::check("dropper switch steps", self.last_switch.len(), other.last_switch.len())?;
-        StateError::check("contact points", self.contact_elements.len(), other.contact_elements.len())
+        StateError::check("contact points", self.contact_elements.len(), other.contact_elements.len())?;
+        StateError::check("contact points", self.wire_forces.len(), other.wire_forces.len())
     }
 
     /// Copies `other` (checked by [`RestingState::check_shape`]) into `self`, without allocating.
@@ -43,5 +48,6 @@ impl RestingState {
         self.load_element = other.load_element;
         self.last_load = other.last_load;
         self.contact_elements.copy_from_slice(&other.contact_elements);
+        self.wire_forces.copy_from_slice(&other.wire_forces);
     }
 }

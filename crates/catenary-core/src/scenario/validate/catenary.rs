@@ -16,7 +16,7 @@ pub(super) fn wire(prefix: &str, w: &WireSpec) -> Check {
 pub(super) fn frame(s: &Scenario) -> Check {
     let c = &s.catenary;
     match s.frame {
-        Frame::Resting if c.line.is_some() => {
+        Frame::Resting if c.line.is_some() || c.tension_sections.is_some() => {
             if s.moving_frame.is_some() {
                 return Err(ScenarioError::inconsistent("moving_frame", "only read with frame = \"moving\""));
             }

@@ -7,6 +7,7 @@ mod line;
 mod pantograph;
 mod run;
 mod stitch;
+mod tension_sections;
 
 use super::{Frame, Scenario, Scheme};
 use crate::ScenarioError;
@@ -100,6 +101,8 @@ pub fn validate(s: &Scenario) -> Check {
     line::line(s)?;
     stitch::stitch_wire(s)?;
     catenary::irregularity(s)?;
+    // After the tables it refuses beside it, so that their own ranges are named first.
+    tension_sections::tension_sections(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
