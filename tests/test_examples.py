@@ -209,3 +209,18 @@ def test_ex11_multiple_pantographs_matches_the_page():
     # The literature's finding at these spacings: the trailing pantograph's sigma is far higher.
     for row in table:
         assert row["trailing"]["standard_deviation_N"] > 1.3 * row["leading"]["standard_deviation_N"]
+
+
+def test_ex12_overlaps_matches_the_page(tmp_path):
+    ex12 = load("ex12_overlaps")
+    table = ex12.main(figure_dir=tmp_path)
+    # Deterministic: the page's last digit (0.11 N, 0.02 % and 0.2 m).
+    assert_same_table(ex12.markdown(table), _generated.published(ex12.PAGE, *ex12.BLOCK),
+                      lambda cell, value: 0.02 if re.fullmatch(r"-?\d+\.\d\d", cell) else 0.2)
+    # The overlaps lose no contact, and in each middle span both wires carry the head a stretch.
+    for row in table:
+        if row["window"].startswith("overlap"):
+            assert row["loss_percent"] == 0.0 and row["raw_min_N"] > 0.0, row
+        if "middle span" in row["window"]:
+            assert row["both_wires_m"] > 10.0, row
+    assert (tmp_path / "overlap_transfer.png").exists()

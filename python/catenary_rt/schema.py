@@ -124,12 +124,17 @@ def annotate(toml_text: str) -> str:
     """TOML text with each key's unit, range and meaning as a comment above it."""
     by_key = {k.key: k for k in keys()}
     table = ""
+    arrays: set[str] = set()  # the arrays of tables seen: their entries' keys carry "[]"
     out: list[str] = []
     for line in toml_text.splitlines():
         header = _HEADER.match(line)
         if header:
             brackets, name = header.groups()
-            table = name + ("[]" if brackets == "[[" else "")
+            if brackets == "[[":
+                arrays.add(name)
+            parts = name.split(".")
+            prefixes = (".".join(parts[: i + 1]) for i in range(len(parts)))
+            table = ".".join(f"{p}[]" if prefix in arrays else p for p, prefix in zip(parts, prefixes))
             row = by_key.get(table.removesuffix("[]"))
             if row is not None:
                 if out and out[-1].strip():

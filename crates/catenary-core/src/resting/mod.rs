@@ -157,6 +157,15 @@ impl RestingSimulation {
         (g, height)
     }
 
+    /// Every contact of a head with a contact wire now: its load vector on the catenary's DOFs and
+    /// its force of the last step (N), pantograph by pantograph (both wires of an overlap).
+    pub fn wire_contacts(&self) -> impl Iterator<Item = (crate::mesh::SparseVector, f64)> + '_ {
+        let contacts = self.work.buffers.contacts.as_ref();
+        contacts.into_iter().flat_map(move |c| {
+            (0..c.count()).filter(|&j| c.present[j]).map(move |j| (c.points[j], self.state.wire_forces[j]))
+        })
+    }
+
     /// True once the scenario's duration has been simulated.
     pub fn finished(&self) -> bool {
         self.state.dynamics.step >= self.model.stepping.step_count
