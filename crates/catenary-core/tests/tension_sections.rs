@@ -26,13 +26,27 @@ fn stacked_statics_are_each_sections_own() {
         let (structure, _, alone) = catenary_core::statics::static_line(&cat, mesh, true).unwrap();
         let n = structure.dof_count();
         assert_eq!(&model.statics().displacement[offset..offset + n], alone.displacement.as_slice(), "section {k}");
-        // The wire in running hangs at the running height: the anchors are 0.5 m above it, and a
-        // support in running holds the contact wire there (within the droppers' design, 1 mm).
-        let p = &model.tension_sections().sections[k];
-        assert!((p.start - section.start).abs() < 1e-12 && p.anchor_height == 0.5);
         offset += n;
     }
     assert_eq!(offset, model.structure().dof_count());
+    // In the common frame (a section's height plus its anchors' 0.5 m), the wire in running is at
+    // the running height where the design puts it: at the droppers of a running span (each
+    // section's second span from its start), and, in an overlap's middle span, both wires at its
+    // mid-span dropper, where the pantograph is handed over (390 m). The design hits its targets
+    // at the droppers to the static solve's round-off.
+    let height = |k: usize, x: f64| {
+        let p = &model.tension_sections().sections[k];
+        let mesh = model.mesh();
+        let g = mesh.displacement_at(mesh.locate(p.unfolded_start + x - p.start), catenary_core::mesh::Wire::Contact);
+        p.anchor_height + g.dot(&model.statics().displacement)
+    };
+    for (k, x) in [(0, 125.0), (0, 150.0), (1, 545.0), (1, 570.0), (2, 845.0), (0, 390.0), (1, 390.0)] {
+        assert!(height(k, x).abs() < 1e-6, "section {k} at {x} m: {} m", height(k, x));
+    }
+    // Out of running the wire is above it: the leaving wire 0.05 m up at 405 m in the middle
+    // span's second half, the entering one as high at 375 m (design targets 0.05 m).
+    assert!((height(0, 405.0) - 0.05).abs() < 0.01, "{}", height(0, 405.0));
+    assert!((height(1, 375.0) - 0.05).abs() < 0.01, "{}", height(1, 375.0));
 }
 
 /// Line position, each section's share and the total contact force (N) at every step to `until`
@@ -179,6 +193,13 @@ fn bad_tension_sections_are_named() {
     );
     let short = format!("[{{ start = 0.0, anchor_height = 0.5, spans = [{{}}, {{ length = 0.5 }}] }}, {{ start = 30.0, anchor_height = 0.5, spans = {spans} }}]");
     expect(PRESET, &[("catenary.tension_sections", &short)], "catenary.tension_sections[0].spans[1].length", "");
+    // A prescribed force instead of a pantograph: which wire would it push?
+    let err = Scenario::from_toml_with_overrides(
+        catenary_core::scenario::builtin::text(PRESET).unwrap(),
+        &[("pantograph".to_string(), "".to_string()), ("load.force".to_string(), "100.0".to_string())],
+    )
+    .unwrap_err();
+    assert!(err.key() == "catenary.tension_sections" && err.to_string().contains("[pantograph]"), "{err}");
     // Not beside spans, nor in the moving frame (yet).
     expect(PRESET, &[("catenary.spans", "10")], "catenary.spans", "not with catenary.tension_sections");
     let o = vec![("catenary.tension_sections".to_string(), two(240.0))];

@@ -149,8 +149,13 @@ impl RestingSimulation {
     }
 
     /// Pantograph `j`'s contact point now: its load vector on the catenary's DOFs and the static
-    /// contact-wire height there (m).
+    /// contact-wire height there (m); on tension sections, its first wire's (see
+    /// [`RestingSimulation::wire_contacts`] for both of an overlap).
     pub fn contact_point(&self, j: usize) -> (crate::mesh::SparseVector, f64) {
+        let wires = self.model.wires_per_pantograph();
+        if let Some(c) = self.work.buffers.contacts.as_ref().filter(|_| wires > 1) {
+            return (c.points[wires * j], c.static_height[wires * j]);
+        }
         let st = &self.state;
         let x = self.model.pantograph_position(j, st.dynamics.time);
         let (g, height, _) = self.model.contact_point(x, st.contact_elements[j]);

@@ -49,11 +49,6 @@ impl TensionSections {
             .filter(move |(_, p)| x >= p.start && x <= p.end)
             .map(move |(k, p)| (k, p.unfolded_start + (x - p.start)))
     }
-
-    /// The section the contact-wire DOF `node` of `mesh` belongs to (by unfolded position).
-    pub fn section_of_unfolded(&self, u: f64) -> usize {
-        self.sections.iter().rposition(|p| u >= p.unfolded_start - 0.5 * GAP).unwrap_or(0)
-    }
 }
 
 /// The stacked structure, its static solution and the sections' placements of a line of
@@ -172,8 +167,8 @@ fn shifted(g: &SparseVector, offset: usize) -> SparseVector {
     out
 }
 
-/// Section `k`'s contact wire at unfolded coordinate `u` of the stacked `mesh`: its displacement
-/// vector, from element `hint`.
+/// The contact wire at unfolded coordinate `u` of the stacked `mesh` (a point of one section):
+/// its displacement vector and element, searched from element `hint`.
 pub(crate) fn contact_vector(mesh: &Mesh, u: f64, hint: usize) -> (SparseVector, usize) {
     let loc = mesh.locate_from(hint, u);
     (mesh.displacement_at(loc, Wire::Contact), loc.element)

@@ -41,6 +41,13 @@ pub(super) fn tension_sections(s: &Scenario) -> Check {
             ));
         }
     }
+    if s.pantograph.is_none() {
+        return Err(ScenarioError::inconsistent(
+            "catenary.tension_sections",
+            "needs a [pantograph]: in an overlap its head meets both contact wires (a prescribed force would have to \
+             choose one)",
+        ));
+    }
     if sections.len() < 2 || sections.len() > 100 {
         return Err(ScenarioError::out_of_range(
             "catenary.tension_sections",
