@@ -17,13 +17,14 @@ fn forces_over(s: &Scenario, window: (f64, f64)) -> Vec<Vec<f64>> {
     let mut sim = catenary_core::run::build(s).unwrap();
     let widths = sim.output_widths();
     let mut o = Observation::with_widths(widths);
-    let spacing = s.pantograph.as_ref().unwrap().spacing;
+    // Each pantograph's own path: its distance behind the leading one (count/spacing or trailing).
+    let distances = s.pantograph.as_ref().unwrap().distances();
     let mut out = vec![Vec::new(); widths.pantographs];
     while sim.step_index() < sim.planned_steps() {
         sim.step().unwrap();
         sim.observe(&mut o);
         for (j, forces) in out.iter_mut().enumerate() {
-            let x = o.pantograph_position - j as f64 * spacing;
+            let x = o.pantograph_position - distances[j];
             if (window.0..=window.1).contains(&x) {
                 forces.push(o.contact_force[j]);
             }

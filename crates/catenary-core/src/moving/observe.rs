@@ -65,7 +65,7 @@ impl MovingSimulation {
         let (group, st) = (&self.model.pantographs, &self.state.dynamics);
         match st.pantographs.first() {
             // The leading pantograph is chained unless it is the driven one (chained is in order).
-            Some(p) if !(group.force_driven && group.driven == 0) => p.contact_force,
+            Some(p) if !(group.force_driven() && group.driven == 0) => p.contact_force,
             _ => st.contact_force,
         }
     }

@@ -20,8 +20,6 @@ pub struct PantographGroup {
     /// The point a prescribed force acts on (`set_contact_force`): the external pantograph's, or
     /// the load point without a `[pantograph]` (index into `positions`).
     pub(crate) driven: usize,
-    /// Whether a prescribed force acts at `driven` (no `[pantograph]`, or an external one).
-    pub(crate) force_driven: bool,
     /// The pantographs the model integrates, in order (indices into `positions`).
     pub(crate) chained: Vec<usize>,
 }
@@ -46,14 +44,20 @@ impl PantographGroup {
     fn of(scenario: &Scenario, mesh: &Mesh) -> Self {
         let positions = scenario.pantograph_positions();
         let points = positions.iter().map(|&x| mesh.displacement_at(mesh.locate(x), Wire::Contact)).collect();
-        let (chained, driven, force_driven) = match &scenario.pantograph {
-            None => (vec![], 0, true),
+        let (chained, driven) = match &scenario.pantograph {
+            None => (vec![], 0),
             Some(p) => match p.external {
-                Some(r) => ((0..positions.len()).filter(|&j| j != r).collect(), r, true),
-                None => ((0..positions.len()).collect(), 0, false),
+                Some(r) => ((0..positions.len()).filter(|&j| j != r).collect(), r),
+                None => ((0..positions.len()).collect(), 0),
             },
         };
-        PantographGroup { positions, points, driven, force_driven, chained }
+        PantographGroup { positions, points, driven, chained }
+    }
+
+    /// Whether a prescribed force acts at `driven`: no `[pantograph]`, or an external one (a
+    /// point the model does not integrate a chain for).
+    pub(crate) fn force_driven(&self) -> bool {
+        self.chained.len() < self.positions.len()
     }
 
     /// The contact wire's displacement vector where the prescribed force acts.
@@ -86,7 +90,7 @@ impl PantographGroup {
         contact_force: &mut [f64],
         head_displacement: &mut [f64],
     ) {
-        if self.force_driven {
+        if self.force_driven() {
             contact_force[self.driven] = prescribed_force;
             head_displacement[self.driven] = f64::NAN;
         }
