@@ -11,7 +11,7 @@ PIP := PIP_DISABLE_PIP_VERSION_CHECK=1 $(VPYTHON) -m pip
 # What the extension is built from: a change to any of these rebuilds it.
 RUST_SOURCES := $(shell find crates -type f \( -name '*.rs' -o -name 'Cargo.toml' -o -name '*.toml' \) -not -path '*/target/*') Cargo.lock pyproject.toml
 
-.PHONY: install demo test test-rust test-python bench bench-fmu bench-sweep bench-lines bench-hil lint wheel lock clean
+.PHONY: install demo test test-rust test-python bench bench-fmu bench-sweep bench-lines bench-ends bench-hil lint wheel lock clean
 
 # The FMU's binary (crates/catenary-fmu), packaged with catenary_rt for `catenary-rt export-fmu`.
 FMU_BINARY := python/catenary_rt/_fmu/catenary_rt.so
@@ -53,7 +53,7 @@ test-python: install
 bench: install
 	$(CARGO) bench --locked -p catenary-bench
 	$(VPYTHON) tools/step_time_report.py
-	$(MAKE) bench-fmu bench-sweep bench-lines
+	$(MAKE) bench-fmu bench-sweep bench-lines bench-ends
 
 # The FMU's doStep from C against the C API and the native step (docs/benchmarks/fmu-step-time.md).
 bench-fmu: install
@@ -62,6 +62,10 @@ bench-fmu: install
 # The built-in lines' moving-frame step, interleaved rounds (docs/benchmarks/line-step-time.md).
 bench-lines: install
 	$(VPYTHON) tools/line_step_time.py --out docs/benchmarks/line-step-time.md
+
+# The moving frame's domain ends: accuracy and step time side by side (docs/benchmarks/domain-ends.md).
+bench-ends: install
+	$(VPYTHON) tools/domain_ends_study.py --out docs/benchmarks/domain-ends.md
 
 # A 16-point study with 1 and 2 local Dask workers (docs/benchmarks/sweep-scaling.md).
 bench-sweep: install

@@ -38,6 +38,8 @@ class Sponge:
     variant: str = "frame"
     leading_damping: float | None = None  #: leading beta_max (kg/(s m))
     leading_exponent: float | None = None  #: leading n
+    end_condition: str = "clamped"  #: the domain ends beyond the layers (moving_frame.end_condition)
+    element_length: float | None = None  #: the layers' element length (m); None: the interior's
 
     @property
     def leading(self) -> tuple[float, float]:
@@ -50,7 +52,9 @@ class Sponge:
     def label(self) -> str:
         lead = self.leading
         both = "" if lead == (self.damping, self.exponent) else f" + leading beta_max={lead[0]:g}, n={lead[1]:g}"
-        return f"L={self.length:g} m, beta_max={self.damping:g}, n={self.exponent:g}{both}, {self.variant}"
+        ends = "" if self.end_condition == "clamped" else f", {self.end_condition.replace('_', '-')} ends"
+        mesh = "" if self.element_length is None else f", {self.element_length:g} m elements"
+        return f"L={self.length:g} m{mesh}, beta_max={self.damping:g}, n={self.exponent:g}{both}, {self.variant}{ends}"
 
 
 def _scenario(interior: float, sponge: Sponge, duration: float) -> Scenario:
@@ -68,7 +72,9 @@ def _scenario(interior: float, sponge: Sponge, duration: float) -> Scenario:
             "moving_frame.leading_sponge_damping": sponge.leading[0],
             "moving_frame.leading_sponge_exponent": sponge.leading[1],
             "moving_frame.sponge_variant": sponge.variant,
+            "moving_frame.end_condition": sponge.end_condition,
         }
+        | ({} if sponge.element_length is None else {"moving_frame.sponge_element_length": sponge.element_length})
     )
 
 

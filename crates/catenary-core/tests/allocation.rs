@@ -140,3 +140,30 @@ fn stitch_wires_travel_without_allocating() {
         &[("pantograph", ""), ("load.force", "400.0"), ("integrator.duration", "2.0")],
     ));
 }
+
+#[test]
+fn far_field_ends_step_without_allocating() {
+    // Their condensed stiffness looked up and interpolated at every step, supports entering at
+    // full strength, on the periodic line (slack droppers) and on a line of differing spans.
+    let far = ("moving_frame.end_condition", "\"far_field\"");
+    assert_no_allocation(&common::scenarios::paper(
+        "paper-nonlinear",
+        &[("integrator.duration", "2.0"), ("load.force", "300.0"), ("moving_frame.interior_length", "60.0"), far],
+    ));
+    assert_no_allocation(&common::scenarios::paper("simple-55m-moving", &[("integrator.duration", "1.0"), far]));
+}
+
+#[test]
+fn graded_sponges_step_without_allocating() {
+    // Long layers on coarse elements: supports crossing the change of element length.
+    assert_no_allocation(&common::scenarios::paper(
+        "paper-nonlinear",
+        &[
+            ("integrator.duration", "2.0"),
+            ("load.force", "300.0"),
+            ("moving_frame.interior_length", "60.0"),
+            ("moving_frame.sponge_length", "144.0"),
+            ("moving_frame.sponge_element_length", "1.8"),
+        ],
+    ));
+}

@@ -66,8 +66,11 @@ pub struct WireLu {
     packed: Vec<super::wire_simd::PackedNode>,
     #[cfg(target_arch = "x86_64")]
     node_packed: Vec<u32>,
-    /// Reach of a local solution (nodes): behind the load (backward sweep), ahead (forward).
+    /// Reach of a local solution (nodes): behind the load (backward sweep), ahead (forward); the
+    /// largest over the nodes, and each node's (a coarser stretch of mesh decays in fewer nodes).
     halo: Halo,
+    behind_at: Vec<u32>,
+    ahead_at: Vec<u32>,
 }
 
 /// Reach of a point load's solution beyond the nodes it loads.
@@ -135,7 +138,9 @@ impl WireLu {
                 [[s(0), s(1)], [s(2), s(3)]]
             })
             .collect();
-        let halo = Self::decay_length(&nodes, &scale);
+        let (behind_at, ahead_at) = Self::decay_length(&nodes, &scale);
+        let largest = |v: &[u32]| v.iter().copied().max().unwrap_or(0) as usize;
+        let halo = Halo { behind: largest(&behind_at), ahead: largest(&ahead_at) };
         #[cfg(target_arch = "x86_64")]
         let (packed, node_packed) = {
             let mut packed = Vec::new();
@@ -166,15 +171,18 @@ impl WireLu {
             #[cfg(target_arch = "x86_64")]
             node_packed,
             halo,
+            behind_at,
+            ahead_at,
         }))
     }
 
     /// Nodes beyond a load after which both sweeps have shrunk any vector below
     /// `LOCAL_TOLERANCE`: the norm of the product `L_{k+h} ... L_{k+1}` (forward) or
-    /// `F_{k-h} ... F_{k-1}` (backward) of the scaled factors, the largest h over every starting
-    /// node k and wire (the norm of the product, not the product of norms, which for the paper
-    /// case overstates the reach fourfold). A sweep that does not decay runs to the domain's end.
-    fn decay_length(nodes: &[[NodeFactors; 2]], scale: &[[Dofs; 2]]) -> Halo {
+    /// `F_{k-h} ... F_{k-1}` (backward) of the scaled factors, for every starting node k, the
+    /// larger over the wires (the norm of the product, not the product of norms, which for the
+    /// paper case overstates the reach fourfold): (behind, ahead) per node. A sweep that does not
+    /// decay runs to the domain's end.
+    fn decay_length(nodes: &[[NodeFactors; 2]], scale: &[[Dofs; 2]]) -> (Vec<u32>, Vec<u32>) {
         // S_i^-1 L_i S_{i-1} and S_i F_i S_{i+1}^-1.
         let scaled_lower = |i: usize, wire: usize| {
             let (l, r, c) = (&nodes[i][wire].lower, &scale[i][wire], &scale[i - 1][wire]);
@@ -186,7 +194,7 @@ impl WireLu {
         };
         let n = nodes.len();
         let identity = [1.0, 0.0, 0.0, 1.0];
-        let mut halo = Halo { behind: 0, ahead: 0 };
+        let (mut behind, mut ahead) = (vec![0_u32; n], vec![0_u32; n]);
         for wire in 0..2 {
             for start in 0..n {
                 let mut product = identity;
@@ -195,17 +203,17 @@ impl WireLu {
                     product = mul(&scaled_lower(start + h + 1, wire), &product);
                     h += 1;
                 }
-                halo.ahead = halo.ahead.max(h);
+                ahead[start] = ahead[start].max(h as u32);
                 let mut product = identity;
                 let mut h = 0;
                 while start > h && norm(&product) > LOCAL_TOLERANCE {
                     product = mul(&scaled_upper(start - h - 1, wire), &product);
                     h += 1;
                 }
-                halo.behind = halo.behind.max(h);
+                behind[start] = behind[start].max(h as u32);
             }
         }
-        halo
+        (behind, ahead)
     }
 
     /// Number of distinct node factors (bitwise): the fixed point of the recurrence is reached a
@@ -256,7 +264,20 @@ impl WireLu {
 
     /// The node range [start, end) of a local solution for a load on nodes `first..=last`.
     pub fn reach(&self, first: usize, last: usize) -> (usize, usize) {
-        (first.saturating_sub(self.halo.behind), (last + self.halo.ahead + 1).min(self.nodes.len()))
+        let (behind, ahead) = (self.behind_at[first] as usize, self.ahead_at[last] as usize);
+        (first.saturating_sub(behind), (last + ahead + 1).min(self.nodes.len()))
+    }
+
+    /// The farthest a local solution reaches in position (m), behind and ahead, on a mesh of
+    /// node positions `x`: the largest over the loaded nodes.
+    pub fn reach_length(&self, x: &[f64]) -> f64 {
+        let n = self.nodes.len();
+        (0..n)
+            .map(|k| {
+                let (start, end) = self.reach(k, k);
+                (x[k] - x[start]).max(x[end - 1] - x[k])
+            })
+            .fold(0.0, f64::max)
     }
 
     /// [`WireLu::solve_local`] for the load `b` into a compact buffer: on return `out` holds the

@@ -3,7 +3,7 @@
 //! enter and leave the domain smoothly.
 
 use crate::dropper::Dropper;
-use crate::mesh::SparseVector;
+use crate::mesh::{SparseVector, DOFS_PER_NODE};
 
 /// A spring coupling currently in the domain (mast or steady arm).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,4 +88,42 @@ pub fn fade(zeta: f64, start: f64, end: f64, length: f64) -> f64 {
     }
     let u = d / length;
     u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+}
+
+/// Removes the constrained DOFs (the clamped domain ends) from every support's vectors.
+/// Those DOFs are zero: a support's term on them would turn their identity rows into
+/// coupled ones, and the clamped end would creep (a support faded in within one element of
+/// the end drove the paper case's end displacement to 10 m after 1236 s). Exact: the
+/// removed entries multiply values that are zero.
+pub(super) fn exclude_constrained(
+    constrained: &[usize],
+    springs: &mut [SpringCoupling],
+    masses: &mut [MassCoupling],
+    droppers: &mut [ActiveDropper],
+) {
+    // Constrained DOFs sit at the end nodes: only supports reaching below the first
+    // unconstrained DOF or above the last need the search.
+    let (Some(&low), Some(&high)) = (constrained.iter().min(), constrained.iter().max()) else { return };
+    let (below, above) = (low + DOFS_PER_NODE, high.saturating_sub(DOFS_PER_NODE));
+    let clear = |g: &mut SparseVector| {
+        let touches = g.dofs().iter().any(|&d| d < below || d > above);
+        if touches {
+            for k in 0..g.len {
+                if constrained.contains(&g.dofs[k]) {
+                    g.coef[k] = 0.0;
+                }
+            }
+        }
+    };
+    for s in springs.iter_mut() {
+        clear(&mut s.g);
+    }
+    for m in masses.iter_mut() {
+        clear(&mut m.g);
+        clear(&mut m.slope);
+        clear(&mut m.curvature);
+    }
+    for d in droppers.iter_mut() {
+        clear(&mut d.law.elongation);
+    }
 }

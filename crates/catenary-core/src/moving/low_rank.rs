@@ -91,23 +91,27 @@ impl LowRank {
     /// The workspace for the constant matrix `base` (already factored), at most `capacity`
     /// supports in the domain, and the support `pattern` of a span repeated with `period` (m; or
     /// of the whole line, `None`) on a mesh of `element_length` (m), from which the capacitance
-    /// band follows.
+    /// band follows; `end_terms` more sit on each end node (far-field ends: 4).
+    #[allow(clippy::too_many_arguments)] // the factors, the supports' pattern and the mesh: built once
     pub fn new(
         base: WireLu,
         capacity: usize,
         pattern: &[PatternEntry],
         hard_spots: &[(f64, f64)],
         period: Option<f64>,
-        element_length: f64,
+        nodes: &[f64],
         stitch: Option<StitchBlock>,
+        end_terms: usize,
     ) -> Self {
         let halo = base.halo();
         let window = DOFS_PER_NODE * (halo.behind + halo.ahead + 2);
-        // Couplings interact when their loads are within the larger reach + 1 nodes: count the
-        // pattern's entries within that distance of each other, over as many spans as it covers.
-        let reach = (halo.behind.max(halo.ahead) as f64 + 2.0) * element_length;
+        // Couplings interact when one's load lies in the other's local solution: count the
+        // pattern's entries within that reach in metres (plus the two elements a load spans),
+        // over as many spans as it covers.
+        let coarsest = nodes.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        let reach = base.reach_length(nodes) + 2.0 * coarsest;
         // A stitch wire's couplings interact through its nodes over its whole length.
-        let reach = stitch.as_ref().map_or(reach, |s| reach.max(s.length + 2.0 * element_length));
+        let reach = stitch.as_ref().map_or(reach, |s| reach.max(s.length + 2.0 * coarsest));
         let mut positions: Vec<f64> = match period {
             Some(l) => {
                 let spans = (reach / l).ceil() as i64 + 2;
@@ -123,7 +127,8 @@ impl LowRank {
         }
         // Hard spots are not periodic: as many more as can be within that reach of each other.
         let spots = super::hard_spots::HardSpots::most_within(hard_spots, reach);
-        let band = (band + spots).min(capacity.saturating_sub(1)).max(1);
+        // A far-field end adds its four rows on the end node.
+        let band = (band + spots + end_terms).min(capacity.saturating_sub(1)).max(1);
         let size = capacity.max(2);
         let interaction = BandedMatrix::zeros(size, band, band);
         LowRank {
@@ -206,16 +211,18 @@ impl LowRank {
                 self.interaction.set(j, l, 0.0);
             }
         }
-        let reach = self.base.halo().behind.max(self.base.halo().ahead) + 1;
-        let reach = self.stitch.as_ref().map_or(reach, |st| reach.max(st.reach_nodes));
+        let stitch_reach = self.stitch.as_ref().map_or(0, |st| st.reach_nodes);
         for l in 0..m {
             let cl = self.couplings[l];
-            // Couplings farther apart than the band must be out of reach of each other (then so
-            // are all farther ones: the order is by node).
+            // Couplings farther apart than the band must be out of reach of each other: neither's
+            // load in the other's local solution (then so are all farther ones: the order is by
+            // node).
             for far in [l.checked_sub(band + 1), Some(l + band + 1).filter(|&j| j < m)].into_iter().flatten() {
-                let same_stitch =
-                    cl.stitch.is_some() && self.couplings[far].stitch.map(|s| s.0) == cl.stitch.map(|s| s.0);
-                if self.couplings[far].first_node.abs_diff(cl.first_node) <= reach || same_stitch {
+                let cf = &self.couplings[far];
+                let same_stitch = cl.stitch.is_some() && cf.stitch.map(|s| s.0) == cl.stitch.map(|s| s.0);
+                let meets = |a: &Coupling, b: &Coupling| a.last_node >= b.start && a.first_node < b.end;
+                let near_stitch = stitch_reach > 0 && cf.first_node.abs_diff(cl.first_node) <= stitch_reach;
+                if meets(cf, &cl) || meets(&cl, cf) || same_stitch || near_stitch {
                     return Err(BandExceeded);
                 }
             }

@@ -14,7 +14,10 @@
 //! each active-set iteration of the one-sided droppers); the block LU of the whole matrix,
 //! refactored per step, is the fallback and cross-check ([`MovingSolver`]).
 
+pub mod condensed_line;
 mod coupling;
+mod domain_mesh;
+pub mod far_field;
 pub mod hard_spots;
 pub mod line_statics;
 pub mod low_rank;
@@ -117,15 +120,18 @@ impl MovingSimulation {
             buffers: StepBuffers::new(n, supports.dropper_capacity(), contacts),
             lu: BlockLu::with_shape_of(&model.effective_base),
             low_rank: model.wire_factors.clone().map(|f| {
-                let capacity = supports.springs.capacity() + supports.masses.capacity() + supports.dropper_capacity();
+                let ends = if supports.far_field.is_some() { 4 } else { 0 };
+                let capacity =
+                    supports.springs.capacity() + supports.masses.capacity() + supports.dropper_capacity() + 2 * ends;
                 LowRank::new(
                     f,
                     capacity,
                     &supports.pattern,
                     &supports.hard_spots,
                     model.period,
-                    model.mesh.element_length(0),
+                    &model.mesh.nodes,
                     model.stitch_block(),
+                    ends,
                 )
             }),
         };
@@ -206,8 +212,9 @@ mod tests {
         let capacity =
             narrow.supports.springs.capacity() + narrow.supports.masses.capacity() + narrow.supports.dropper_capacity();
         let factors = narrow.model.wire_factors.clone().unwrap();
-        let h = narrow.model.mesh.element_length(0);
-        narrow.work.low_rank = Some(LowRank::new(factors, capacity, &[], &[], Some(s.catenary.span_length), h, None));
+        let nodes = narrow.model.mesh.nodes.clone();
+        narrow.work.low_rank =
+            Some(LowRank::new(factors, capacity, &[], &[], Some(s.catenary.span_length), &nodes, None, 0));
         let mut refactor = MovingSimulation::from_scenario(&s).unwrap();
         refactor.set_solver(MovingSolver::Refactor);
         while !narrow.finished() {

@@ -2,6 +2,7 @@
 //! periodic statics, the support pattern of a span, the constant two-wire factorisation and the
 //! load's path; no scenario inside.
 
+use super::far_field::FarField;
 use super::hard_spots::HardSpots;
 use super::line_statics::LineStatics;
 use super::pantographs::PantographGroup;
@@ -15,8 +16,7 @@ use crate::integrate::BeamProducts;
 use crate::irregularity::HeightDeviation;
 use crate::layout::LineLayout;
 use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
-use crate::mesh::SparseVector;
-use crate::mesh::{Mesh, Wire};
+use crate::mesh::{Mesh, SparseVector, Wire};
 use crate::pantograph::PantographModel;
 use crate::scenario::{Catenary, EndCondition, Scenario, WireSpec};
 use crate::stepping::{LoadPath, Stepping};
@@ -89,14 +89,15 @@ pub struct MovingModel {
     pub(crate) hard_spots: HardSpots,
     /// The line's stitch wire and the slots its copies travel in, if it has one.
     pub(crate) stitch: Option<MovingStitch>,
+    /// The condensed line beyond each end, when the ends are far-field ones.
+    pub(crate) far_field: Option<FarField>,
 }
 
 impl MovingModel {
-    /// The domain's uniform mesh, covering the pantographs ([`Scenario::moving_domain`]).
+    /// The domain's mesh, covering the pantographs ([`Scenario::moving_domain`]): uniform, or
+    /// with coarser elements in the sponges (`moving_frame.sponge_element_length`).
     pub fn mesh_for(scenario: &Scenario) -> Mesh {
-        let domain = scenario.moving_domain().expect("validated: moving frame has its table");
-        let elements = ((domain.length() / scenario.mesh.target_element_length) - 1e-9).ceil() as usize;
-        Mesh::uniform(domain.start, domain.end, elements)
+        super::domain_mesh::mesh_and_lengths(scenario).0
     }
 
     pub fn build(scenario: &Scenario) -> Result<Self, ModelError> {
@@ -105,11 +106,7 @@ impl MovingModel {
         let spec = scenario.moving_frame.expect("validated: moving frame has its table");
         let domain = scenario.moving_domain().expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
-        let mesh = Self::mesh_for(scenario);
-        // The nominal length, the same for every element of the uniform mesh (node differences
-        // vary in the last bits): equal elements give bitwise-equal rows, which the compact
-        // products store once (linalg/wire_band.rs).
-        let element_length = (mesh.end() - mesh.start()) / mesh.element_count() as f64;
+        let (mesh, element_lengths) = super::domain_mesh::mesh_and_lengths(scenario);
         let sponge = |w: &WireSpec, e: usize| SpongeDamping {
             wire: w.damping,
             trailing_max: spec.trailing_sponge_damping,
@@ -123,7 +120,7 @@ impl MovingModel {
             element_start: mesh.nodes[e],
         };
         let [mut mass, mut damping, mut stiffness] =
-            beam_matrices(&mesh, cat, scenario.load.speed, |_| element_length, sponge);
+            beam_matrices(&mesh, cat, scenario.load.speed, |e| element_lengths[e], sponge);
         let constrained = Self::clamped_ends(&mesh, spec.end_condition);
         for &d in &constrained {
             mass.constrain(d, 1.0);
@@ -146,7 +143,8 @@ impl MovingModel {
         let (irregularity, hard_spots) = Self::irregularities(scenario, &mesh)?;
         let (pattern, dropper_positions, mast_positions) = Self::supports(cat, &statics);
         let (stitch, pattern) = Self::stitch(scenario, mesh.dof_count(), pattern);
-        Ok(MovingModel {
+        let mut model = MovingModel {
+            far_field: None,
             stitch,
             hard_spots,
             irregularity,
@@ -175,7 +173,9 @@ impl MovingModel {
             effective_base,
             wire_factors,
             products,
-        })
+        };
+        model.far_field = super::condensed_line::for_scenario(&model, scenario)?;
+        Ok(model)
     }
 
     /// The periodic line's stitch wire in slots enough for the domain (a stitch wire's couplings
@@ -217,15 +217,16 @@ impl MovingModel {
             layouts: blocks.into_iter().zip(&st.layouts).map(|((lu, inv), l)| (lu, inv, l.mass.len())).collect(),
             slot_layout: vec![0; st.slots],
             length,
-            reach_nodes: (length / self.mesh.element_length(0)).ceil() as usize + 2,
+            reach_nodes: (length / self.mesh.min_element_length()).ceil() as usize + 2,
         })
     }
 
     /// The DOFs held at zero at the domain's ends: both wires' displacements, and their rotations
-    /// when clamped.
+    /// when clamped; none at far-field ends.
     fn clamped_ends(mesh: &Mesh, end: EndCondition) -> Vec<usize> {
         let mut constrained = Vec::new();
-        for node in [0, mesh.node_count() - 1] {
+        let ends = if end == EndCondition::FarField { vec![] } else { vec![0, mesh.node_count() - 1] };
+        for node in ends {
             for wire in Wire::BOTH {
                 let d = mesh.displacement_dof(node, wire);
                 constrained.push(d);
@@ -365,18 +366,26 @@ impl MovingModel {
     /// The travelling supports of this model, none yet in the domain (buffers sized for the most
     /// there can be).
     pub(crate) fn travelling(&self) -> Travelling {
+        // Far-field ends carry the supports beyond them at full strength: none fade.
+        let fade = if self.far_field.is_some() { 0.0 } else { self.fade_length };
+        self.travelling_over(self.domain_length, fade, self.constrained.clone()).with_far_field(self.far_field.clone())
+    }
+
+    /// The supports on a stretch of `length` (m), fading over `fade` (m), without the DOFs
+    /// `constrained`.
+    pub(crate) fn travelling_over(&self, length: f64, fade: f64, constrained: Vec<usize>) -> Travelling {
         Travelling::new(
             self.pattern.clone(),
             self.period,
             self.load.speed,
-            self.fade_length,
-            self.domain_length,
+            fade,
+            length,
             self.statics.linear_force.clone(),
             self.statics.force.clone(),
             self.statics.slack.clone(),
             self.dropper_stiffness.clone(),
             self.compression_ratio.clone(),
-            self.constrained.clone(),
+            constrained,
             self.hard_spots.spots.clone(),
             self.hard_spots.dropper_force_change.clone(),
         )

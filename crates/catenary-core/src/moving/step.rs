@@ -1,6 +1,7 @@
 //! The moving-frame step: the supports move to the new time, the right-hand side gains their
 //! forces, and the shared active-set loop solves with the low-rank or the refactored block LU.
 
+use super::far_field::End;
 use super::low_rank::LowRank;
 use super::travelling::Travelling;
 use super::{MovingModel, MovingSimulation, MovingSolver};
@@ -74,6 +75,9 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     }
     for sp in &supports.springs {
         sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
+    }
+    for end in [End::Trailing, End::Leading] {
+        supports.for_each_far_field_row(end, |u, v| u.scatter_add(-weight * v.dot(&w.u_pred), &mut w.rhs_base));
     }
     for pm in &supports.masses {
         let t = pm.terms(m.load.speed);

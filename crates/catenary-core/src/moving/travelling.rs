@@ -18,9 +18,10 @@
 //! C += c g g^T      K += -v c g g'^T
 //! ```
 
+use super::far_field::{End, FarField};
 use super::stitch::MovingStitch;
 use crate::dropper::Dropper;
-use crate::mesh::{Mesh, SparseVector, Wire, DOFS_PER_NODE};
+use crate::mesh::{Mesh, SparseVector, Wire};
 use crate::state::DropperRing;
 use crate::supports::{PatternEntry, SupportKind};
 
@@ -65,6 +66,9 @@ pub struct Travelling {
     pub entered: Vec<usize>,
     /// The layout of the stitch wire in each slot ([`MovingStitch::layout_of`]).
     pub slot_layout: Vec<usize>,
+    /// The condensed line beyond each end, evaluated at the shift of the last update (far-field
+    /// ends only).
+    pub far_field: Option<FarField>,
 }
 
 impl Travelling {
@@ -132,6 +136,7 @@ impl Travelling {
             stitch: None,
             entered: Vec::new(),
             slot_layout: Vec::new(),
+            far_field: None,
         }
     }
 
@@ -162,38 +167,15 @@ impl Travelling {
         self.stitch.as_ref()
     }
 
-    /// Removes the constrained DOFs (the clamped domain ends) from every support's vectors.
-    /// Those DOFs are zero: a support's term on them would turn their identity rows into
-    /// coupled ones, and the clamped end would creep (a support faded in within one element of
-    /// the end drove the paper case's end displacement to 10 m after 1236 s). Exact: the
-    /// removed entries multiply values that are zero.
+    /// Removes the constrained DOFs (the clamped domain ends) from every support's vectors
+    /// ([`super::coupling::exclude_constrained`]).
     fn exclude(&mut self) {
-        let constrained = &self.constrained;
-        // Constrained DOFs sit at the end nodes: only supports reaching below the first
-        // unconstrained DOF or above the last need the search.
-        let (Some(&low), Some(&high)) = (constrained.iter().min(), constrained.iter().max()) else { return };
-        let (below, above) = (low + DOFS_PER_NODE, high.saturating_sub(DOFS_PER_NODE));
-        let clear = |g: &mut SparseVector| {
-            let touches = g.dofs().iter().any(|&d| d < below || d > above);
-            if touches {
-                for k in 0..g.len {
-                    if constrained.contains(&g.dofs[k]) {
-                        g.coef[k] = 0.0;
-                    }
-                }
-            }
-        };
-        for s in &mut self.springs {
-            clear(&mut s.g);
-        }
-        for m in &mut self.masses {
-            clear(&mut m.g);
-            clear(&mut m.slope);
-            clear(&mut m.curvature);
-        }
-        for d in &mut self.droppers {
-            clear(&mut d.law.elongation);
-        }
+        super::coupling::exclude_constrained(
+            &self.constrained,
+            &mut self.springs,
+            &mut self.masses,
+            &mut self.droppers,
+        );
     }
 
     /// Every support's term `s u v^T` of the effective matrix `cm M + cc C + ck K`, in position
@@ -209,6 +191,10 @@ impl Travelling {
         let dropper_node = |c: usize| first(droppers.get(c).map(|d| &d.law.elongation));
         let (mut a, mut b, mut c) = (0, 0, 0);
         let (mut na, mut nb, mut nc) = (spring_node(0), mass_node(0), dropper_node(0));
+        // The far-field ends' rows sit on the first and the last node: first and last in order.
+        let end_term =
+            |u: &SparseVector, v: &SparseVector| SupportTerm { u: *u, v: *v, coefficient: ck, dropper: None };
+        self.for_each_far_field_row(End::Trailing, |u, v| visit(end_term(u, v)));
         while a < springs.len() || b < masses.len() || c < droppers.len() {
             let term = if na <= nb && na <= nc {
                 let s = &springs[a];
@@ -241,6 +227,7 @@ impl Travelling {
             };
             visit(term);
         }
+        self.for_each_far_field_row(End::Leading, |u, v| visit(end_term(u, v)));
     }
 
     /// Most droppers that can be in the domain at once.
@@ -289,6 +276,9 @@ impl Travelling {
         }
         self.add_hard_spots(mesh, shift);
         self.exclude();
+        if let Some(f) = &mut self.far_field {
+            f.update(shift);
+        }
         if let Some(st) = &self.stitch {
             for (layout, &id) in self.slot_layout.iter_mut().zip(&ring.stitch) {
                 *layout = st.layout_of(id);

@@ -26,6 +26,10 @@ pub enum EndCondition {
     Clamped,
     /// w = 0.
     Pinned,
+    /// The condensed static stiffness of the line beyond each end, over the supports' phase (a
+    /// Dirichlet-to-Neumann map at zero frequency, docs/theory.md section 2); supports enter and
+    /// leave at full strength (no fade).
+    FarField,
 }
 
 /// Settings of the moving-frame model.
@@ -64,6 +68,11 @@ pub struct MovingFrameSpec {
     #[serde(default = "default_fade_length")]
     #[schemars(extend("x-unit" = "m", "x-range" = "<= moving_frame.sponge_length + moving_frame.interior_length / 2"), range(min = 0.0))]
     pub fade_length: f64,
+    /// Element length in the sponge layers (m): coarser than `mesh.target_element_length` makes
+    /// long layers cheap (the waves they must absorb are long); left out, the interior's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "m", "x-range" = "mesh.target_element_length ..= moving_frame.sponge_length"))]
+    pub sponge_element_length: Option<f64>,
     /// Boundary condition at the outer ends of the sponges.
     #[serde(default = "default_end_condition")]
     pub end_condition: EndCondition,

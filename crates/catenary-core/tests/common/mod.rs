@@ -2,6 +2,7 @@
 //! and dense generalized eigenvalues through nalgebra (an oracle independent of our solvers).
 #![allow(dead_code)]
 
+pub mod lines;
 pub mod scenarios;
 
 use catenary_core::element::beam::{beam_element, BeamSection, UniformDamping};

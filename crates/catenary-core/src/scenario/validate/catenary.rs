@@ -63,6 +63,7 @@ pub(super) fn frame(s: &Scenario) -> Check {
             within("moving_frame.trailing_sponge_exponent", m.trailing_sponge_exponent, 0.0, 10.0, "")?;
             within("moving_frame.leading_sponge_damping", m.leading_sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
             within("moving_frame.leading_sponge_exponent", m.leading_sponge_exponent, 0.0, 10.0, "")?;
+            sponge_mesh(s, m)?;
             within(
                 "moving_frame.fade_length",
                 m.fade_length,
@@ -328,6 +329,32 @@ fn spectral_density(spectrum: &crate::scenario::Spectrum) -> Check {
 fn one_per(key: &str, values: usize, count: usize, of: &str) -> Check {
     if values != count {
         return Err(ScenarioError::inconsistent(key, format!("has {values} entries, but there are {count} {of}")));
+    }
+    Ok(())
+}
+
+/// `moving_frame.sponge_element_length`: between the interior's and the layer's length, and
+/// not with far-field ends.
+fn sponge_mesh(s: &Scenario, m: &crate::scenario::MovingFrameSpec) -> Check {
+    if let Some(h) = m.sponge_element_length {
+        let fine = s.mesh.target_element_length.max(0.0);
+        within(
+            "moving_frame.sponge_element_length",
+            h,
+            fine,
+            m.sponge_length.max(fine),
+            "m (from mesh.target_element_length to moving_frame.sponge_length)",
+        )?;
+        // Measured: a far-field end on coarse elements makes the end node oscillate at
+        // the step's Nyquist rate until the run diverges (docs/moving-frame.md).
+        if m.end_condition == crate::scenario::EndCondition::FarField && h > fine {
+            return Err(ScenarioError::inconsistent(
+                "moving_frame.sponge_element_length",
+                "far-field ends need the sponges at the interior's element length (on coarser end elements \
+                 the end node oscillates until the run diverges); leave it out, or use clamped ends with \
+                 coarse layers",
+            ));
+        }
     }
     Ok(())
 }

@@ -1,0 +1,127 @@
+"""The moving frame's domain ends compared (issue: a one-span domain as accurate as three spans):
+clamped ends and far-field ends (`moving_frame.end_condition = "far_field"`: the condensed static
+stiffness of the line beyond each end), with the default sponge pair and with the weak pair that
+suits far-field ends (the best of a grid over beta_max and n per side on the one-span linear
+case), at one, two and three spans of interior. Per case: the RMS difference of the
+contact-point displacement to the 34-span resting reference over 2-12 s and the lag
+(examples/ex03_moving_vs_resting.py's measure, paper mesh 0.3 m and step 2.5 ms, the 100 N linear
+and the 200 N slack case), and the step time of the Rust loop (release build, interleaved rounds,
+medians over rounds: one run, side by side). Writes docs/benchmarks/domain-ends.md and .json.
+
+    python tools/domain_ends_study.py --out docs/benchmarks/domain-ends.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "examples"))
+sys.path.insert(0, str(ROOT / "tools"))
+import numpy as np  # noqa: E402
+
+import catenary_rt as crt  # noqa: E402
+import ex03_moving_vs_resting as ex03  # noqa: E402
+from catenary_rt.bench.machine import machine  # noqa: E402
+from catenary_rt.compare import agreement  # noqa: E402
+from line_step_time import measure  # noqa: E402
+from _sponge import Sponge, reflection_spectrum  # noqa: E402
+
+FAR = {"moving_frame.end_condition": "far_field"}
+#: Long weak layers on a coarse mesh (`moving_frame.sponge_element_length`): 80 elements a layer,
+#: as many as the 24 m layers at 0.3 m, so the one-span domain keeps its 1444 DOF with 144 m layers.
+def graded(length: float) -> dict:
+    return {"moving_frame.sponge_length": length, "moving_frame.sponge_element_length": length / 80,
+            "moving_frame.trailing_sponge_damping": 10.0, "moving_frame.trailing_sponge_exponent": 3.0,
+            "moving_frame.leading_sponge_damping": 20.0, "moving_frame.leading_sponge_exponent": 3.0}
+
+#: The best pair of the grid trailing beta_max in {4, 8, 14, 20, 30} kg/(s m), n in {2, 3, 4, 6},
+#: the same for the leading layer, on the one-span linear case with far-field ends.
+WEAK = {"moving_frame.trailing_sponge_damping": 8.0, "moving_frame.trailing_sponge_exponent": 6.0,
+        "moving_frame.leading_sponge_damping": 30.0, "moving_frame.leading_sponge_exponent": 3.0}
+#: (label, overrides)
+CASES = [
+    ("clamped, default sponges", {}),
+    ("far-field, default sponges", FAR),
+    ("far-field, weak sponges", {**FAR, **WEAK}),
+    ("clamped, weak sponges", WEAK),
+    ("clamped, graded 72 m layers", graded(72.0)),
+    ("clamped, graded 96 m layers", graded(96.0)),
+    ("clamped, graded 144 m layers", graded(144.0)),
+]
+INTERIORS = (60.0, 120.0, 180.0)
+#: The layers' reflection of the incident energy, 1-20 Hz (examples/_sponge.py's measure).
+REFLECTION = [("24 m default pair", Sponge(length=24.0, damping=40.0, exponent=1.5, leading_damping=90.0, leading_exponent=3.5)),
+              ("24 m default pair, far-field ends", Sponge(length=24.0, damping=40.0, exponent=1.5, leading_damping=90.0,
+                                                           leading_exponent=3.5, end_condition="far_field")),
+              ("24 m weak pair, far-field ends", Sponge(length=24.0, damping=8.0, exponent=6.0, leading_damping=30.0,
+                                                        leading_exponent=3.0, end_condition="far_field"))] + [
+    (f"graded {L:g} m layers", Sponge(length=L, element_length=L / 80, damping=10.0, exponent=3.0, leading_damping=20.0,
+                                      leading_exponent=3.0)) for L in (72.0, 96.0, 144.0)]
+REFLECTION_FREQUENCIES = (1.0, 1.5, 2.0, 5.0, 10.0, 20.0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=6000)
+    a = ap.parse_args()
+    runs = [(label, interior, {**o, "moving_frame.interior_length": interior}) for label, o in CASES for interior in INTERIORS]
+    references = {kind: ex03.reference(kind) for kind in ("linear", "nonlinear")}
+    rows = []
+    for label, interior, overrides in runs:
+        row = {"case": label, "interior_m": interior}
+        for kind, ref in references.items():
+            r = crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({**overrides, **ex03.SIGNAL}))
+            g = agreement(ref.time, ref.contact_point_displacement, r.contact_point_displacement, ex03.WINDOW)
+            row[kind] = {"rms": g.relative_rms_difference, "lag": g.lag_samples}
+            row["dof"] = r.summary()["dof"]
+        rows.append(row)
+    medians: dict[int, list[float]] = {k: [] for k in range(len(runs))}
+    for _ in range(a.repeats):
+        for k, (_, _, overrides) in enumerate(runs):
+            _, times, _ = measure("paper-linear", overrides, a.steps)
+            medians[k].append(float(np.median(times)))
+    for k, row in enumerate(rows):
+        row["median_us"] = float(np.median(medians[k]))
+    default = next(r["median_us"] for r in rows if r["case"] == CASES[0][0] and r["interior_m"] == 180.0)
+    info = machine()
+    a.out.with_suffix(".json").write_text(json.dumps({"rows": rows, "machine": info, "repeats": a.repeats,
+                                                      "steps": a.steps}, indent=2) + "\n")
+    lines = [
+        "# Moving-frame domain ends: accuracy and step time",
+        "",
+        f"Generated by `python tools/domain_ends_study.py --out {a.out.as_posix()}` (`make bench`), release build, on "
+        f"{info}. Accuracy: RMS difference of the contact-point displacement to the converged resting-frame "
+        "reference over 2-12 s, and the lag in steps (docs/moving-frame.md, \"Agreement\"), paper mesh 0.3 m and step "
+        f"2.5 ms. Step time: the linear case, {a.repeats} interleaved rounds of {a.steps} steps, medians over the "
+        "rounds; the last column against today's default (clamped, three spans).",
+        "",
+        "| ends and sponges | interior (m) | DOF | linear, 100 N | slack, 200 N | median step (µs) | vs default |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        acc = lambda k: f"{100 * r[k]['rms']:.2f} % (lag {r[k]['lag']})"
+        lines.append(f"| {r['case']} | {r['interior_m']:g} | {r['dof']} | {acc('linear')} | {acc('nonlinear')} | "
+                     f"{r['median_us']:.1f} | {r['median_us'] / default:.2f}x |")
+    freq, spectra = reflection_spectrum([s for _, s in REFLECTION])
+    band = (freq >= 1.0) & (freq <= 20.0)
+    lines += ["", "Reflected share of the incident energy (`examples/_sponge.py`: decoupled wires, a force pulse, the "
+              "difference against a 1.5 km domain), 120 m interior:", "",
+              "| layers | " + " | ".join(f"{f:g} Hz" for f in REFLECTION_FREQUENCIES) + " | largest 1-20 Hz |",
+              "|---|" + "---|" * (len(REFLECTION_FREQUENCIES) + 1)]
+    for label, sponge in REFLECTION:
+        r = spectra[sponge.label]
+        at = [r[np.argmin(np.abs(freq - f))] for f in REFLECTION_FREQUENCIES]
+        lines.append(f"| {label} | " + " | ".join(f"{100 * v:.2f} %" for v in at) + f" | {100 * float(r[band].max()):.2f} % |")
+    lines.append("")
+    a.out.write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
