@@ -170,3 +170,43 @@ def test_the_architecture_page_names_every_source_file():
     # And the other way: every file the page names is in one of its folders.
     stale = [name for name in named if not any((base / name).exists() for base in [ROOT, *(ROOT / f for f in roots)])]
     assert stale == []
+
+
+def domain_ends() -> tuple[dict, dict, dict]:
+    """The generated domain-ends page: accuracy rows {(case, interior): (linear %, slack %, step
+    ratio)}, reflection {layers: largest 1-20 Hz %} and EN 50318 {domain: [mean N, sigma %] x 2}."""
+    page = (ROOT / "docs" / "benchmarks" / "domain-ends.md").read_text()
+    accuracy, reflection, en50318 = {}, {}, {}
+    for line in page.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 7 and cells[1].isdigit():
+            lin, slack = (float(re.match(r"[\d.]+", c).group()) for c in cells[3:5])
+            accuracy[(cells[0], int(cells[1]))] = (lin, slack, float(cells[6].rstrip("x")))
+        elif len(cells) == 8 and cells[-1].endswith("%") and not cells[1].isdigit():
+            reflection[cells[0]] = float(cells[-1].rstrip(" %"))
+        elif len(cells) == 5 and cells[1].endswith(" N"):
+            en50318[cells[0]] = [float(re.match(r"[-+\d.]+", c).group()) for c in cells[1:]]
+    return accuracy, reflection, en50318
+
+
+def test_the_domain_ends_section_quotes_its_study():
+    accuracy, reflection, en50318 = domain_ends()
+    text = (ROOT / "docs" / "moving-frame.md").read_text()
+    section = text[text.index("## Domain ends"):]
+    coarse = accuracy[("clamped, coarse 144 m layers", 60)]
+    assert f"{coarse[0]:.2f} % (linear) and {coarse[1]:.2f} % (slack) against the reference" in section
+    assert f"layers take {coarse[2]:.2f}x the default's step time" in section
+    three = accuracy[("clamped, coarse 144 m layers", 180)]
+    assert f"the same layers give {three[0]:.2f} % and {three[1]:.2f} %" in section
+    mid = accuracy[("clamped, coarse 96 m layers", 60)]
+    assert f"accuracy ({mid[0]:.2f} % and {mid[1]:.2f} %) at {mid[2]:.2f}x" in section
+    assert f"reflect up to {reflection['coarse 96 m layers']:.1f} %" in section
+    assert f"at most {reflection['coarse 144 m layers']:.2f} % of the incident energy" in section
+    assert f"up to {reflection['24 m weak pair, far-field ends']:.0f} %" in section
+    far = accuracy[("far-field, default sponges", 60)]
+    assert f"from 8.13 % to {far[0]:.2f} %" in section
+    weak = accuracy[("far-field, weak sponges", 60)]
+    assert f"reaches {weak[0]:.2f} % (linear) and {weak[1]:.2f} % (slack)" in section
+    en = en50318["one span, coarse 144 m layers"]
+    assert f"mean within {max(abs(en[0]), abs(en[2])):.2f} N" in section
+    assert f"sigma within {max(abs(en[1]), abs(en[3])):.2f} %" in section

@@ -27,6 +27,7 @@ import catenary_rt as crt  # noqa: E402
 import ex03_moving_vs_resting as ex03  # noqa: E402
 from catenary_rt.bench.machine import machine  # noqa: E402
 from catenary_rt.compare import agreement  # noqa: E402
+from catenary_rt.contact import contact_statistics  # noqa: E402
 from line_step_time import measure  # noqa: E402
 from _sponge import Sponge, reflection_spectrum  # noqa: E402
 
@@ -48,10 +49,15 @@ CASES = [
     ("far-field, default sponges", FAR),
     ("far-field, weak sponges", {**FAR, **WEAK}),
     ("clamped, weak sponges", WEAK),
-    ("clamped, graded 72 m layers", graded(72.0)),
-    ("clamped, graded 96 m layers", graded(96.0)),
-    ("clamped, graded 144 m layers", graded(144.0)),
+    ("clamped, coarse 72 m layers", graded(72.0)),
+    ("clamped, coarse 96 m layers", graded(96.0)),
+    ("clamped, coarse 144 m layers", graded(144.0)),
 ]
+#: EN 50318:2002 with its pantograph, one-span interior, against the resting-frame preset at both
+#: speeds of the standard (the issue's bar: mean within 1 N, sigma within 2 %).
+EN50318 = [("three spans, 24 m layers (the preset)", {}), ("one span, 24 m layers", {"moving_frame.interior_length": 60.0}),
+           ("one span, coarse 96 m layers", {"moving_frame.interior_length": 60.0, **graded(96.0)}),
+           ("one span, coarse 144 m layers", {"moving_frame.interior_length": 60.0, **graded(144.0)})]
 INTERIORS = (60.0, 120.0, 180.0)
 #: The layers' reflection of the incident energy, 1-20 Hz (examples/_sponge.py's measure).
 REFLECTION = [("24 m default pair", Sponge(length=24.0, damping=40.0, exponent=1.5, leading_damping=90.0, leading_exponent=3.5)),
@@ -59,9 +65,22 @@ REFLECTION = [("24 m default pair", Sponge(length=24.0, damping=40.0, exponent=1
                                                            leading_exponent=3.5, end_condition="far_field")),
               ("24 m weak pair, far-field ends", Sponge(length=24.0, damping=8.0, exponent=6.0, leading_damping=30.0,
                                                         leading_exponent=3.0, end_condition="far_field"))] + [
-    (f"graded {L:g} m layers", Sponge(length=L, element_length=L / 80, damping=10.0, exponent=3.0, leading_damping=20.0,
+    (f"coarse {L:g} m layers", Sponge(length=L, element_length=L / 80, damping=10.0, exponent=3.0, leading_damping=20.0,
                                       leading_exponent=3.0)) for L in (72.0, 96.0, 144.0)]
 REFLECTION_FREQUENCIES = (1.0, 1.5, 2.0, 5.0, 10.0, 20.0)
+
+
+def en50318_rows() -> list[str]:
+    signals = {"outputs.signals": ["contact_force", "pantograph_position"]}
+    cells: dict[str, list[str]] = {label: [] for label, _ in EN50318}
+    for kmh in (250.0, 300.0):
+        speed = {"load.speed": kmh / 3.6, **signals}
+        ref = contact_statistics(crt.simulate(crt.Scenario.builtin("en50318-2002").with_overrides(speed)))
+        for label, overrides in EN50318:
+            r = contact_statistics(crt.simulate(crt.Scenario.builtin("en50318-2002-moving").with_overrides({**speed, **overrides})))
+            cells[label] += [f"{r.mean_contact_force_N - ref.mean_contact_force_N:+.2f} N",
+                             f"{100 * (r.standard_deviation_N / ref.standard_deviation_N - 1):+.2f} %"]
+    return [f"| {label} | " + " | ".join(c) + " |" for label, c in cells.items()]
 
 
 def main() -> None:
@@ -118,6 +137,11 @@ def main() -> None:
         r = spectra[sponge.label]
         at = [r[np.argmin(np.abs(freq - f))] for f in REFLECTION_FREQUENCIES]
         lines.append(f"| {label} | " + " | ".join(f"{100 * v:.2f} %" for v in at) + f" | {100 * float(r[band].max()):.2f} % |")
+    lines += ["", "EN 50318:2002 with its pantograph (`en50318-2002-moving` against `en50318-2002`, the same line "
+              "positions, 20 Hz low-pass): the moving frame's mean and sigma of the contact force minus the resting "
+              "frame's:", "", "| moving domain | 250 km/h: mean | 250 km/h: sigma | 300 km/h: mean | 300 km/h: sigma |",
+              "|---|---|---|---|---|"]
+    lines += en50318_rows()
     lines.append("")
     a.out.write_text("\n".join(lines))
     print("\n".join(lines))

@@ -2,8 +2,11 @@
 //! (`moving_frame.sponge_element_length`: long layers at the cost of short ones, docs/moving-frame.md
 //! "Domain ends").
 
+use super::sponge::SpongeDamping;
+use crate::assemble;
+use crate::linalg::BandedMatrix;
 use crate::mesh::Mesh;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, WireSpec};
 
 /// The mesh and each element's nominal length (m): equal within the interior and within
 /// each sponge, so that equal elements give bitwise-equal rows, which the compact products
@@ -34,4 +37,23 @@ pub(super) fn mesh_and_lengths(scenario: &Scenario) -> (Mesh, Vec<f64>) {
         }
     }
     (Mesh { nodes }, lengths)
+}
+
+/// The domain's beam matrices M, C, K with the sponge profile, on the elements' nominal lengths.
+pub(super) fn beam_matrices(scenario: &Scenario, mesh: &Mesh, lengths: &[f64]) -> [BandedMatrix; 3] {
+    let spec = scenario.moving_frame.expect("validated: moving frame has its table");
+    let domain = scenario.moving_domain().expect("validated: moving frame has its table");
+    let sponge = |w: &WireSpec, e: usize| SpongeDamping {
+        wire: w.damping,
+        trailing_max: spec.trailing_sponge_damping,
+        trailing_exponent: spec.trailing_sponge_exponent,
+        leading_max: spec.leading_sponge_damping,
+        leading_exponent: spec.leading_sponge_exponent,
+        length: spec.sponge_length,
+        inner_left: domain.inner_start,
+        inner_right: domain.inner_end,
+        variant: spec.sponge_variant,
+        element_start: mesh.nodes[e],
+    };
+    assemble::beam_matrices(mesh, &scenario.catenary, scenario.load.speed, |e| lengths[e], sponge)
 }

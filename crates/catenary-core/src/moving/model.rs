@@ -6,10 +6,8 @@ use super::far_field::FarField;
 use super::hard_spots::HardSpots;
 use super::line_statics::LineStatics;
 use super::pantographs::PantographGroup;
-use super::sponge::SpongeDamping;
 use super::stitch::MovingStitch;
 use super::travelling::Travelling;
-use crate::assemble::beam_matrices;
 use crate::divergence::PhysicalBounds;
 use crate::error::ModelError;
 use crate::integrate::BeamProducts;
@@ -18,7 +16,7 @@ use crate::layout::LineLayout;
 use crate::linalg::{BandedMatrix, BlockTridiagonal, WireLu};
 use crate::mesh::{Mesh, SparseVector, Wire};
 use crate::pantograph::PantographModel;
-use crate::scenario::{Catenary, EndCondition, Scenario, WireSpec};
+use crate::scenario::{Catenary, EndCondition, Scenario};
 use crate::stepping::{LoadPath, Stepping};
 use crate::supports::{pattern_with_dropper_masses, with_dropper_masses, PatternEntry};
 
@@ -107,20 +105,8 @@ impl MovingModel {
         let domain = scenario.moving_domain().expect("validated: moving frame has its table");
         let pantograph = scenario.load.start_position;
         let (mesh, element_lengths) = super::domain_mesh::mesh_and_lengths(scenario);
-        let sponge = |w: &WireSpec, e: usize| SpongeDamping {
-            wire: w.damping,
-            trailing_max: spec.trailing_sponge_damping,
-            trailing_exponent: spec.trailing_sponge_exponent,
-            leading_max: spec.leading_sponge_damping,
-            leading_exponent: spec.leading_sponge_exponent,
-            length: spec.sponge_length,
-            inner_left: domain.inner_start,
-            inner_right: domain.inner_end,
-            variant: spec.sponge_variant,
-            element_start: mesh.nodes[e],
-        };
         let [mut mass, mut damping, mut stiffness] =
-            beam_matrices(&mesh, cat, scenario.load.speed, |e| element_lengths[e], sponge);
+            super::domain_mesh::beam_matrices(scenario, &mesh, &element_lengths);
         let constrained = Self::clamped_ends(&mesh, spec.end_condition);
         for &d in &constrained {
             mass.constrain(d, 1.0);
