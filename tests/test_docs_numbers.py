@@ -210,3 +210,8 @@ def test_the_domain_ends_section_quotes_its_study():
     en = en50318["one span, coarse 144 m layers"]
     assert f"mean within {max(abs(en[0]), abs(en[2])):.2f} N" in section
     assert f"sigma within {max(abs(en[1]), abs(en[3])):.2f} %" in section
+    bare = accuracy[("clamped, coarse 120 m layers, outer 40 m bare", 60)]
+    assert f"{bare[0]:.2f} % (linear) and {bare[1]:.2f} % (slack) against the reference, lag 0;\n- {bare[2]:.2f}x" in section
+    assert f"reflection of these layers at most {reflection['coarse 120 m layers']:.2f} %" in section
+    en = en50318["one span, coarse 120 m layers, outer 40 m bare"]
+    assert f"mean within {max(abs(en[0]), abs(en[2])):.2f} N and the sigma within {max(abs(en[1]), abs(en[3])):.2f} %" in section

@@ -26,10 +26,16 @@ GRADED = {"moving_frame.interior_length": 60.0, "moving_frame.sponge_length": 14
           "moving_frame.leading_sponge_exponent": 3.0}
 
 
+#: 120 m layers of 80 elements, their outer 40 m without supports (fading in over 12 m after it).
+BARE = {**GRADED, "moving_frame.sponge_length": 120.0, "moving_frame.sponge_element_length": 1.5,
+        "moving_frame.bare_length": 40.0, "moving_frame.fade_length": 12.0}
+
+
+@pytest.mark.parametrize("layers", [GRADED, BARE], ids=["coarse", "coarse-bare"])
 @pytest.mark.parametrize("kind", ["linear", "nonlinear"])
-def test_one_span_with_graded_layers_meets_the_resting_reference(kind):
+def test_one_span_with_graded_layers_meets_the_resting_reference(kind, layers):
     reference = ex03.reference(kind)
-    moving = crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({**GRADED, **ex03.SIGNAL}))
+    moving = crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({**layers, **ex03.SIGNAL}))
     a = agreement(reference.time, reference.contact_point_displacement, moving.contact_point_displacement, ex03.WINDOW)
     assert moving.summary()["dof"] == 1444
     assert a.relative_rms_difference <= 0.015, a
@@ -42,6 +48,8 @@ def test_one_span_with_graded_layers_meets_the_resting_reference(kind):
         ("moving_frame.sponge_element_length", 0.1, "moving_frame.sponge_element_length = 0.1 is out of range"),
         ("moving_frame.sponge_element_length", 30.0, "moving_frame.sponge_element_length = 30"),
         ("moving_frame.end_condition", "absorbing", "moving_frame.end_condition"),
+        ("moving_frame.bare_length", 30.0, "moving_frame.bare_length = 30 is out of range"),
+        ("moving_frame.bare_length", -1.0, "moving_frame.bare_length = -1 is out of range"),
     ],
 )
 def test_bad_end_settings_are_named(key, value, needle):
@@ -56,3 +64,9 @@ def test_far_field_ends_with_a_stitch_wire_exit_2_on_the_cli():
                           'moving_frame.end_condition="far_field"'], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2, out.stderr
     assert "moving_frame.end_condition" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_far_field_ends_need_their_supports_to_the_end():
+    with pytest.raises(ValueError, match=r"moving_frame\.bare_length"):
+        crt.simulate(crt.Scenario.builtin("paper-linear").with_overrides(
+            {"moving_frame.end_condition": "far_field", "moving_frame.bare_length": 6.0, "integrator.duration": 0.1}))

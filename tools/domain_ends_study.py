@@ -34,8 +34,11 @@ from _sponge import Sponge, reflection_spectrum  # noqa: E402
 FAR = {"moving_frame.end_condition": "far_field"}
 #: Long weak layers on a coarse mesh (`moving_frame.sponge_element_length`): 80 elements a layer,
 #: as many as the 24 m layers at 0.3 m, so the one-span domain keeps its 1444 DOF with 144 m layers.
-def graded(length: float) -> dict:
-    return {"moving_frame.sponge_length": length, "moving_frame.sponge_element_length": length / 80,
+def graded(length: float, bare: float = 0.0) -> dict:
+    """`length` m layers of 80 elements; the outer `bare` m of each without supports, which fade in
+    over 12 m after it (with supports to the end, the default 6 m fade)."""
+    fade = {"moving_frame.bare_length": bare, "moving_frame.fade_length": 12.0} if bare > 0 else {}
+    return {**fade, "moving_frame.sponge_length": length, "moving_frame.sponge_element_length": length / 80,
             "moving_frame.trailing_sponge_damping": 10.0, "moving_frame.trailing_sponge_exponent": 3.0,
             "moving_frame.leading_sponge_damping": 20.0, "moving_frame.leading_sponge_exponent": 3.0}
 
@@ -52,12 +55,15 @@ CASES = [
     ("clamped, coarse 72 m layers", graded(72.0)),
     ("clamped, coarse 96 m layers", graded(96.0)),
     ("clamped, coarse 144 m layers", graded(144.0)),
+    ("clamped, coarse 120 m layers, outer 40 m bare", graded(120.0, 40.0)),
+    ("clamped, coarse 144 m layers, outer 60 m bare", graded(144.0, 60.0)),
 ]
 #: EN 50318:2002 with its pantograph, one-span interior, against the resting-frame preset at both
 #: speeds of the standard (the issue's bar: mean within 1 N, sigma within 2 %).
 EN50318 = [("three spans, 24 m layers (the preset)", {}), ("one span, 24 m layers", {"moving_frame.interior_length": 60.0}),
            ("one span, coarse 96 m layers", {"moving_frame.interior_length": 60.0, **graded(96.0)}),
-           ("one span, coarse 144 m layers", {"moving_frame.interior_length": 60.0, **graded(144.0)})]
+           ("one span, coarse 144 m layers", {"moving_frame.interior_length": 60.0, **graded(144.0)}),
+           ("one span, coarse 120 m layers, outer 40 m bare", {"moving_frame.interior_length": 60.0, **graded(120.0, 40.0)})]
 INTERIORS = (60.0, 120.0, 180.0)
 #: The layers' reflection of the incident energy, 1-20 Hz (examples/_sponge.py's measure).
 REFLECTION = [("24 m default pair", Sponge(length=24.0, damping=40.0, exponent=1.5, leading_damping=90.0, leading_exponent=3.5)),
@@ -66,7 +72,7 @@ REFLECTION = [("24 m default pair", Sponge(length=24.0, damping=40.0, exponent=1
               ("24 m weak pair, far-field ends", Sponge(length=24.0, damping=8.0, exponent=6.0, leading_damping=30.0,
                                                         leading_exponent=3.0, end_condition="far_field"))] + [
     (f"coarse {L:g} m layers", Sponge(length=L, element_length=L / 80, damping=10.0, exponent=3.0, leading_damping=20.0,
-                                      leading_exponent=3.0)) for L in (72.0, 96.0, 144.0)]
+                                      leading_exponent=3.0)) for L in (72.0, 96.0, 120.0, 144.0)]
 REFLECTION_FREQUENCIES = (1.0, 1.5, 2.0, 5.0, 10.0, 20.0)
 
 
@@ -86,7 +92,7 @@ def en50318_rows() -> list[str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, required=True)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--steps", type=int, default=6000)
     a = ap.parse_args()
     runs = [(label, interior, {**o, "moving_frame.interior_length": interior}) for label, o in CASES for interior in INTERIORS]

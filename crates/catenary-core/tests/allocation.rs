@@ -155,7 +155,8 @@ fn far_field_ends_step_without_allocating() {
 
 #[test]
 fn graded_sponges_step_without_allocating() {
-    // Long layers on coarse elements: supports crossing the change of element length.
+    // Long layers on coarse elements, their outer part bare: supports crossing the change of
+    // element length and fading in after the bare part.
     assert_no_allocation(&common::scenarios::paper(
         "paper-nonlinear",
         &[
@@ -164,6 +165,8 @@ fn graded_sponges_step_without_allocating() {
             ("moving_frame.interior_length", "60.0"),
             ("moving_frame.sponge_length", "144.0"),
             ("moving_frame.sponge_element_length", "1.8"),
+            ("moving_frame.bare_length", "60.0"),
+            ("moving_frame.fade_length", "12.0"),
         ],
     ));
 }

@@ -29,3 +29,39 @@ fn coarse_layers_keep_the_interior_and_its_edges() {
         assert!((mesh.element_length(e) - expected).abs() < 1e-9, "element {e}: {}", mesh.element_length(e));
     }
 }
+
+/// `bare_length`: no support within it of either end, at full strength beyond it plus the fade,
+/// whatever the time.
+#[test]
+fn bare_ends_carry_no_supports() {
+    use catenary_core::moving::MovingSimulation;
+    let s = paper(
+        "paper-nonlinear",
+        &[
+            ("moving_frame.interior_length", "60.0"),
+            ("moving_frame.sponge_length", "120.0"),
+            ("moving_frame.sponge_element_length", "1.5"),
+            ("moving_frame.bare_length", "40.0"),
+            ("moving_frame.fade_length", "12.0"),
+        ],
+    );
+    let sim = MovingSimulation::from_scenario(&s).unwrap();
+    let mesh = sim.model().mesh().clone();
+    let (start, end) = (mesh.start(), mesh.end());
+    let mut supports = sim.supports().clone();
+    let mut ring = supports.empty_ring();
+    let full = s.catenary.droppers.stiffness.expect("Table I gives the dropper stiffness");
+    for k in 0..400 {
+        let t = k as f64 * 0.0137;
+        supports.update(&mesh, t, &mut ring);
+        let shift = s.load.speed * t;
+        assert!(!supports.droppers.is_empty());
+        for d in &supports.droppers {
+            let depth = (d.position - shift - start).min(end - (d.position - shift));
+            assert!(depth > 40.0, "a dropper {depth} m from an end at t = {t}");
+            if depth >= 52.0 {
+                assert!((d.law.stiffness - full).abs() < 1e-9 * full, "faded at {depth} m");
+            }
+        }
+    }
+}

@@ -68,6 +68,8 @@ pub struct MovingModel {
     /// Length over which supports fade in and out at the domain ends (m), and the domain's
     /// length (m).
     pub(crate) fade_length: f64,
+    /// Length at each end without supports (m).
+    pub(crate) bare_length: f64,
     pub(crate) domain_length: f64,
     /// M + gamma dt C + beta dt^2 K without supports, in node blocks ([`crate::linalg::BlockLu`]).
     pub(crate) effective_base: BlockTridiagonal,
@@ -155,6 +157,7 @@ impl MovingModel {
             statics,
             compression_ratio,
             fade_length: spec.fade_length,
+            bare_length: spec.bare_length,
             domain_length: domain.length(),
             effective_base,
             wire_factors,
@@ -354,7 +357,9 @@ impl MovingModel {
     pub(crate) fn travelling(&self) -> Travelling {
         // Far-field ends carry the supports beyond them at full strength: none fade.
         let fade = if self.far_field.is_some() { 0.0 } else { self.fade_length };
-        self.travelling_over(self.domain_length, fade, self.constrained.clone()).with_far_field(self.far_field.clone())
+        let mut supports = self.travelling_over(self.domain_length, fade, self.constrained.clone());
+        supports.bare_length = self.bare_length;
+        supports.with_far_field(self.far_field.clone())
     }
 
     /// The supports on a stretch of `length` (m), fading over `fade` (m), without the DOFs

@@ -39,6 +39,9 @@ pub struct Travelling {
     /// Train speed v (m/s).
     pub speed: f64,
     pub fade_length: f64,
+    /// Length at each domain end without supports (m): the outer part of each sponge is bare,
+    /// damped wire, and the supports fade in after it.
+    pub bare_length: f64,
     pub droppers_per_span: usize,
     /// Static dropper data per dropper of a span (of the line): F_lin, T_s (N), slack.
     pub linear_force: Vec<f64>,
@@ -120,6 +123,7 @@ impl Travelling {
             period,
             speed,
             fade_length,
+            bare_length: 0.0,
             droppers_per_span,
             linear_force,
             static_force,
@@ -290,7 +294,7 @@ impl Travelling {
     /// is dropper `first_id + index` along the line.
     fn place(&mut self, mesh: &Mesh, ring: &mut DropperRing, entry: PatternEntry, x: f64, shift: f64, first_id: i64) {
         let zeta = x - shift;
-        let f = fade(zeta, mesh.start(), mesh.end(), self.fade_length);
+        let f = fade(zeta, mesh.start() + self.bare_length, mesh.end() - self.bare_length, self.fade_length);
         if f <= 0.0 {
             return;
         }
@@ -373,7 +377,7 @@ impl Travelling {
             if zeta >= end {
                 break;
             }
-            let f = fade(zeta, start, end, self.fade_length);
+            let f = fade(zeta, start + self.bare_length, end - self.bare_length, self.fade_length);
             let loc = mesh.locate(zeta);
             let coupling = MassCoupling {
                 g: mesh.displacement_at(loc, Wire::Contact),

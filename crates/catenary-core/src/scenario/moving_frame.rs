@@ -73,6 +73,12 @@ pub struct MovingFrameSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "m", "x-range" = "mesh.target_element_length ..= moving_frame.sponge_length"))]
     pub sponge_element_length: Option<f64>,
+    /// Length at each domain end without supports (m): the outer part of each sponge is bare,
+    /// damped wire (cheap absorption where the pantograph's field has died out); the supports
+    /// fade in over `fade_length` after it.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "m", "x-range" = "<= moving_frame.sponge_length"), range(min = 0.0))]
+    pub bare_length: f64,
     /// Boundary condition at the outer ends of the sponges.
     #[serde(default = "default_end_condition")]
     pub end_condition: EndCondition,

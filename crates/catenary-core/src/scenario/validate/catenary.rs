@@ -334,8 +334,22 @@ fn one_per(key: &str, values: usize, count: usize, of: &str) -> Check {
 }
 
 /// `moving_frame.sponge_element_length`: between the interior's and the layer's length, and
-/// not with far-field ends.
+/// not with far-field ends; `moving_frame.bare_length`: within the layer, and not with far-field
+/// ends (their exterior carries supports up to the end).
 fn sponge_mesh(s: &Scenario, m: &crate::scenario::MovingFrameSpec) -> Check {
+    within(
+        "moving_frame.bare_length",
+        m.bare_length,
+        0.0,
+        m.sponge_length.max(0.0),
+        "m (up to moving_frame.sponge_length)",
+    )?;
+    if m.end_condition == crate::scenario::EndCondition::FarField && m.bare_length > 0.0 {
+        return Err(ScenarioError::inconsistent(
+            "moving_frame.bare_length",
+            "far-field ends condense a line with its supports up to the end: leave the ends' supports in (bare_length = 0)",
+        ));
+    }
     if let Some(h) = m.sponge_element_length {
         let fine = s.mesh.target_element_length.max(0.0);
         within(
