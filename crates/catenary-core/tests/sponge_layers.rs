@@ -65,3 +65,42 @@ fn bare_ends_carry_no_supports() {
         }
     }
 }
+
+/// On the bridge line of differing spans (tests/line.rs), coarse layers with a bare outer part
+/// around a one-span interior against the resting frame over the same 1.2 s from 120 m (before
+/// the resting line's end reflections return), and against today's 24 m layers on the same
+/// interior: the line's supports enter from its list at full strength after the bare part.
+#[test]
+fn coarse_bare_layers_on_a_line_of_differing_spans() {
+    use catenary_core::Scenario;
+    use common::scenarios::{contact_displacement, relative_rms_difference};
+    let with = |frame: &str, extra: &[(&str, &str)]| {
+        let mut o: Vec<(String, String)> = [("integrator.duration", "1.2"), ("load.start_position", "120.0")]
+            .map(|(k, v)| (k.into(), v.into()))
+            .to_vec();
+        o.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+        Scenario::from_toml_with_overrides(&common::lines::bridge_line(frame, 0.25).to_toml(), &o).unwrap()
+    };
+    let one_span = [("moving_frame.interior_length", "60.0")];
+    let layers = [
+        ("moving_frame.interior_length", "60.0"),
+        ("moving_frame.sponge_length", "60.0"),
+        ("moving_frame.sponge_element_length", "0.75"),
+        ("moving_frame.bare_length", "20.0"),
+        ("moving_frame.fade_length", "12.0"),
+        ("moving_frame.trailing_sponge_damping", "10.0"),
+        ("moving_frame.trailing_sponge_exponent", "3.0"),
+        ("moving_frame.leading_sponge_damping", "20.0"),
+        ("moving_frame.leading_sponge_exponent", "3.0"),
+    ];
+    let reference = contact_displacement(&with("resting", &[]));
+    let short = relative_rms_difference(&reference, &contact_displacement(&with("moving", &one_span)));
+    let coarse = relative_rms_difference(&reference, &contact_displacement(&with("moving", &layers)));
+    eprintln!(
+        "one span on the bridge line: 24 m layers {:.2} %, coarse bare layers {:.2} %",
+        100.0 * short,
+        100.0 * coarse
+    );
+    // The line test's bar (2 %, tests/line.rs), and better than the short layers it replaces.
+    assert!(coarse < 0.02 && coarse < short, "{:.2} % RMS against {:.2} %", 100.0 * coarse, 100.0 * short);
+}
