@@ -115,3 +115,22 @@ fn far_field_ends_with_a_stitch_wire_are_refused_by_name() {
     let e = MovingModel::build(&s).unwrap_err().to_string();
     assert!(e.contains("moving_frame.end_condition") && e.contains("stitch"), "{e}");
 }
+
+/// Six condensed spans stand for the semi-infinite line: against a line of twelve spans beyond
+/// each end (clamped there), the short domain's static deflection differs by the field that
+/// reaches past six spans (measured 1.5e-14: round-off; the bar, 1e-9, only says it is
+/// negligible against anything dynamic).
+#[test]
+fn six_condensed_spans_stand_for_the_semi_infinite_line() {
+    let short = scenario(60.0, 24.0, "far_field");
+    let long = scenario(60.0 + 48.0 + 2.0 * 12.0 * short.catenary.span_length, 0.0, "clamped");
+    let h = short.mesh.target_element_length;
+    let (a, a0) = static_deflection(&short, 0.0);
+    let (b, b0) = static_deflection(&long, 0.0);
+    let offset = 4 * ((a0 - b0) / h).round() as usize;
+    let b = &b[offset..offset + a.len()];
+    let scale = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let worst = a.iter().zip(b).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+    println!("six spans against twelve: largest difference {:.2e} of the largest deflection", worst / scale);
+    assert!(worst <= 1e-9 * scale, "{:e}", worst / scale);
+}

@@ -20,8 +20,8 @@
 use crate::mesh::SparseVector;
 
 /// Spans of line condensed beyond each end. The static field of a point load falls by orders of
-/// magnitude per span across the masts, so the entries change below 1e-9 relative beyond this
-/// (`tests/far_field.rs`).
+/// magnitude per span across the masts: condensing twelve instead changes the paper case's static
+/// deflection by 1.5e-14 of its largest value (`tests/far_field.rs`).
 pub const CONDENSED_SPANS: f64 = 6.0;
 
 /// Which end of the domain.

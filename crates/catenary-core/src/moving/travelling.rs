@@ -186,7 +186,8 @@ impl Travelling {
     /// order (the three lists, each enumerated in order, merged by first node): a mast or steady
     /// arm `(ck k) g g^T`, a mass `g (cm m g + cc c g' + ck k g'')^T` (its [`MassCoupling::
     /// inertia_terms`]), a dropper `(ck k) e e^T` whatever its state (the caller skips or zeroes
-    /// slack ones by `dropper`, the index among [`Travelling::droppers`]).
+    /// slack ones by `dropper`, the index among [`Travelling::droppers`]); with far-field ends,
+    /// their rows `(ck) e_i S_i^T` first (trailing end) and last (leading end).
     pub fn for_each_term(&self, (cm, cc, ck): (f64, f64, f64), mut visit: impl FnMut(SupportTerm)) {
         let (springs, masses, droppers) = (&self.springs, &self.masses, &self.droppers);
         let first = |g: Option<&SparseVector>| g.map_or(usize::MAX, |g| g.node_range().0);
