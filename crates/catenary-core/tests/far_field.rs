@@ -53,8 +53,11 @@ fn the_condensed_line_gives_the_long_lines_static_deflection() {
     let long = scenario(60.0 + 48.0 + 2.0 * exterior, 0.0, "clamped");
     let h = short.mesh.target_element_length;
     let speed = short.load.speed;
-    // Grid shifts (multiples of h / 2), and shifts between them.
-    for (shift, tolerance) in [(0.0, 1e-9), (7.5 * h, 1e-5), (0.3 * h, 1e-3), (13.71 * h, 1e-3)] {
+    // Shift 0 is a table entry; the others fall between entries (the rounded element length
+    // puts the entries off multiples of h). Measured: 2.4e-14 at 0, then 9e-7, 2e-5 and 7e-5;
+    // the bars are round-off at the entry, and a tenth of the per-cent figures this end is
+    // judged by between entries.
+    for (shift, tolerance) in [(0.0, 1e-9), (7.5 * h, 1e-3), (0.3 * h, 1e-3), (13.71 * h, 1e-3)] {
         let t = shift / speed;
         let (a, a0) = static_deflection(&short, t);
         let (b, b0) = static_deflection(&long, t);
