@@ -9,7 +9,7 @@ use super::travelling::Travelling;
 use crate::assemble::beam_matrices;
 use crate::error::ModelError;
 use crate::linalg::{BandedLu, BandedMatrix};
-use crate::mesh::{Mesh, SparseVector, Wire};
+use crate::mesh::{Mesh, Wire};
 use crate::scenario::{Catenary, SpongeVariant};
 
 /// Table entries per element length of shift: linear interpolation between them (the couplings
@@ -65,22 +65,22 @@ fn for_model(model: &super::MovingModel, scenario: &crate::scenario::Scenario) -
 
 /// What the condensation needs of the model: the catenary, speed, the domain's mesh, and the
 /// travelling supports (to be placed on the exterior's mesh).
-pub struct Exterior<'a> {
-    pub catenary: &'a Catenary,
-    pub speed: f64,
-    pub domain: &'a Mesh,
+struct Exterior<'a> {
+    catenary: &'a Catenary,
+    speed: f64,
+    domain: &'a Mesh,
     /// The domain's supports, rebuilt for the exterior (fade and constraints are not used).
-    pub supports: Travelling,
+    supports: Travelling,
     /// Line positions (m) between which the line exists (a `[catenary.line]`'s first and last
     /// support); none for a periodic line. The exterior is held at zero beyond them.
-    pub extent: Option<(f64, f64)>,
+    extent: Option<(f64, f64)>,
     /// The range of shifts the run covers (m); a periodic line's table covers one span.
-    pub shifts: (f64, f64),
+    shifts: (f64, f64),
 }
 
 impl Exterior<'_> {
     /// The condensed stiffness of the line beyond `end`, tabulated.
-    pub fn map(&self, end: End) -> Result<EndMap, ModelError> {
+    fn map(&self, end: End) -> Result<EndMap, ModelError> {
         // The exterior continues the end element's length.
         let h = match end {
             End::Trailing => self.domain.element_length(0),
@@ -235,22 +235,4 @@ fn schur_complement(k: &BandedMatrix, held: &[usize], local: &[usize; 4]) -> Res
         }
     }
     Ok(s)
-}
-
-impl Travelling {
-    /// Adds far-field ends.
-    pub fn with_far_field(mut self, far_field: Option<FarField>) -> Self {
-        self.far_field = far_field;
-        self
-    }
-
-    /// The far-field ends' stiffness rows at the last update as (u, v) pairs, `S = sum u v^T`;
-    /// none with other ends.
-    pub fn for_each_far_field_row(&self, end: End, mut visit: impl FnMut(&SparseVector, &SparseVector)) {
-        if let Some(f) = &self.far_field {
-            for (u, v) in &f.rows(end) {
-                visit(u, v);
-            }
-        }
-    }
 }

@@ -77,55 +77,52 @@ impl EndMap {
         let (ka, kb) = (&self.stiffness[lo], &self.stiffness[hi]);
         std::array::from_fn(|i| ka[i] + t * (kb[i] - ka[i]))
     }
-
-    /// Entries in the table.
-    pub fn len(&self) -> usize {
-        self.shifts.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.shifts.is_empty()
-    }
 }
+
+/// A far-field end's S as four rank-one terms `e_i row_i^T`: (u, v) with u the unit vector on
+/// the end DOF i and v row i of S on the end's DOFs.
+pub type EndRows = [(SparseVector, SparseVector); 4];
 
 /// Both ends' maps and their terms at the current shift.
 #[derive(Clone, Debug)]
 pub struct FarField {
     pub trailing: EndMap,
     pub leading: EndMap,
-    /// S at the current shift, trailing then leading (set by [`FarField::update`]).
-    now: [[f64; 16]; 2],
+    /// Each end's rows at the current shift, trailing then leading (their u fixed at build, their
+    /// v rewritten by [`FarField::update`]).
+    rows: [EndRows; 2],
 }
 
 impl FarField {
     pub fn new(trailing: EndMap, leading: EndMap) -> Self {
-        FarField { trailing, leading, now: [[0.0; 16]; 2] }
-    }
-
-    /// Evaluates both maps at shift s (m). Allocates nothing.
-    pub fn update(&mut self, shift: f64) {
-        self.now = [self.trailing.at(shift), self.leading.at(shift)];
-    }
-
-    /// The four rows of one end's S as rank-one terms `e_i row_i^T`: (u, v) with u the unit
-    /// vector on the end DOF i and v row i on the end's DOFs.
-    pub fn rows(&self, end: End) -> [(SparseVector, SparseVector); 4] {
-        let (map, s) = match end {
-            End::Trailing => (&self.trailing, &self.now[0]),
-            End::Leading => (&self.leading, &self.now[1]),
+        let rows_of = |map: &EndMap| -> EndRows {
+            std::array::from_fn(|i| {
+                let (mut u, mut v) = (SparseVector::EMPTY, SparseVector::EMPTY);
+                (u.dofs[0], u.coef[0], u.len) = (map.dofs[i], 1.0, 1);
+                v.dofs[..4].copy_from_slice(&map.dofs);
+                v.len = 4;
+                (u, v)
+            })
         };
-        std::array::from_fn(|i| {
-            let mut u = SparseVector::EMPTY;
-            u.dofs[0] = map.dofs[i];
-            u.coef[0] = 1.0;
-            u.len = 1;
-            let mut v = SparseVector::EMPTY;
-            for j in 0..4 {
-                v.dofs[j] = map.dofs[j];
-                v.coef[j] = s[4 * i + j];
+        let rows = [rows_of(&trailing), rows_of(&leading)];
+        FarField { trailing, leading, rows }
+    }
+
+    /// Evaluates both maps at shift s (m) into the rows. Allocates nothing.
+    pub fn update(&mut self, shift: f64) {
+        for (rows, map) in self.rows.iter_mut().zip([&self.trailing, &self.leading]) {
+            let s = map.at(shift);
+            for (i, (_, v)) in rows.iter_mut().enumerate() {
+                v.coef[..4].copy_from_slice(&s[4 * i..4 * i + 4]);
             }
-            v.len = 4;
-            (u, v)
-        })
+        }
+    }
+
+    /// One end's rows at the last update.
+    pub fn rows(&self, end: End) -> &EndRows {
+        match end {
+            End::Trailing => &self.rows[0],
+            End::Leading => &self.rows[1],
+        }
     }
 }

@@ -359,7 +359,8 @@ impl MovingModel {
         let fade = if self.far_field.is_some() { 0.0 } else { self.fade_length };
         let mut supports = self.travelling_over(self.domain_length, fade, self.constrained.clone());
         supports.bare_length = self.bare_length;
-        supports.with_far_field(self.far_field.clone())
+        supports.far_field = self.far_field.clone();
+        supports
     }
 
     /// The supports on a stretch of `length` (m), fading over `fade` (m), without the DOFs

@@ -76,8 +76,10 @@ fn right_hand_side(m: &MovingModel, supports: &Travelling, st: &MovingState, w: 
     for sp in &supports.springs {
         sp.g.scatter_add(-weight * sp.stiffness * sp.g.dot(&w.u_pred), &mut w.rhs_base);
     }
-    for end in [End::Trailing, End::Leading] {
-        supports.for_each_far_field_row(end, |u, v| u.scatter_add(-weight * v.dot(&w.u_pred), &mut w.rhs_base));
+    if let Some(f) = &supports.far_field {
+        for (u, v) in f.rows(End::Trailing).iter().chain(f.rows(End::Leading)) {
+            u.scatter_add(-weight * v.dot(&w.u_pred), &mut w.rhs_base);
+        }
     }
     for pm in &supports.masses {
         let t = pm.terms(m.load.speed);

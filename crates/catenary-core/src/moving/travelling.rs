@@ -199,7 +199,10 @@ impl Travelling {
         // The far-field ends' rows sit on the first and the last node: first and last in order.
         let end_term =
             |u: &SparseVector, v: &SparseVector| SupportTerm { u: *u, v: *v, coefficient: ck, dropper: None };
-        self.for_each_far_field_row(End::Trailing, |u, v| visit(end_term(u, v)));
+        let end_rows = |end| self.far_field.iter().flat_map(move |f| f.rows(end).iter());
+        for (u, v) in end_rows(End::Trailing) {
+            visit(end_term(u, v));
+        }
         while a < springs.len() || b < masses.len() || c < droppers.len() {
             let term = if na <= nb && na <= nc {
                 let s = &springs[a];
@@ -232,7 +235,9 @@ impl Travelling {
             };
             visit(term);
         }
-        self.for_each_far_field_row(End::Leading, |u, v| visit(end_term(u, v)));
+        for (u, v) in end_rows(End::Leading) {
+            visit(end_term(u, v));
+        }
     }
 
     /// Most droppers that can be in the domain at once.

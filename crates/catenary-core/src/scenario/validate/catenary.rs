@@ -63,7 +63,7 @@ pub(super) fn frame(s: &Scenario) -> Check {
             within("moving_frame.trailing_sponge_exponent", m.trailing_sponge_exponent, 0.0, 10.0, "")?;
             within("moving_frame.leading_sponge_damping", m.leading_sponge_damping, 0.0, 1.0e5, "kg/(s m)")?;
             within("moving_frame.leading_sponge_exponent", m.leading_sponge_exponent, 0.0, 10.0, "")?;
-            sponge_mesh(s, m)?;
+            sponge_layers(s, m)?;
             within(
                 "moving_frame.fade_length",
                 m.fade_length,
@@ -336,7 +336,7 @@ fn one_per(key: &str, values: usize, count: usize, of: &str) -> Check {
 /// `moving_frame.sponge_element_length`: between the interior's and the layer's length, and
 /// not with far-field ends; `moving_frame.bare_length`: within the layer, and not with far-field
 /// ends (their exterior carries supports up to the end).
-fn sponge_mesh(s: &Scenario, m: &crate::scenario::MovingFrameSpec) -> Check {
+fn sponge_layers(s: &Scenario, m: &crate::scenario::MovingFrameSpec) -> Check {
     within(
         "moving_frame.bare_length",
         m.bare_length,
