@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from catenary_rt import Scenario, Simulation
+from catenary_rt import TABLE_I_ENDS, Scenario, Simulation
 
 #: Interior of the reference domain (m): the far sponges' echo returns after
 #: 774 m / 58.5 m/s + 774 m / 178.5 m/s = 17.6 s, after every record used here.
@@ -60,6 +60,7 @@ class Sponge:
 def _scenario(interior: float, sponge: Sponge, duration: float) -> Scenario:
     return Scenario.builtin("paper-linear").with_overrides(
         {
+            **TABLE_I_ENDS,  # the layers below on Table I's ends: the preset's own are one such pair
             "catenary.droppers.stiffness": 1e-9,
             "catenary.masts.stiffness": 1e-9,
             "load.gravity": False,

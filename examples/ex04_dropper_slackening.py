@@ -24,27 +24,24 @@ import catenary_rt as crt
 BLOCK = ("ex04_dropper_slackening.py", "chattering study")
 
 FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
+#: The moving rows' domain unless named: three spans with Table I's ends (the paper presets'
+#: default before their long absorbing layers).
+THREE_SPANS = {**crt.TABLE_I_ENDS, "moving_frame.interior_length": 180.0}
+AVERAGE_ACCELERATION = {"integrator.scheme": "average_acceleration", "integrator.spectral_radius": None}
+DEFAULT = "moving frame, generalized-alpha 0.7, the preset's domain (one span, 120 m layers of 0.5 m: the default)"
 CASES = {
     "resting frame, average acceleration (reference)": ("paper-nonlinear-resting", {}),
-    "moving frame, average acceleration": (
-        "paper-nonlinear",
-        {"integrator.scheme": "average_acceleration", "integrator.spectral_radius": None, "integrator.divergence_limit": 1e3},
-    ),
+    "moving frame, average acceleration": ("paper-nonlinear", {**THREE_SPANS, **AVERAGE_ACCELERATION, "integrator.divergence_limit": 1e3}),
     "moving frame, average acceleration, dt = 1 ms (paper's workaround)": (
-        "paper-nonlinear",
-        {"integrator.scheme": "average_acceleration", "integrator.spectral_radius": None, "integrator.time_step": 0.001},
+        "paper-nonlinear", {**THREE_SPANS, **AVERAGE_ACCELERATION, "integrator.time_step": 0.001},
     ),
     "moving frame, average acceleration, raised damping (x5, the paper's other workaround)": (
         "paper-nonlinear",
-        {
-            "integrator.scheme": "average_acceleration",
-            "integrator.spectral_radius": None,
-            "integrator.divergence_limit": 1e3,
-            "catenary.carrier_wire.damping": 3.0,
-            "catenary.contact_wire.damping": 1.0,
-        },
+        {**THREE_SPANS, **AVERAGE_ACCELERATION, "integrator.divergence_limit": 1e3, "catenary.carrier_wire.damping": 3.0,
+         "catenary.contact_wire.damping": 1.0},
     ),
-    "moving frame, generalized-alpha 0.7 (default)": ("paper-nonlinear", {}),
+    "moving frame, generalized-alpha 0.7": ("paper-nonlinear", THREE_SPANS),
+    DEFAULT: ("paper-nonlinear", {}),
 }
 
 

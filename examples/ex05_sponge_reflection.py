@@ -1,8 +1,9 @@
 """Sponge-layer reflection coefficient vs frequency in the moving frame (1-20 Hz).
 
 Writes docs/figures/sponge_reflection.png and prints a markdown table of the energy reflection
-coefficient of the default pair of layers (L = 24 m; trailing beta_max = 40 kg/(s m), n = 1.5;
-leading beta_max = 90 kg/(s m), n = 3.5) and alternatives.
+coefficient of Table I's pair of layers, the schema's default (L = 24 m; trailing beta_max =
+40 kg/(s m), n = 1.5; leading beta_max = 90 kg/(s m), n = 3.5), and alternatives. The paper
+presets' longer layers are measured in tools/domain_ends_study.py.
 Method: examples/_sponge.py (broadband force pulse, difference against a 1.5 km domain).
 
     python examples/ex05_sponge_reflection.py            # all layers (about 1 minute)
@@ -58,7 +59,7 @@ def main(quick: bool = False, figure_dir: Path = FIGURES, write: bool = False) -
         at = [r[np.argmin(np.abs(freq - f))] for f in TABLE_FREQUENCIES]
         worst = float(r[band].max())
         summary[s.label] = {"max_2_20_Hz": worst, "at": dict(zip(TABLE_FREQUENCIES, map(float, at)))}
-        label = s.label + (" (default)" if s is DEFAULT else "")
+        label = s.label + (" (Table I's pair, the schema default)" if s is DEFAULT else "")
         lines.append(f"| {label} | " + " | ".join(f"{100 * x:.2f} %" for x in at) + f" | {100 * worst:.2f} % at {freq[band][np.argmax(r[band])]:.2f} Hz |")
     table = "\n".join(lines)
     summary["table"] = table
@@ -80,7 +81,7 @@ def plot(freq, spectra, sponges, figure_dir: Path = FIGURES) -> None:
     fig, ax = plt.subplots(figsize=(9, 4.5))
     keep = (freq >= 0.8) & (freq <= 22)
     for i, s in enumerate(sponges):
-        ax.semilogy(freq[keep], 100 * spectra[s.label][keep], lw=2.0 if i == 0 else 0.9, label=s.label + (" (default)" if i == 0 else ""))
+        ax.semilogy(freq[keep], 100 * spectra[s.label][keep], lw=2.0 if i == 0 else 0.9, label=s.label + (" (Table I's pair)" if i == 0 else ""))
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
     ax.axvspan(2, 20, color="0.95", zorder=0)
     ax.set_xlabel("frequency in the moving frame (Hz)")

@@ -5,7 +5,7 @@ scheme) against variants of the model and against generalized-alpha, linear Tabl
 Prints, and with ``--write`` puts into docs/moving-frame.md (between its "stability study"
 markers), two tables:
 - each variant's largest contact-point uplift per 2 s window, or the time it diverged;
-- for each spectral radius rho_inf and interior length, the RMS difference of the contact-point
+- for each spectral radius rho_inf and domain, the RMS difference of the contact-point
   uplift to the resting-frame reference over 2-12 s (``compare.agreement``).
 
     python examples/ex06_moving_frame_stability.py           # both tables (seconds)
@@ -31,22 +31,30 @@ SIGNAL = {"outputs.signals": ["contact_point_displacement"], "integrator.duratio
 AVERAGE_ACCELERATION = {"integrator.scheme": "average_acceleration", "integrator.spectral_radius": None}
 GAMMA = 0.55
 
-#: label -> overrides of paper-linear (three-span interior, the default), average acceleration.
+#: The variants' base: three spans with Table I's ends (the paper presets' default before their long
+#: absorbing layers), where average acceleration fails soonest.
+THREE_SPANS = {**crt.TABLE_I_ENDS, "moving_frame.interior_length": 180.0}
+GENERALIZED_ALPHA = {"integrator.scheme": "generalized_alpha", "integrator.spectral_radius": 0.7}
+#: label -> overrides of paper-linear, average acceleration unless a scheme is named.
 VARIANTS: dict[str, dict] = {
-    "Table I, average acceleration": {},
-    "element 0.15 m (v dt = h: supports jump node to node)": {"mesh.target_element_length": 0.15},
-    "element 0.29 m (incommensurate with v dt)": {"mesh.target_element_length": 0.29},
-    "dropper stiffness / 10": {"catenary.droppers.stiffness": 10_000.0},
-    "mast stiffness / 10": {"catenary.masts.stiffness": 5_000.0},
-    "no sponge damping": {"moving_frame.trailing_sponge_damping": 0.0, "moving_frame.leading_sponge_damping": 0.0},
-    "dt = 1 ms (the paper's workaround)": {"integrator.time_step": 0.001},
+    "Table I, average acceleration": THREE_SPANS,
+    "element 0.15 m (v dt = h: supports jump node to node)": {**THREE_SPANS, "mesh.target_element_length": 0.15},
+    "element 0.29 m (incommensurate with v dt)": {**THREE_SPANS, "mesh.target_element_length": 0.29},
+    "dropper stiffness / 10": {**THREE_SPANS, "catenary.droppers.stiffness": 10_000.0},
+    "mast stiffness / 10": {**THREE_SPANS, "catenary.masts.stiffness": 5_000.0},
+    "no sponge damping": {**THREE_SPANS, "moving_frame.trailing_sponge_damping": 0.0, "moving_frame.leading_sponge_damping": 0.0},
+    "dt = 1 ms (the paper's workaround)": {**THREE_SPANS, "integrator.time_step": 0.001},
     f"Newmark gamma = {GAMMA}": {
-        "integrator.scheme": "custom", "integrator.gamma": GAMMA, "integrator.beta": (GAMMA + 0.5) ** 2 / 4,
+        **THREE_SPANS, "integrator.scheme": "custom", "integrator.gamma": GAMMA, "integrator.beta": (GAMMA + 0.5) ** 2 / 4,
     },
-    "generalized-alpha, rho_inf = 0.7 (the default)": {"integrator.scheme": "generalized_alpha", "integrator.spectral_radius": 0.7},
+    "generalized-alpha, rho_inf = 0.7": {**THREE_SPANS, **GENERALIZED_ALPHA},
+    "the preset's domain (one span, 120 m layers of 0.5 m), average acceleration": {},
+    "the preset's domain, generalized-alpha, rho_inf = 0.7 (the default)": GENERALIZED_ALPHA,
 }
+#: Columns of the spectral-radius table: Table I's ends at one to three spans, and the preset's domain.
+DOMAINS = {f"{interior:g} m interior, Table I's ends": {**crt.TABLE_I_ENDS, "moving_frame.interior_length": interior}
+           for interior in (60.0, 120.0, 180.0)} | {"the preset's domain": {}}
 SPECTRAL_RADII = (1.0, 0.9, 0.8, 0.7, 0.6)
-INTERIORS = (60.0, 120.0, 180.0)
 
 
 def run(overrides: dict) -> crt.Result:
@@ -84,19 +92,20 @@ def study() -> dict:
     radii = {}
     for rho in SPECTRAL_RADII:
         scheme = AVERAGE_ACCELERATION if rho == 1.0 else {"integrator.scheme": "generalized_alpha", "integrator.spectral_radius": rho}
-        for interior in INTERIORS:
-            r = run({**scheme, "moving_frame.interior_length": interior})
+        for domain, overrides in DOMAINS.items():
+            r = run({**overrides, **scheme})
             cell = {"diverged_at_s": diverged_at(r)}
             if r.status == "complete":
                 a = agreement(reference.time, reference.contact_point_displacement, r.contact_point_displacement, WINDOW)
                 cell["rms_difference"] = a.relative_rms_difference
-            radii[f"{rho:g} {interior:g}"] = cell
+            radii[f"{rho:g} {domain}"] = cell
     return {"variants": variants, "spectral_radius": radii}
 
 
 def markdown(results: dict) -> str:
     lines = [
-        "| variant (linear, three-span interior, average acceleration unless named) | max uplift per 2 s window (mm) |",
+        "| variant (linear, three-span interior with Table I's ends, average acceleration unless named) "
+        "| max uplift per 2 s window (mm) |",
         "|---|---|",
     ]
     for label, row in results["variants"].items():
@@ -106,13 +115,13 @@ def markdown(results: dict) -> str:
         lines.append(f"| {label} | {cells} |")
     lines += [
         "",
-        "| rho_inf | " + " | ".join(f"{i:g} m interior" for i in INTERIORS) + " |",
-        "|---|" + "---|" * len(INTERIORS),
+        "| rho_inf | " + " | ".join(DOMAINS) + " |",
+        "|---|" + "---|" * len(DOMAINS),
     ]
     for rho in SPECTRAL_RADII:
         cells = []
-        for interior in INTERIORS:
-            cell = results["spectral_radius"][f"{rho:g} {interior:g}"]
+        for domain in DOMAINS:
+            cell = results["spectral_radius"][f"{rho:g} {domain}"]
             if cell["diverged_at_s"] is not None:
                 cells.append(f"diverged at {cell['diverged_at_s']:.2f} s")
             else:

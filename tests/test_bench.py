@@ -46,8 +46,8 @@ def test_bench_json_lists_every_case():
     cases = result["cases"]
     assert {c["solver"] for c in cases} == {"production"}
     assert result["machine"] and result["date"]
-    paper = [c for c in cases if c["name"] == "paper-linear"]
-    assert {c["dof"] for c in paper} == {1444}
+    dof = {c["name"]: c["dof"] for c in cases}
+    assert dof["table-i-1444"] == 1444 and dof["default-2724"] == 2724
     for c in cases:
         assert set(c) == {"name", "solver", "dof", "dt_s", "steps", "median_us", "p99_us", "p999_us", "max_us"}
         assert 0 < c["median_us"] <= c["p99_us"] <= c["p999_us"] <= c["max_us"]

@@ -32,20 +32,22 @@ def study_rows() -> dict[str, dict]:
 def test_the_readme_quotes_the_study():
     rows = study_rows()
     readme = (ROOT / "README.md").read_text()
-    paper, default = rows["paper-linear"], rows["default-3044"]
-    assert paper["dof"] == 1444 and default["dof"] == 3044
-    assert f"at {paper['median_us']:.1f} us median per step" in readme
-    assert f"{2500 / paper['median_us']:.0f}x inside its 400 Hz budget" in readme
-    assert f"(3044 DOF) at {default['median_us']:.1f} us" in readme
+    default, paper, three = rows["default-2724"], rows["table-i-1444"], rows["three-spans-3044"]
+    assert (default["dof"], paper["dof"], three["dof"]) == (2724, 1444, 3044)
+    assert f"(2724 DOF), at {default['median_us']:.1f} us median per step" in readme
+    assert f"{2500 / default['median_us']:.0f}x inside its 400 Hz budget" in readme
+    assert f"(Table I's 24 m layers, 1444 DOF) at {paper['median_us']:.1f} us" in readme
+    assert f"less accurate than the default) at {three['median_us']:.1f} us" in readme
 
 
 def test_the_paper_comparison_quotes_the_study():
     rows = study_rows()
     text = (ROOT / "docs" / "paper-comparison.md").read_text()
     row5 = next(line for line in text.splitlines() if line.startswith("| 5 |"))
-    paper = rows["paper-linear"]
+    paper = rows["table-i-1444"]
     assert f"**{paper['median_us']:.1f} us median per step** (p99.9 {paper['p999_us']:.1f} us)" in row5
     assert f"{2500 / paper['median_us']:.0f}x inside the 400 Hz budget" in row5
+    assert f"absorbing layers (2724 DOF), {rows['default-2724']['median_us']:.1f} us" in row5
     assert f"{paper['speedup']} faster than scipy" in row5
     assert f"{rows['interior-402m']['median_us']:.1f} us median at {rows['interior-402m']['dof']}" in row5
     largest = rows["interior-6000m-h0.25"]
@@ -59,10 +61,16 @@ def test_the_scaling_row_quotes_the_study():
     study = STUDY.read_text()
     ratio = re.search(r"varies by ([\d.]+)x", study).group(1)
     largest = rows["interior-6000m-h0.25"]
-    assert f"{rows['coarse-500']['median_us']:.1f} us at 484 DOF, {rows['paper-linear']['median_us']:.1f} us at 1444" in row4
+    assert f"{rows['coarse-500']['median_us']:.1f} us at 484 DOF, {rows['table-i-1444']['median_us']:.1f} us at 1444" in row4
     assert f"{largest['median_us'] / 1000:.2f} ms at 96 772 DOF" in row4 and f"(linear to {ratio}x;" in row4
+    uniform = [r for name, r in rows.items() if name != "default-2724" and 1e3 <= r["dof"] <= 1.2e5]
+    per_dof = [1e3 * r["median_us"] / r["dof"] for r in uniform]
+    assert f"{min(per_dof):.1f}–{max(per_dof):.1f} ns per DOF from 1e3 to 1e5" in row4
     dense = {name: re.findall(r"\| (\d+) \(\d+ steps\) \| \d+x \|$", line) for name, line in _study_lines().items()}
-    assert f"**{int(dense['interior-402m'][0]) / 1000:.0f} ms at 6004 DOF** (quadratic)" in row4
+    ms = lambda name: int(dense[name][0]) / 1000
+    assert f"{ms('coarse-500'):.1f} ms at 484, {ms('table-i-1444'):.1f} ms at 1444, {ms('three-spans-3044'):.0f} ms at 3044" in row4
+    assert f"**{ms('interior-402m'):.0f} ms at 6004 DOF** (quadratic)" in row4
+    assert f"the dense step at 6000 is {ms('interior-402m') / 60:.1f}x the paper's" in row4  # the paper's 60 ms
 
 
 def _study_lines() -> dict[str, str]:
@@ -88,7 +96,7 @@ def test_the_paper_comparison_quotes_the_generated_studies():
     for figure in re.findall(r"(\d+\.\d+) %", row9.split("RMS difference")[1]):
         assert f"{figure} %" in stability, figure
     quoted = re.findall(r"(\d+(?:\.\d+)?)/s, (\d+\.\d+)", row10.replace(" switches/s and ", "/s, ").replace(" reversals", ""))
-    assert len(quoted) == 5, quoted
+    assert len(quoted) == 6, quoted
     for switches, reversals in quoted:
         assert re.search(rf"\| {switches} \| {reversals} \|", chattering), (switches, reversals)
 
@@ -174,15 +182,17 @@ def test_the_architecture_page_names_every_source_file():
 
 def domain_ends() -> tuple[dict, dict, dict]:
     """The generated domain-ends page: accuracy rows {(case, interior): (linear %, slack %, step
-    ratio)}, reflection {layers: largest 1-20 Hz %} and EN 50318 {domain: [mean N, sigma %] x 2}."""
+    ratio linear, step ratio slack, slack switches per s)}, reflection {layers: largest 1-20 Hz %}
+    and EN 50318 {domain: [mean N, sigma %] x 2}."""
     page = (ROOT / "docs" / "benchmarks" / "domain-ends.md").read_text()
     accuracy, reflection, en50318 = {}, {}, {}
     for line in page.splitlines():
         cells = [c.strip() for c in line.strip("|").split("|")]
-        if len(cells) == 7 and cells[1].isdigit():
+        if len(cells) == 8 and cells[1].isdigit():
             lin, slack = (float(re.match(r"[\d.]+", c).group()) for c in cells[3:5])
-            accuracy[(cells[0], int(cells[1]))] = (lin, slack, float(cells[6].rstrip("x")))
-        elif len(cells) == 8 and cells[-1].endswith("%") and not cells[1].isdigit():
+            ratios = [float(r.strip().rstrip("x")) for r in cells[7].split("/")]
+            accuracy[(cells[0], int(cells[1]))] = (lin, slack, *ratios, float(cells[5]))
+        elif len(cells) == 8 and cells[-1].endswith("%"):
             reflection[cells[0]] = float(cells[-1].rstrip(" %"))
         elif len(cells) == 5 and cells[1].endswith(" N"):
             en50318[cells[0]] = [float(re.match(r"[-+\d.]+", c).group()) for c in cells[1:]]
@@ -195,15 +205,15 @@ def test_the_domain_ends_section_quotes_its_study():
     section = text[text.index("## Domain ends"):]
     coarse = accuracy[("clamped, coarse 144 m layers", 60)]
     assert f"{coarse[0]:.2f} % (linear) and {coarse[1]:.2f} % (slack) against the reference" in section
-    assert f"layers take {coarse[2]:.2f}x the default's step time" in section
+    assert f"layers take {coarse[2]:.2f}x its step time" in section
     three = accuracy[("clamped, coarse 144 m layers", 180)]
-    assert f"the same layers give {three[0]:.2f} % and {three[1]:.2f} %" in section
+    assert f"the 144 m layers of 80 elements give {three[0]:.2f} % and {three[1]:.2f} %" in section
     mid = accuracy[("clamped, coarse 96 m layers", 60)]
     assert f"accuracy ({mid[0]:.2f} % and {mid[1]:.2f} %) at {mid[2]:.2f}x" in section
     assert f"reflect up to {reflection['coarse 96 m layers']:.1f} %" in section
     assert f"at most {reflection['coarse 144 m layers']:.2f} % of the incident energy" in section
     assert f"up to {reflection['24 m weak pair, far-field ends']:.0f} %" in section
-    far = accuracy[("far-field, default sponges", 60)]
+    far = accuracy[("far-field, Table I's 24 m pair", 60)]
     assert f"from 8.13 % to {far[0]:.2f} %" in section
     weak = accuracy[("far-field, weak sponges", 60)]
     assert f"reaches {weak[0]:.2f} % (linear) and {weak[1]:.2f} % (slack)" in section
@@ -211,7 +221,26 @@ def test_the_domain_ends_section_quotes_its_study():
     assert f"mean within {max(abs(en[0]), abs(en[2])):.2f} N" in section
     assert f"sigma within {max(abs(en[1]), abs(en[3])):.2f} %" in section
     bare = accuracy[("clamped, coarse 120 m layers, outer 40 m bare", 60)]
-    assert f"{bare[0]:.2f} % (linear) and {bare[1]:.2f} % (slack) against the reference, lag 0;\n- {bare[2]:.2f}x" in section
-    assert f"reflection of these layers at most {reflection['coarse 120 m layers']:.2f} %" in section
-    en = en50318["one span, coarse 120 m layers, outer 40 m bare"]
+    assert f"give {bare[0]:.2f} % (linear) and {bare[1]:.2f} % (slack) at 1444 DOF and {bare[2]:.2f}x" in section
+    assert f"chatter in those layers: {bare[4]:.0f}\nswitches per second" in section and f"step {bare[3]:.2f}x" in section
+    before = accuracy[("clamped, Table I's 24 m pair", 180)]
+    assert f"against {before[4]:.0f} with three spans" in section
+    preset = accuracy[("clamped, 120 m layers of 0.5 m, outer 40 m bare (the preset)", 60)]
+    assert f"- {preset[0]:.2f} % (linear) and {preset[1]:.2f} % (slack) against the reference, lag 0;" in section
+    assert f"- {preset[2]:.2f}x (linear) and {preset[3]:.2f}x (slack) the step time" in section
+    assert f"accuracy is {before[0]:.2f} % and {before[1]:.2f} %" in section
+    assert f"- {preset[4]:.0f} dropper switches per second" in section
+    finer = accuracy[("clamped, 120 m layers of 0.75 m, outer 40 m bare", 60)]
+    assert f"switches fall to {finer[4]:.0f} per second on 0.75 m elements and to {preset[4]:.0f} on 0.5 m ones" in section
+    preset_layers = reflection["120 m layers of 0.5 m (the paper presets')"]
+    assert f"reflection of these layers at most {preset_layers:.2f} %" in section
+    row11 = next(line for line in (ROOT / "docs" / "paper-comparison.md").read_text().splitlines() if line.startswith("| 11 |"))
+    assert f"**The presets' 120 m layers: <= {preset_layers:.2f} % over 1–20 Hz**" in row11
+    en = en50318["one span, the paper presets' ends (120 m of 0.5 m, outer 40 m bare)"]
     assert f"mean within {max(abs(en[0]), abs(en[2])):.2f} N and the sigma within {max(abs(en[1]), abs(en[3])):.2f} %" in section
+    preset_three = accuracy[("clamped, 120 m layers of 0.5 m, outer 40 m bare (the preset)", 180)]
+    assert f"presets' layers {preset_three[0]:.2f} % and {preset_three[1]:.2f} %" in section
+    longer = accuracy[("clamped, 192 m layers of 0.5 m, outer 64 m bare", 180)]
+    assert f"{longer[0]:.2f} % and {longer[1]:.2f} % ({longer[2]:.2f}x the step time)" in section
+    longest = accuracy[("clamped, 240 m layers of 0.75 m, outer 80 m bare", 180)]
+    assert f"80 m bare, {longest[0]:.2f} % and {longest[1]:.2f} %" in section

@@ -30,14 +30,15 @@ def test_ex03_moving_vs_resting(tmp_path):
     ex03 = load("ex03_moving_vs_resting")
     figures = ex03.main(quick=True, figure_dir=tmp_path)
     # The targets (docs/moving-frame.md): within 5 % (linear) and 10 % (slack) of the reference;
-    # measured 0.82 % and 0.97 % with the three-span interior.
-    assert figures["linear_180m"] == pytest.approx(0.0082, abs=0.0005)
-    assert figures["nonlinear_180m"] == pytest.approx(0.0097, abs=0.0005)
-    # The quick run's rows (the default interior) are the page's (0.02 %: the last printed digit;
-    # switch counts 2 %).
+    # measured 0.64 % and 0.85 % with the presets' one-span domain and its long layers (three spans
+    # with Table I's 24 m layers: 0.82 % and 0.97 %).
+    assert figures["linear_default"] == pytest.approx(0.0064, abs=0.0005)
+    assert figures["nonlinear_default"] == pytest.approx(0.0085, abs=0.0005)
+    # The quick run's rows (the preset's) are the page's (0.02 %: the last printed digit; switch
+    # counts 2 %).
     page = _generated.published(_generated.DOCS / "moving-frame.md", *ex03.BLOCK)
-    published = "\n".join(line for line in page.splitlines() if line.startswith("| ") and "| 180 |" in line)
-    fresh = "\n".join(line for line in figures["table"].splitlines() if "| 180 |" in line)
+    published = "\n".join(line for line in page.splitlines() if line.startswith("| ") and ex03.DEFAULT in line)
+    fresh = "\n".join(line for line in figures["table"].splitlines() if ex03.DEFAULT in line)
     assert len(fresh.splitlines()) == 2
     assert_same_table(fresh, published, lambda cell, value: 0.02 if "%" in cell else max(1.0, 0.02 * value))
 
@@ -109,11 +110,12 @@ def test_ex06_moving_frame_stability_matches_the_page():
     assert_same_table(
         ex06.markdown(results), _generated.published(ex06.PAGE, *ex06.BLOCK), lambda cell, _: 0.02 if "%" in cell else 1.0
     )
-    # The study's verdicts, independent of the page: the seed paper's scheme diverges with the
-    # default interior, the default scheme does not and agrees with the reference within 1 %.
+    # The study's verdicts, independent of the page: the seed paper's scheme diverges with three
+    # spans, the default scheme does not and, on the preset's domain, agrees with the reference
+    # within 1 %.
     assert results["variants"]["Table I, average acceleration"]["diverged_at_s"] is not None
-    assert results["variants"]["generalized-alpha, rho_inf = 0.7 (the default)"]["diverged_at_s"] is None
-    assert results["spectral_radius"]["0.7 180"]["rms_difference"] < 0.01
+    assert results["variants"]["the preset's domain, generalized-alpha, rho_inf = 0.7 (the default)"]["diverged_at_s"] is None
+    assert results["spectral_radius"]["0.7 the preset's domain"]["rms_difference"] < 0.01
 
 
 def test_ex04_full_run_matches_the_page(tmp_path):
@@ -123,13 +125,15 @@ def test_ex04_full_run_matches_the_page(tmp_path):
     # CPU's rounding; a change of the contact or dropper law moves them by far more.
     page = _generated.published(_generated.DOCS / "moving-frame.md", *ex04.BLOCK)
     assert_same_table(ex04.markdown(rows, 12.0), page, lambda _, value: max(0.01, 0.02 * abs(value)))
-    calm = rows["moving frame, generalized-alpha 0.7 (default)"]
     chattering = rows["moving frame, average acceleration"]
     resting = rows["resting frame, average acceleration (reference)"]
-    assert calm["status"] == "complete"
-    # The moving model is as calm as the resting one; average acceleration chatters by > 10x.
-    assert calm["switches_per_s"] < 1.5 * resting["switches_per_s"]
-    assert chattering["switches_per_s"] > 10 * calm["switches_per_s"]
+    # The moving model is as calm as the resting one, on three spans and on the preset's domain
+    # (whose layers' elements are short enough for the droppers in them); average acceleration
+    # chatters by > 10x.
+    for calm in (rows["moving frame, generalized-alpha 0.7"], rows[ex04.DEFAULT]):
+        assert calm["status"] == "complete"
+        assert calm["switches_per_s"] < 1.5 * resting["switches_per_s"]
+        assert chattering["switches_per_s"] > 10 * calm["switches_per_s"]
 
 
 def test_ex07_speed_sweep(tmp_path):

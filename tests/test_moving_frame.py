@@ -20,7 +20,7 @@ REFERENCE = {"catenary.spans": 20, "load.start_position": 360.0, "integrator.dur
 def compare(kind: str):
     ref = crt.simulate(crt.Scenario.builtin(f"paper-{kind}-resting").with_overrides(REFERENCE))
     mov = crt.simulate(crt.Scenario.builtin(f"paper-{kind}").with_overrides({"integrator.duration": 6.0, **SIGNAL}))
-    assert mov.frame == "moving" and mov.summary()["dof"] == 3044
+    assert mov.frame == "moving" and mov.summary()["dof"] == 2724
     return agreement(ref.time, ref.contact_point_displacement, mov.contact_point_displacement, WINDOW), mov
 
 
@@ -95,7 +95,7 @@ def test_moving_frame_json_reports_the_frame():
     )
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
-    assert summary["frame"] == "moving" and summary["dof"] == 3044
+    assert summary["frame"] == "moving" and summary["dof"] == 2724
     for key in ("steps", "wall_time_s", "step_time_us_median", "signals"):
         assert key in summary
 

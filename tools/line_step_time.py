@@ -1,11 +1,12 @@
-"""Moving-frame step time of the built-in lines on this machine: the paper's catenary (the default
-three-span domain), the EN 50318 line, the 55 m line (EA / length droppers with their own mass,
+"""Moving-frame step time of the built-in lines on this machine: the paper's catenary (three spans
+with Table I's 24 m layers, a uniform mesh like the lines', the per-DOF reference; and the preset as
+shipped, one span with 120 m layers of coarser elements), the EN 50318 line, the 55 m line (EA / length droppers with their own mass,
 steady-arm springs), the 55 m line with support dampers, a hinged steady arm and a generated
 irregularity, the twelve-span line of differing spans of examples/ex09_line_frames.py (its
 statics solved whole, its supports travelling from the line's list), and the Re330-like stitched
 line with and without its stitch wires (the same domain), and the EN 50318 line with two
 pantographs 200 m apart (both simulated, or the trailing one a rig's). Per case: DOF, median and p99.9 of the Rust loop's per-step compute time, the median
-per DOF against the paper case's, and the budgets of 1 kHz and 10 kHz loops. The cases run
+per DOF against the paper catenary's three spans, and the budgets of 1 kHz and 10 kHz loops. The cases run
 interleaved, `--repeats` rounds, and the figures are the medians over rounds (one run, side by
 side: the machine is shared and noisy). Writes docs/benchmarks/line-step-time.md and .json.
 
@@ -40,7 +41,9 @@ SUPPORTS = {
 }
 #: (label, built-in, overrides)
 CASES = [
-    ("paper catenary, three spans (paper-linear)", "paper-linear", {}),
+    ("paper catenary, three spans, Table I's 24 m layers", "paper-linear",
+     {**crt.TABLE_I_ENDS, "moving_frame.interior_length": 180.0}),
+    ("paper catenary as shipped: one span, 120 m layers (paper-linear)", "paper-linear", {}),
     ("EN 50318:2002 (en50318-2002-moving)", "en50318-2002-moving", {}),
     ("simple 55 m (simple-55m-moving)", "simple-55m-moving", {}),
     ("simple 55 m, dampers, hinged arm, irregularity", "simple-55m-moving", SUPPORTS),
@@ -98,7 +101,7 @@ def main() -> None:
         f"{info}; {a.repeats} interleaved rounds of {a.steps} steps each, medians over the "
         "rounds. Per-step compute time of the Rust loop (no Python in it).",
         "",
-        "| line | DOF | dt (ms) | median (µs) | p99.9 (µs) | median per DOF (ns) | per DOF vs the paper case | 1 kHz (1000 µs) | 10 kHz (100 µs) |",
+        "| line | DOF | dt (ms) | median (µs) | p99.9 (µs) | median per DOF (ns) | per DOF vs the paper catenary, three spans | 1 kHz (1000 µs) | 10 kHz (100 µs) |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:

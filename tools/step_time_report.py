@@ -16,6 +16,10 @@ from catenary_rt.plots import save_step_time_plot
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks"
 
 
+#: Cases whose mesh is not uniform (runner.FULL's preset case).
+NOT_UNIFORM = {"default-2724"}
+
+
 def table(result: dict) -> str:
     prod = {c["name"]: c for c in result["cases"] if c["solver"] == "production"}
     scipy = {c["name"]: c for c in result["cases"] if c["solver"] == "scipy"}
@@ -33,7 +37,9 @@ def table(result: dict) -> str:
             + (f"{s['median_us']:.0f} ({s['steps']} steps) | {s['median_us'] / p['median_us']:.0f}x |" if s else "| |")
             + (f" {d['median_us']:.0f} ({d['steps']} steps) | {d['median_us'] / p['median_us']:.0f}x |" if d else " | |")
         )
-    per_dof = [1e3 * p["median_us"] / p["dof"] for p in prod.values() if 1e3 <= p["dof"] <= 1.2e5]
+    # The scaling claim is over uniform meshes (Table I's ends): the preset's coarser layers make
+    # its DOF count less than its domain's length would.
+    per_dof = [1e3 * p["median_us"] / p["dof"] for name, p in prod.items() if 1e3 <= p["dof"] <= 1.2e5 and name not in NOT_UNIFORM]
     lines.append("")
     lines.append(f"Time per step per DOF between 1e3 and 1e5 DOF varies by {max(per_dof) / min(per_dof):.2f}x (target <= 1.5x).")
     e = result.get("en50318")
@@ -66,7 +72,10 @@ def main() -> None:
         "Criterion benches). Medians on one core of "
         f"{measured_on} (a shared virtual machine: repeated runs differ), production and scipy baseline measured in the same run; the scipy baseline "
         "(`tools/scipy_baseline.py`: scipy.sparse matrices, `splu` every step, same model and "
-        "step, equal to the production results to 1e-16 m) is timed over fewer steps.\n\n"
+        "step, equal to the production results to 1e-16 m) is timed over fewer steps. Every case but "
+        "`default-2724` (the `paper-linear` preset as shipped: one span with 120 m layers of 0.5 m elements) has "
+        "Table I's domain ends (`catenary_rt.TABLE_I_ENDS`) on a uniform mesh; `table-i-1444` is the seed paper's "
+        "model and `three-spans-3044` the preset's default before its long layers.\n\n"
         + table(result)
         + "\n\n![step time vs DOF](step_time_vs_dof.png)\n"
     )

@@ -12,9 +12,10 @@ from catenary_rt.bench import runner
 
 #: case name -> (scipy steps, dense steps (0: not run)), full and quick plans.
 BASELINE_STEPS = {
-    False: {"coarse-500": (400, 200), "paper-linear": (400, 100), "default-3044": (200, 40), "interior-402m": (150, 20),
+    False: {"coarse-500": (400, 200), "table-i-1444": (400, 100), "default-2724": (400, 60), "three-spans-3044": (200, 40),
+            "interior-402m": (150, 20),
             "interior-702m": (100, 0), "interior-2202m": (40, 0), "interior-6000m-h0.25": (10, 0)},
-    True: {"coarse-500": (50, 20), "paper-linear": (50, 10), "interior-702m": (10, 0)},
+    True: {"coarse-500": (50, 20), "table-i-1444": (50, 10), "default-2724": (50, 10), "interior-702m": (10, 0)},
 }
 
 

@@ -1,6 +1,6 @@
 """Where in frequency the moving frame's truncation error sits (the evidence behind the choice of a
 better domain end): the contact-point displacement of the paper's linear case in the moving frame,
-for a one-span and a three-span interior, minus the resting-frame reference (examples/ex03's runs,
+for a one-span and a three-span interior with Table I's ends, minus the resting-frame reference (examples/ex03's runs,
 2-12 s), low-passed at a few cut-offs (zero-phase Butterworth, 4th order) and given as RMS relative
 to the reference's RMS. A static condensation of the line beyond the ends would only remove the
 part below the span-passing frequency (speed / span = 1 Hz here); the rest needs an end that is
@@ -33,7 +33,8 @@ def main() -> None:
     lines = ["| interior (m) | RMS difference | mean difference | " + " | ".join(f"below {c:g} Hz" for c in CUTOFFS_HZ) + " |",
              "|---:|---:|---:|" + "---:|" * len(CUTOFFS_HZ)]
     for interior in INTERIORS_M:
-        b = np.asarray(ex03.moving("linear", interior).contact_point_displacement, dtype=float).ravel()
+        table_i = {**ex03.crt.TABLE_I_ENDS, "moving_frame.interior_length": interior}
+        b = np.asarray(ex03.moving("linear", table_i).contact_point_displacement, dtype=float).ravel()
         n = min(a.size, b.size)
         d = b[:n] - a[:n]
         window = (t[:n] >= ex03.WINDOW[0]) & (t[:n] <= ex03.WINDOW[1])

@@ -22,7 +22,7 @@ from .errors import (
 )
 from .records import Record, load_record
 from .result import Result
-from .scenario import Scenario, builtin_scenarios
+from .scenario import TABLE_I_ENDS, Scenario, builtin_scenarios
 from .simulate import simulate
 from .stepping import ContactPoint, Simulation
 
@@ -32,6 +32,7 @@ except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0"
 
 __all__ = [
+    "TABLE_I_ENDS",
     "CatenaryError",
     "CatenaryWarning",
     "ContactStatistics",

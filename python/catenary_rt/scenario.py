@@ -12,6 +12,18 @@ from ._native import core
 from .errors import ScenarioError
 
 
+#: Overrides that give a moving-frame scenario the seed paper's Table I domain ends: each key back
+#: to the schema's default (a 24 m sponge pair on the interior's elements, supports to the ends,
+#: clamped), where the paper presets now have long absorbing layers (docs/moving-frame.md,
+#: "Domain ends"). For comparison with the seed paper and with the earlier default.
+TABLE_I_ENDS: dict[str, None] = {
+    f"moving_frame.{key}": None
+    for key in ("sponge_length", "sponge_element_length", "bare_length", "fade_length", "trailing_sponge_damping",
+                "trailing_sponge_exponent", "leading_sponge_damping", "leading_sponge_exponent", "sponge_variant",
+                "end_condition")
+}
+
+
 def pantograph_distances(data: dict) -> list[float]:
     """Each pantograph's distance behind the leading one (m), leading first, from a scenario's
     data: ``pantograph.trailing``'s distances, or ``count`` of them ``spacing`` apart; empty

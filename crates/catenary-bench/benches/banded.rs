@@ -1,14 +1,18 @@
-//! Factor vs solve of the band LU on the moving frame's effective matrix at the default size
-//! (3044 DOF): the general band kernels (the resting frame's solver). The moving step itself no
+//! Factor vs solve of the band LU on the moving frame's effective matrix at three spans with Table
+//! I's ends (3044 DOF): the general band kernels (the resting frame's solver). The moving step itself no
 //! longer factors the band (docs/moving-frame.md).
 
 use catenary_core::linalg::{BandedLu, BandedMatrix};
 use catenary_core::moving::MovingModel;
 use catenary_core::scenario::builtin;
+use catenary_core::scenario::moving_frame::END_KEYS;
+use catenary_core::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn effective() -> BandedMatrix {
-    let s = builtin::load("paper-linear").expect("built-in");
+    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    o.push(("moving_frame.interior_length".to_string(), "180.0".to_string()));
+    let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").expect("built-in"), &o).expect("valid");
     let m = MovingModel::build(&s).expect("model");
     let (cm, cc, ck) = s.integrator.newmark().effective_coefficients(s.integrator.time_step);
     let mut k = m.mass().clone();

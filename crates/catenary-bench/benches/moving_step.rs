@@ -1,30 +1,37 @@
-//! Time per moving-frame step: the paper case (Table I, one-span interior, 1444 DOF) and the
-//! default three-span interior (3044 DOF), linear and slack droppers, with the default low-rank
-//! solver and, for the paper case, the block refactorisation it replaced (what the low-rank form
-//! buys, docs/benchmarks/step-time.md).
+//! Time per moving-frame step: the paper presets as shipped (one-span interior with 120 m
+//! absorbing layers, 2724 DOF), the seed paper's own model (Table I's 24 m layers, one-span
+//! interior, 1444 DOF) and three spans with Table I's layers (3044 DOF, the presets' default
+//! before their long layers), linear and slack droppers, with the default low-rank solver and,
+//! for the paper case, the block refactorisation it replaced (what the low-rank form buys,
+//! docs/benchmarks/step-time.md).
 
 use catenary_core::moving::{MovingSimulation, MovingSolver};
 use catenary_core::scenario::builtin;
+use catenary_core::scenario::moving_frame::END_KEYS;
 use catenary_core::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 
-fn scenario(name: &str, interior: &str) -> Scenario {
-    let o = vec![
-        ("moving_frame.interior_length".to_string(), interior.to_string()),
-        ("integrator.duration".to_string(), "1000.0".to_string()),
-    ];
+/// The preset with Table I's ends (`END_KEYS` removed) and `interior` m of interior, or as shipped.
+fn scenario(name: &str, table_i_interior: Option<&str>) -> Scenario {
+    let mut o = vec![("integrator.duration".to_string(), "1000.0".to_string())];
+    if let Some(interior) = table_i_interior {
+        o.extend(END_KEYS.iter().map(|k| (k.to_string(), String::new())));
+        o.push(("moving_frame.interior_length".to_string(), interior.to_string()));
+    }
     Scenario::from_toml_with_overrides(builtin::text(name).expect("built-in"), &o).expect("valid")
 }
 
 fn moving_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("moving_step");
-    for (name, interior, label, solver) in [
-        ("paper-linear", "60.0", "paper_case_1444", MovingSolver::LowRank),
-        ("paper-linear", "60.0", "paper_case_1444_refactor", MovingSolver::Refactor),
-        ("paper-linear", "180.0", "default_3044", MovingSolver::LowRank),
-        ("paper-nonlinear", "180.0", "default_slack_3044", MovingSolver::LowRank),
+    for (name, table_i_interior, label, solver) in [
+        ("paper-linear", None, "default_2724", MovingSolver::LowRank),
+        ("paper-nonlinear", None, "default_slack_2724", MovingSolver::LowRank),
+        ("paper-linear", Some("60.0"), "paper_case_1444", MovingSolver::LowRank),
+        ("paper-linear", Some("60.0"), "paper_case_1444_refactor", MovingSolver::Refactor),
+        ("paper-linear", Some("180.0"), "three_spans_3044", MovingSolver::LowRank),
+        ("paper-nonlinear", Some("180.0"), "three_spans_slack_3044", MovingSolver::LowRank),
     ] {
-        let mut sim = MovingSimulation::from_scenario(&scenario(name, interior)).expect("model");
+        let mut sim = MovingSimulation::from_scenario(&scenario(name, table_i_interior)).expect("model");
         sim.set_solver(solver);
         for _ in 0..400 {
             sim.step().expect("warm-up");

@@ -1,17 +1,20 @@
 //! Runs the paper case's moving step in a loop for a profiler (`perf record` on this example).
 //! Arguments: interior length (m, default 60), steps (default 40 000), element length (m, default 0.3).
+//! Table I's domain ends (`END_KEYS` removed), the seed paper's model.
 use catenary_core::moving::MovingSimulation;
 use catenary_core::scenario::builtin;
+use catenary_core::scenario::moving_frame::END_KEYS;
 use catenary_core::Scenario;
 
 fn main() {
     let interior = std::env::args().nth(1).unwrap_or_else(|| "60.0".to_string());
     let element = std::env::args().nth(3).unwrap_or_else(|| "0.3".to_string());
-    let o = vec![
+    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    o.extend([
         ("moving_frame.interior_length".to_string(), interior),
         ("mesh.target_element_length".to_string(), element),
         ("integrator.duration".to_string(), "1000.0".to_string()),
-    ];
+    ]);
     let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
     let mut sim = MovingSimulation::from_scenario(&s).unwrap();
     if std::env::var_os("CATENARY_REFACTOR").is_some() {

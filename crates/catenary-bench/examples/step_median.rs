@@ -1,20 +1,23 @@
 //! Median and p99 of the moving step (us) over a number of steps after warm-up, for comparing two
 //! builds side by side (the same file builds against either commit).
 //! Arguments: interior length (m), element length (m), steps, time step (s; default the
-//! scenario's 2.5 ms). Prints one JSON line.
+//! scenario's 2.5 ms). Table I's domain ends (`END_KEYS` removed: a uniform mesh). Prints one JSON
+//! line.
 use catenary_core::moving::MovingSimulation;
 use catenary_core::scenario::builtin;
+use catenary_core::scenario::moving_frame::END_KEYS;
 use catenary_core::Scenario;
 
 fn main() {
     let arg = |i: usize, default: &str| std::env::args().nth(i).unwrap_or_else(|| default.to_string());
     let (interior, element) = (arg(1, "60.0"), arg(2, "0.3"));
     let steps: usize = arg(3, "20000").parse().expect("steps");
-    let mut o = vec![
+    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    o.extend([
         ("moving_frame.interior_length".to_string(), interior.clone()),
         ("mesh.target_element_length".to_string(), element.clone()),
         ("integrator.duration".to_string(), "100000.0".to_string()),
-    ];
+    ]);
     if let Some(dt) = std::env::args().nth(4) {
         o.push(("integrator.time_step".to_string(), dt));
     }

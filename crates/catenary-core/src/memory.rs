@@ -4,10 +4,13 @@
 //!
 //! The model's share is its degrees of freedom times a per-DOF size per frame, measured with a
 //! peak-tracking allocator over building and stepping (`tests/memory.rs` checks the estimate lies
-//! between 1 and 1.5 times the measured peak); the recorder's share is exact (it reserves every
-//! sample up front, [`Recorder::bytes`]).
+//! between 1 and 1.5 times the measured peak); in the moving frame, the larger of that and the
+//! transient of solving the line's statics on a resting section, which dominates when the domain
+//! is short against the section or meshed coarser than it. The recorder's share is exact (it
+//! reserves every sample up front, [`Recorder::bytes`]).
 
 use crate::error::ModelError;
+use crate::moving::line_statics::LineStatics;
 use crate::moving::MovingModel;
 use crate::record::Recorder;
 use crate::resting::RestingModel;
@@ -18,6 +21,11 @@ use crate::simulation::OutputWidths;
 const RESTING_BYTES_PER_DOF: f64 = 950.0;
 /// Heap bytes per DOF of a built moving-frame simulation (measured peak: 1187-1222 B).
 const MOVING_BYTES_PER_DOF: f64 = 1450.0;
+/// While the moving model solves its statics: heap bytes per DOF of the domain built so far, and
+/// per DOF of the statics section (fitted peaks: 361 and 652 B; the slack covers what the fit
+/// leaves out).
+const MOVING_BYTES_PER_DOF_AT_STATICS: f64 = 450.0;
+const STATICS_BYTES_PER_DOF: f64 = 820.0;
 /// Fixed part (tables, statics, pattern, scratch): 512 KiB.
 const FIXED_BYTES: f64 = 524288.0;
 /// The per-step timing buffer holds at most this many bytes (`run.rs`).
@@ -66,9 +74,16 @@ impl MemoryEstimate {
         };
         // Each pantograph keeps an influence vector over the DOFs (contact.rs).
         let per_dof = per_dof + if scenario.pantograph.is_some() { 8.0 * pantographs as f64 } else { 0.0 };
+        let mut model_bytes = per_dof * dof as f64;
+        if scenario.frame == Frame::Moving {
+            let section = LineStatics::section(cat);
+            let statics_dof = RestingModel::section_mesh(&section, scenario.mesh.target_element_length).dof_count();
+            let at_statics = MOVING_BYTES_PER_DOF_AT_STATICS * dof as f64 + STATICS_BYTES_PER_DOF * statics_dof as f64;
+            model_bytes = model_bytes.max(at_statics);
+        }
         let recording_bytes =
             Recorder::bytes(&scenario.outputs, scenario.integrator.time_step, scenario.step_count(), widths);
-        MemoryEstimate { dof, model_bytes: FIXED_BYTES + per_dof * dof as f64, recording_bytes }
+        MemoryEstimate { dof, model_bytes: FIXED_BYTES + model_bytes, recording_bytes }
     }
 
     /// Model, recorder and timing buffers (bytes).

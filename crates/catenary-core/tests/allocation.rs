@@ -25,11 +25,11 @@ fn assert_no_allocation(s: &catenary_core::Scenario) {
 
 #[test]
 fn moving_frame_step_loop_does_not_allocate() {
-    // Supports enter and leave, droppers slacken: every path of the moving step runs.
-    assert_no_allocation(&common::scenarios::paper(
-        "paper-nonlinear",
-        &[("integrator.duration", "3.0"), ("load.force", "300.0")],
-    ));
+    // Supports enter and leave, droppers slacken: every path of the moving step runs, on the
+    // preset's coarse layers with their bare outer part and on Table I's uniform mesh.
+    let o = [("integrator.duration", "3.0"), ("load.force", "300.0")];
+    assert_no_allocation(&common::scenarios::paper("paper-nonlinear", &o));
+    assert_no_allocation(&common::scenarios::paper("paper-nonlinear", &common::scenarios::on_table_i_ends(&o)));
 }
 
 #[test]
@@ -148,7 +148,12 @@ fn far_field_ends_step_without_allocating() {
     let far = ("moving_frame.end_condition", "\"far_field\"");
     assert_no_allocation(&common::scenarios::paper(
         "paper-nonlinear",
-        &[("integrator.duration", "2.0"), ("load.force", "300.0"), ("moving_frame.interior_length", "60.0"), far],
+        &common::scenarios::on_table_i_ends(&[
+            ("integrator.duration", "2.0"),
+            ("load.force", "300.0"),
+            ("moving_frame.interior_length", "60.0"),
+            far,
+        ]),
     ));
     assert_no_allocation(&common::scenarios::paper("simple-55m-moving", &[("integrator.duration", "1.0"), far]));
 }

@@ -32,14 +32,15 @@ fn static_deflection(scenario: &Scenario, t: f64) -> (Vec<f64>, f64) {
 }
 
 fn scenario(interior: f64, sponge: f64, end: &str) -> Scenario {
+    let (interior, sponge, end) = (interior.to_string(), sponge.to_string(), format!("\"{end}\""));
     paper(
         "paper-linear",
-        &[
-            ("moving_frame.interior_length", &interior.to_string()),
-            ("moving_frame.sponge_length", &sponge.to_string()),
-            ("moving_frame.end_condition", &format!("\"{end}\"")),
+        &common::scenarios::on_table_i_ends(&[
+            ("moving_frame.interior_length", &interior),
+            ("moving_frame.sponge_length", &sponge),
+            ("moving_frame.end_condition", &end),
             ("moving_frame.fade_length", "0.0"),
-        ],
+        ]),
     )
 }
 

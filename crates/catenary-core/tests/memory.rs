@@ -12,6 +12,8 @@ use catenary_core::record::Recorder;
 use catenary_core::scenario::builtin;
 use catenary_core::{ModelError, Scenario};
 
+mod common;
+
 struct PeakTracking;
 static IN_USE: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
@@ -39,16 +41,23 @@ fn scenario(name: &str, overrides: &[(&str, &str)]) -> Scenario {
 /// Then a run too large is refused (same test: the counters are process-wide).
 #[test]
 fn estimate_covers_the_measured_peak_within_one_and_a_half() {
-    let cases: [(&str, &[(&str, &str)]); 6] = [
-        ("paper-linear", &[]),
-        ("paper-linear", &[("mesh.target_element_length", "0.05")]),
-        ("paper-nonlinear-resting", &[]),
-        ("paper-linear-resting", &[("mesh.target_element_length", "0.1")]),
-        ("en50318-2002", &[]),
-        ("en50318-2002-moving", &[]),
+    // The moving cases span both regimes: the statics section's transient (short or coarse-layered
+    // domains, fine meshes) and the model itself (long domains).
+    let table_i = |extra: &[(&'static str, &'static str)]| common::scenarios::on_table_i_ends(extra);
+    let cases: Vec<(&str, Vec<(&str, &str)>)> = vec![
+        ("paper-linear", vec![]),
+        ("paper-linear", vec![("mesh.target_element_length", "0.05")]),
+        ("paper-linear", vec![("mesh.target_element_length", "0.1")]),
+        ("paper-linear", table_i(&[])),
+        ("paper-linear", table_i(&[("mesh.target_element_length", "0.05")])),
+        ("paper-linear", table_i(&[("moving_frame.interior_length", "1200.0")])),
+        ("paper-nonlinear-resting", vec![]),
+        ("paper-linear-resting", vec![("mesh.target_element_length", "0.1")]),
+        ("en50318-2002", vec![]),
+        ("en50318-2002-moving", vec![]),
     ];
     for (name, overrides) in cases {
-        let mut o = overrides.to_vec();
+        let mut o = overrides.clone();
         o.push(("integrator.duration", "0.05"));
         let s = scenario(name, &o);
         let estimate = MemoryEstimate::for_scenario(&s);

@@ -5,10 +5,11 @@ use catenary_core::element::beam::{beam_element, UniformDamping};
 use catenary_core::moving::{MovingModel, MovingSimulation};
 use catenary_core::simulation::Simulation;
 use catenary_core::{Scenario, ScenarioError};
-use common::scenarios::paper;
+use common::scenarios::{on_table_i_ends, paper};
 
+/// The paper case on Table I's domain ends (a uniform mesh: the tests below compare node by node).
 fn moving(overrides: &[(&str, &str)]) -> Scenario {
-    paper("paper-linear", overrides)
+    paper("paper-linear", &on_table_i_ends(overrides))
 }
 
 #[test]

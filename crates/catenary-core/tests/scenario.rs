@@ -115,6 +115,30 @@ fn an_empty_override_removes_the_key() {
 }
 
 #[test]
+fn the_end_keys_removed_give_table_i_ends() {
+    use catenary_core::scenario::moving_frame::END_KEYS;
+    // Every [moving_frame] key but the interior's length, as serialised (the optional element
+    // length set so that it is written): a key added to the spec and not to END_KEYS would keep a
+    // preset's value in the Table I comparisons.
+    let mut s = Scenario::from_toml(builtin::text("paper-linear").unwrap()).unwrap();
+    s.moving_frame.as_mut().unwrap().sponge_element_length = Some(0.5);
+    let table: toml::Table = toml::from_str(&s.to_toml()).unwrap();
+    let mut keys: Vec<String> =
+        table["moving_frame"].as_table().unwrap().keys().map(|k| format!("moving_frame.{k}")).collect();
+    keys.retain(|k| k != "moving_frame.interior_length");
+    keys.sort();
+    let mut expected: Vec<String> = END_KEYS.iter().map(|k| k.to_string()).collect();
+    expected.sort();
+    assert_eq!(keys, expected);
+    // Removed, they are the schema's defaults: Table I's 24 m pair, no coarse or bare part.
+    let o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    let t = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
+    let m = t.moving_frame.unwrap();
+    assert_eq!((m.sponge_length, m.sponge_element_length, m.bare_length, m.fade_length), (24.0, None, 0.0, 6.0));
+    assert_eq!((m.trailing_sponge_damping, m.leading_sponge_damping), (40.0, 90.0));
+}
+
+#[test]
 fn an_override_that_is_not_toml_is_an_error_not_a_string() {
     // `6O` (letter O) would otherwise reach the schema as the string "6O".
     expect(&[("catenary.span_length", "6O")], "catenary.span_length", "not a TOML value");

@@ -163,20 +163,26 @@ fn every_key_of_every_builtin_is_documented() {
 #[test]
 fn defaults_are_the_values_the_parser_fills_in() {
     // Remove each defaulted key from every built-in that has it: the parsed value must equal the
-    // documented default.
+    // documented default. A built-in whose other keys rule the default out (the paper presets'
+    // 40 m bare part and a 24 m default layer) is skipped for that key, but each key present in
+    // some built-in must be checked in one.
     for row in reference().iter().filter(|r| r.default.is_some() && numeric(r)) {
         let default: f64 = row.default.as_ref().unwrap().parse().unwrap();
+        let (mut present, mut checked) = (false, false);
         for (name, base) in builtins() {
             let mut scenario = base.clone();
             let Some((parent, field)) = parent_mut(&mut scenario, &row.key) else { continue };
             if parent.remove(&field).is_none() {
                 continue;
             }
-            let parsed = serde_json::to_value(Scenario::from_json(&scenario.to_string()).unwrap()).unwrap();
-            let mut parsed = parsed;
+            present = true;
+            let Ok(parsed) = Scenario::from_json(&scenario.to_string()) else { continue };
+            let mut parsed = serde_json::to_value(parsed).unwrap();
             let (parent, field) = parent_mut(&mut parsed, &row.key).unwrap();
             assert_eq!(parent[&field].as_f64(), Some(default), "{name}: {}", row.key);
+            checked = true;
         }
+        assert!(checked || !present, "{}: no built-in takes its default", row.key);
     }
 }
 

@@ -1,10 +1,13 @@
 """Step time of the moving-frame model over state dimensions ~500 to ~1e5 (`catenary-rt bench`).
 
-Cases vary the moving-frame domain (interior length) at the paper's 0.3 m elements, plus a
+Cases vary the moving-frame domain (interior length) at the paper's 0.3 m elements with Table I's
+ends (a 24 m sponge pair on the interior's elements, so the DOF follow the domain's length), plus a
 coarse-mesh case for ~500 DOF and a 0.25 m mesh on the longest interior allowed (100 spans) for
-~1e5; the paper case (Table I, one-span interior, 1444 DOF) is named ``paper-linear``. Times are
-per-step compute times from the Rust loop (no Python in it), over at least 1e4 steps after
-warm-up. The comparison with a scipy and a dense baseline is the lab's (tools/step_time_study.py).
+~1e5. ``table-i-1444`` is the seed paper's own model (Table I, one-span interior, 1444 DOF),
+``default-2724`` the ``paper-linear`` preset as shipped (one span with long absorbing layers) and
+``three-spans-3044`` the preset's earlier default (three spans, Table I's ends). Times are per-step
+compute times from the Rust loop (no Python in it), over at least 1e4 steps after warm-up. The
+comparison with a scipy and a dense baseline is the lab's (tools/step_time_study.py).
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _core
-from ..scenario import Scenario
+from ..scenario import TABLE_I_ENDS, Scenario
 
 
 @dataclass(frozen=True)
@@ -22,13 +25,15 @@ class Case:
     name: str
     interior_length: float  #: m
     element_length: float  #: m
+    table_i_ends: bool = True  #: Table I's domain ends (`TABLE_I_ENDS`); False: the preset's own
 
 
 #: (case, steps)
 FULL = [
     (Case("coarse-500", 60.0, 0.9), 10_000),
-    (Case("paper-linear", 60.0, 0.3), 10_000),
-    (Case("default-3044", 180.0, 0.3), 10_000),
+    (Case("table-i-1444", 60.0, 0.3), 10_000),
+    (Case("default-2724", 60.0, 0.3, table_i_ends=False), 10_000),
+    (Case("three-spans-3044", 180.0, 0.3), 10_000),
     (Case("interior-402m", 402.0, 0.3), 10_000),
     (Case("interior-702m", 702.0, 0.3), 10_000),
     (Case("interior-2202m", 2202.0, 0.3), 10_000),
@@ -36,7 +41,8 @@ FULL = [
 ]
 QUICK = [
     (Case("coarse-500", 60.0, 0.9), 2_000),
-    (Case("paper-linear", 60.0, 0.3), 2_000),
+    (Case("table-i-1444", 60.0, 0.3), 2_000),
+    (Case("default-2724", 60.0, 0.3, table_i_ends=False), 2_000),
     (Case("interior-702m", 702.0, 0.3), 1_000),
 ]
 WARM_UP = 200
@@ -46,6 +52,7 @@ def scenario(case: Case, steps: int) -> Scenario:
     dt = 0.0025
     return Scenario.builtin("paper-linear").with_overrides(
         {
+            **(TABLE_I_ENDS if case.table_i_ends else {}),
             "moving_frame.interior_length": case.interior_length,
             "mesh.target_element_length": case.element_length,
             "integrator.duration": (steps + WARM_UP) * dt,

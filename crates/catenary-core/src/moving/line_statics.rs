@@ -37,6 +37,23 @@ pub struct LineStatics {
 }
 
 impl LineStatics {
+    /// The section the statics of `catenary` are solved on (a resting-frame static problem, the
+    /// largest transient of building a moving model: `memory.rs`): its `line` as a whole, or
+    /// `SECTION_SPANS` periods of a repeated line or of identical spans.
+    pub fn section(catenary: &Catenary) -> Catenary {
+        let mut section = catenary.clone();
+        match section.line.as_mut() {
+            Some(line) if line.repeat => {
+                let pattern = std::mem::take(&mut line.spans);
+                line.repeat = false;
+                line.spans = (0..SECTION_SPANS).flat_map(|_| pattern.iter().cloned()).collect();
+            }
+            Some(_) => {}
+            None => section.spans = Some(SECTION_SPANS),
+        }
+        section
+    }
+
     /// The statics of `catenary`: its `line` as a whole, or one period of its identical spans.
     pub fn solve(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
         match &catenary.line {
@@ -44,8 +61,7 @@ impl LineStatics {
             Some(_) => return Self::whole_line(catenary, target_element_length, gravity),
             None => {}
         }
-        let mut section = catenary.clone();
-        section.spans = Some(SECTION_SPANS);
+        let section = Self::section(catenary);
         let l = section.span_length;
         let mesh = crate::resting::RestingModel::section_mesh(&section, target_element_length);
         let (structure, _, solution) = static_line(&section, mesh, gravity)?;
@@ -82,11 +98,8 @@ impl LineStatics {
 
     /// A repeated line: its central copy of five, periodic to round-off like the repeated span.
     fn repeated_line(catenary: &Catenary, target_element_length: f64, gravity: bool) -> Result<Self, ModelError> {
-        let mut section = catenary.clone();
-        let line = section.line.as_mut().expect("a line");
-        let pattern = std::mem::take(&mut line.spans);
-        line.repeat = false;
-        line.spans = (0..SECTION_SPANS).flat_map(|_| pattern.iter().cloned()).collect();
+        let section = Self::section(catenary);
+        let pattern = &catenary.line.as_ref().expect("a line").spans;
         let period = catenary.length();
         let mesh = crate::resting::RestingModel::section_mesh(&section, target_element_length);
         let (structure, _, solution) = static_line(&section, mesh, gravity)?;

@@ -84,6 +84,23 @@ pub struct MovingFrameSpec {
     pub end_condition: EndCondition,
 }
 
+/// The keys of the domain ends: every `[moving_frame]` key but the interior's length. Removed (an
+/// empty override), each takes its default, and together the defaults are the seed paper's Table I
+/// ends: a 24 m sponge pair on the interior's elements, supports to the ends, clamped. The paper
+/// presets set long absorbing layers instead (docs/moving-frame.md, "Domain ends").
+pub const END_KEYS: [&str; 10] = [
+    "moving_frame.sponge_length",
+    "moving_frame.sponge_element_length",
+    "moving_frame.bare_length",
+    "moving_frame.fade_length",
+    "moving_frame.trailing_sponge_damping",
+    "moving_frame.trailing_sponge_exponent",
+    "moving_frame.leading_sponge_damping",
+    "moving_frame.leading_sponge_exponent",
+    "moving_frame.sponge_variant",
+    "moving_frame.end_condition",
+];
+
 fn default_sponge_length() -> f64 {
     24.0
 }

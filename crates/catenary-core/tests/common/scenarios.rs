@@ -76,3 +76,11 @@ pub fn assert_frames_carry_stitch_wires(what: &str, resting: &[f64], moving: &[f
     assert!(frames < 0.02, "{:.2} % RMS", 100.0 * frames);
     assert!(stitch > 5.0 * frames, "the stitch wires must matter: {stitch} against {frames}");
 }
+
+/// `overrides` after the keys that put a moving-frame preset on the seed paper's Table I domain
+/// ends (`moving_frame::END_KEYS`, each removed: its default).
+pub fn on_table_i_ends<'a>(overrides: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    let mut o: Vec<(&str, &str)> = catenary_core::scenario::moving_frame::END_KEYS.iter().map(|k| (*k, "")).collect();
+    o.extend_from_slice(overrides);
+    o
+}
