@@ -141,8 +141,11 @@ def test_the_hil_latency_findings_quote_the_generated_table():
     # Latencies in us are percentiles of the table.
     for value in re.findall(r"(\d+) (?:to \d+ )?us", findings) + re.findall(r"to (\d+) us", findings):
         assert value in numbers, value
-    overruns = [int(rows[("10 kHz", k)][3]) / int(rows[("10 kHz", k)][2]) for k in ("busy-poll (-1)", "sleep (950000)")]
-    assert "about 0.45 % of the periods overrun" in findings and all(abs(100 * o - 0.45) < 0.05 for o in overruns)
+    overruns = sorted(100 * int(rows[("10 kHz", k)][3]) / int(rows[("10 kHz", k)][2]) for k in ("busy-poll (-1)", "sleep (950000)"))
+    assert f"{overruns[0]:.2f} to {overruns[1]:.2f} % of the periods overrun" in findings
+    five = 100 * int(rows[("5 kHz", "busy-poll (-1)")][3]) / int(rows[("5 kHz", "busy-poll (-1)")][2])
+    readme = (ROOT / "README.md").read_text()
+    assert f"5 and 10 kHz on all but {five:.2f} % and {overruns[0]:.2f} to {overruns[1]:.2f} % of the periods" in readme
 
 
 def test_pages_cite_only_files_in_the_repository():
