@@ -33,8 +33,10 @@ $(VENV)/.dependencies: requirements.lock | $(VPYTHON)
 	touch $@
 
 # The package itself, editable: Python changes need no rebuild; maturin builds the extension.
+# Its build backend calls the `maturin` command by name: the venv's bin must be on PATH (pip adds
+# it only with build isolation).
 $(VENV)/.built: $(VENV)/.dependencies $(RUST_SOURCES)
-	$(PIP) install --quiet --no-build-isolation --no-deps -e .
+	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(PIP) install --quiet --no-build-isolation --no-deps -e .
 	touch $@
 
 demo: install
