@@ -226,6 +226,8 @@ def test_the_domain_ends_section_quotes_its_study():
     bare = accuracy[("clamped, coarse 120 m layers, outer 40 m bare", 60)]
     assert f"give {bare[0]:.2f} % (linear) and {bare[1]:.2f} % (slack) at 1444 DOF and {bare[2]:.2f}x" in section
     assert f"chatter in those layers: {bare[4]:.0f}\nswitches per second" in section and f"step {bare[3]:.2f}x" in section
+    # The chattering paragraph of "Stability" quotes the same row.
+    assert f"On 1.5 m elements the same layers switch {bare[4]:.0f} times per second" in text
     before = accuracy[("clamped, Table I's 24 m pair", 180)]
     assert f"against {before[4]:.0f} with three spans" in section
     preset = accuracy[("clamped, 120 m layers of 0.5 m, outer 40 m bare (the preset)", 60)]

@@ -26,7 +26,8 @@ def compare(kind: str):
 
 def test_linear_moving_frame_tracks_the_resting_reference_without_delay():
     a, _ = compare("linear")
-    # Issue targets: RMS difference <= 5 % of the reference RMS, lag <= 1 step (12 s run: 0.85 %, 0).
+    # Issue targets: RMS difference <= 5 % of the reference RMS, lag <= 1 step (12 s run: 0.64 %, 0;
+    # docs/moving-frame.md).
     assert a.relative_rms_difference <= 0.05, a
     assert abs(a.lag_samples) <= 1, a
 
@@ -57,7 +58,8 @@ def test_nonlinear_runs_60_s_at_paper_step_and_damping_without_chattering():
     assert r.complete and np.all(np.isfinite(r.contact_point_displacement))
     passages = 6 * 60  # droppers passing the pantograph: 6 per span, 60 spans
     a = s["active_set"]
-    # Measured: 34 switches/s and 0.97 reversals per dropper passage (resting frame: 52/s, 1.2).
+    # Measured: 35 switches/s and 0.68 reversals per dropper passage (resting frame: 52/s, 1.2); on
+    # 1.5 m layer elements the preset's droppers chattered, 11 reversals per passage.
     assert a["dropper_switch_reversals"] / passages < 2.0, a
     assert a["dropper_switches"] / 60.0 < 100.0, a
     assert a["unsettled_steps"] == 0, a
