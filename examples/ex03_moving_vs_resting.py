@@ -36,10 +36,12 @@ def reference(kind: str, refined: bool = False) -> crt.Result:
     return crt.simulate(crt.Scenario.builtin(f"paper-{kind}-resting").with_overrides(overrides))
 
 
-#: The runs of the table: (ends, interior m, overrides of the preset). The preset's own first.
+#: The runs of the table: (key of the returned figures, ends, interior m, overrides of the preset).
+#: The preset's own first.
 DEFAULT = "the preset's: 120 m layers of 0.5 m, outer 40 m bare"
-RUNS = [(DEFAULT, 60.0, {})] + [("Table I's: 24 m pair", interior, {**crt.TABLE_I_ENDS, "moving_frame.interior_length": interior})
-                                for interior in (60.0, 120.0, 180.0)]
+RUNS = [("default", DEFAULT, 60.0, {})] + [
+    (f"table_i_{interior:g}m", "Table I's: 24 m pair", interior, {**crt.TABLE_I_ENDS, "moving_frame.interior_length": interior})
+    for interior in (60.0, 120.0, 180.0)]
 
 
 def moving(kind: str, overrides: dict) -> crt.Result:
@@ -68,12 +70,11 @@ def main(quick: bool = False, figure_dir: Path = FIGURES, write: bool = False) -
             fine = reference(kind, refined=True)
             conv = agreement(ref.time, fine.contact_point_displacement, ref.contact_point_displacement, WINDOW)
             figures[f"{kind}_reference_change_on_refinement"] = conv.relative_rms_difference
-        for ends, interior, overrides in runs:
+        for key, ends, interior, overrides in runs:
             mov = moving(kind, overrides)
             a = agreement(ref.time, ref.contact_point_displacement, mov.contact_point_displacement, WINDOW)
             s = mov.summary()
             rows.append((kind, ends, interior, s["dof"], a, s["active_set"]))
-            key = "default" if ends == DEFAULT else f"table_i_{interior:g}m"
             figures[f"{kind}_{key}"] = a.relative_rms_difference
             results[kind][key] = mov
             if fine is not None:

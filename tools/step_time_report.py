@@ -10,14 +10,15 @@ import argparse
 import json
 from pathlib import Path
 
+from catenary_rt.bench import runner
 from catenary_rt.plots import save_step_time_plot
 
 #: The repository's docs (this script is the lab's, not installed).
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks"
 
 
-#: Cases whose mesh is not uniform (runner.FULL's preset case).
-NOT_UNIFORM = {"default-2724"}
+#: Cases whose mesh is not uniform: the preset's own ends (runner.Case.table_i_ends False).
+NOT_UNIFORM = {case.name for case, _ in runner.FULL + runner.QUICK if not case.table_i_ends}
 
 
 def table(result: dict) -> str:

@@ -5,12 +5,12 @@
 use catenary_core::linalg::{BandedLu, BandedMatrix};
 use catenary_core::moving::MovingModel;
 use catenary_core::scenario::builtin;
-use catenary_core::scenario::moving_frame::END_KEYS;
+use catenary_core::scenario::moving_frame::table_i_end_overrides;
 use catenary_core::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn effective() -> BandedMatrix {
-    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    let mut o = table_i_end_overrides();
     o.push(("moving_frame.interior_length".to_string(), "180.0".to_string()));
     let s = Scenario::from_toml_with_overrides(builtin::text("paper-linear").expect("built-in"), &o).expect("valid");
     let m = MovingModel::build(&s).expect("model");

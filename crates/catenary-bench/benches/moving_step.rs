@@ -7,15 +7,15 @@
 
 use catenary_core::moving::{MovingSimulation, MovingSolver};
 use catenary_core::scenario::builtin;
-use catenary_core::scenario::moving_frame::END_KEYS;
+use catenary_core::scenario::moving_frame::table_i_end_overrides;
 use catenary_core::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 
-/// The preset with Table I's ends (`END_KEYS` removed) and `interior` m of interior, or as shipped.
+/// The preset with Table I's ends (`table_i_end_overrides`) and `interior` m of interior, or as shipped.
 fn scenario(name: &str, table_i_interior: Option<&str>) -> Scenario {
     let mut o = vec![("integrator.duration".to_string(), "1000.0".to_string())];
     if let Some(interior) = table_i_interior {
-        o.extend(END_KEYS.iter().map(|k| (k.to_string(), String::new())));
+        o.extend(table_i_end_overrides());
         o.push(("moving_frame.interior_length".to_string(), interior.to_string()));
     }
     Scenario::from_toml_with_overrides(builtin::text(name).expect("built-in"), &o).expect("valid")

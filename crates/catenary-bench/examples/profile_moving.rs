@@ -3,13 +3,13 @@
 //! Table I's domain ends (`END_KEYS` removed), the seed paper's model.
 use catenary_core::moving::MovingSimulation;
 use catenary_core::scenario::builtin;
-use catenary_core::scenario::moving_frame::END_KEYS;
+use catenary_core::scenario::moving_frame::table_i_end_overrides;
 use catenary_core::Scenario;
 
 fn main() {
     let interior = std::env::args().nth(1).unwrap_or_else(|| "60.0".to_string());
     let element = std::env::args().nth(3).unwrap_or_else(|| "0.3".to_string());
-    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    let mut o = table_i_end_overrides();
     o.extend([
         ("moving_frame.interior_length".to_string(), interior),
         ("mesh.target_element_length".to_string(), element),

@@ -5,14 +5,14 @@
 //! line.
 use catenary_core::moving::MovingSimulation;
 use catenary_core::scenario::builtin;
-use catenary_core::scenario::moving_frame::END_KEYS;
+use catenary_core::scenario::moving_frame::table_i_end_overrides;
 use catenary_core::Scenario;
 
 fn main() {
     let arg = |i: usize, default: &str| std::env::args().nth(i).unwrap_or_else(|| default.to_string());
     let (interior, element) = (arg(1, "60.0"), arg(2, "0.3"));
     let steps: usize = arg(3, "20000").parse().expect("steps");
-    let mut o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    let mut o = table_i_end_overrides();
     o.extend([
         ("moving_frame.interior_length".to_string(), interior.clone()),
         ("mesh.target_element_length".to_string(), element.clone()),

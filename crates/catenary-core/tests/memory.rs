@@ -43,7 +43,7 @@ fn scenario(name: &str, overrides: &[(&str, &str)]) -> Scenario {
 fn estimate_covers_the_measured_peak_within_one_and_a_half() {
     // The moving cases span both regimes: the statics section's transient (short or coarse-layered
     // domains, fine meshes) and the model itself (long domains).
-    let table_i = |extra: &[(&'static str, &'static str)]| common::scenarios::on_table_i_ends(extra);
+    use common::scenarios::on_table_i_ends as table_i;
     let cases: Vec<(&str, Vec<(&str, &str)>)> = vec![
         ("paper-linear", vec![]),
         ("paper-linear", vec![("mesh.target_element_length", "0.05")]),

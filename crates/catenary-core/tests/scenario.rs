@@ -131,7 +131,7 @@ fn the_end_keys_removed_give_table_i_ends() {
     expected.sort();
     assert_eq!(keys, expected);
     // Removed, they are the schema's defaults: Table I's 24 m pair, no coarse or bare part.
-    let o: Vec<(String, String)> = END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect();
+    let o = catenary_core::scenario::moving_frame::table_i_end_overrides();
     let t = Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap();
     let m = t.moving_frame.unwrap();
     assert_eq!((m.sponge_length, m.sponge_element_length, m.bare_length, m.fade_length), (24.0, None, 0.0, 6.0));

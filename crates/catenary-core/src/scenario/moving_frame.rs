@@ -101,6 +101,11 @@ pub const END_KEYS: [&str; 10] = [
     "moving_frame.end_condition",
 ];
 
+/// The overrides that put a moving-frame scenario on Table I's ends: each of `END_KEYS` removed.
+pub fn table_i_end_overrides() -> Vec<(String, String)> {
+    END_KEYS.iter().map(|k| (k.to_string(), String::new())).collect()
+}
+
 fn default_sponge_length() -> f64 {
     24.0
 }
