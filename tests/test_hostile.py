@@ -9,9 +9,13 @@ has reached a point, and runs are made far too long to end on their own before t
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import hmac
 import json
 import os
 import re
+import select
 import signal
 import socket
 import struct
@@ -41,16 +45,54 @@ def one_line_error(out, code=2):
     return out.stderr
 
 
-# --- A wire-protocol client written here from docs/hil-protocol.md (struct + zlib), independent of
-# --- the Rust encoder.
+# --- A wire-protocol client written here from docs/hil-protocol.md (struct + zlib + hmac),
+# --- independent of the Rust encoder.
 
-INPUT = struct.Struct("<IHHIIQdddI")  # magic, version, flags, sequence, reserved, time, force, head y, head v, reserved
-OUTPUT = struct.Struct("<IHHIIQQddddI")
+# magic, version, flags, sequence, reserved, rig nonce, server nonce, time, force, head y, head v, reserved
+INPUT = struct.Struct("<IHHIIQQQdddI")
+# magic, version, status, sequence, answered, rig nonce, server nonce, time, answered time, t, z, z', z'', reserved
+OUTPUT = struct.Struct("<IHHIIQQQQddddI")
+HELLO, RESET = 1 << 1, 1 << 0
+WELCOME, STOPPED, WATCHDOG = 1 << 5, 1 << 4, 1 << 0
 
 
-def input_frame(sequence: int, force: float, flags: int = 0) -> bytes:
-    body = INPUT.pack(0x4E495443, 1, flags, sequence, 0, 0, force, 0.0, 0.0, 0)
-    return body + struct.pack("<I", zlib.crc32(body))
+def tag(frame: bytes, key: bytes | None) -> bytes:
+    """The frame with its HMAC-SHA256 tag (left 16 bytes) when a key is set."""
+    return frame if key is None else frame + hmac.new(key, frame, hashlib.sha256).digest()[:16]
+
+
+def input_frame(sequence: int, force: float, flags: int = 0, rig_nonce: int = 1, server_nonce: int = 0,
+                key: bytes | None = None) -> bytes:
+    body = INPUT.pack(0x4E495443, 2, flags, sequence, 0, rig_nonce, server_nonce, 0, force, 0.0, 0.0, 0)
+    return tag(body + struct.pack("<I", zlib.crc32(body)), key)
+
+
+def output_frame(datagram: bytes, key: bytes | None = None) -> dict | None:
+    """The fields of an answer (None if it does not check out)."""
+    size = OUTPUT.size + 4
+    if key is not None:
+        frame, mac = datagram[:size], datagram[size:]
+        if not hmac.compare_digest(mac, hmac.new(key, frame, hashlib.sha256).digest()[:16]):
+            return None
+        datagram = frame
+    if len(datagram) != size or zlib.crc32(datagram[:-4]) != struct.unpack("<I", datagram[-4:])[0]:
+        return None
+    fields = OUTPUT.unpack(datagram[:-4])
+    return {"status": fields[2], "sequence": fields[3], "rig_nonce": fields[5], "server_nonce": fields[6], "height": fields[10]}
+
+
+def handshake(sock: socket.socket, address, rig_nonce: int, key: bytes | None = None) -> int:
+    """HELLO until the server's WELCOME echoes `rig_nonce`; returns the server's nonce."""
+    sock.settimeout(0.05)
+    for attempt in range(200):
+        sock.sendto(input_frame(attempt + 1, 0.0, HELLO, rig_nonce, 0, key), address)
+        try:
+            answer = output_frame(sock.recv(256), key)
+        except TimeoutError:
+            continue
+        if answer and answer["status"] & WELCOME and answer["rig_nonce"] == rig_nonce:
+            return answer["server_nonce"]
+    raise AssertionError("no WELCOME")
 
 
 def start_server(*args):
@@ -82,7 +124,7 @@ class Stranger(threading.Thread):
                 k = self.sent
                 force = 1e12 if k % 3 == 1 else 150.0
                 flags = 1 if k % 3 == 2 else 0
-                s.sendto(input_frame(3_000_000_000 + k, force, flags), self.address)
+                s.sendto(input_frame(3_000_000_000 + k, force, flags, 99, 12345), self.address)
                 self.sent += 1
                 try:
                     while s.recv(256):
@@ -147,6 +189,201 @@ def test_a_stranger_cannot_take_over_the_hil_session():
     assert sum(server["frames"]["rejected"].values()) == 0
 
 
+# --- Replay (protocol version 2's handshake) -----------------------------------------------------
+
+
+def status_of(datagram: bytes) -> int:
+    """An answer's status word (read in place: a tagged datagram is the frame, then its tag)."""
+    return struct.unpack_from("<H", datagram, 6)[0]
+
+
+class Relay(threading.Thread):
+    """The network between rig and server, as an attacker on it sees it: the rig connects to the
+    relay, the server sees the relay's second socket as the rig's address. It forwards both ways
+    and records every datagram; once `after` answers have passed it injects `to_server` frames as
+    if from the rig's address and `to_rig` frames as if from the server's (one each per answer).
+    `broken`: from then on 4 in 10 answers are dropped and replaced by captured ones, and two
+    captured input frames follow each of the rig's."""
+
+    def __init__(self, server_address, to_server=(), to_rig=(), after=200, broken=None):
+        super().__init__(daemon=True)
+        self.server_address = server_address
+        self.rig_side = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.rig_side.bind(("127.0.0.1", 0))
+        self.server_side = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.server_side.bind(("127.0.0.1", 0))
+        self.rig_address = None
+        self.from_rig, self.from_server = [], []
+        self.to_server, self.to_rig = list(to_server), list(to_rig)
+        self.after, self.broken = after, broken
+        self.answers = 0
+        self.injected = {"server": 0, "rig": 0}
+        self.stop = threading.Event()
+
+    def address(self, side) -> str:
+        return "127.0.0.1:%d" % side.getsockname()[1]
+
+    def run(self):
+        while not self.stop.is_set():
+            ready, _, _ = select.select([self.rig_side, self.server_side], [], [], 0.01)
+            for side in ready:
+                data, source = side.recvfrom(2048)
+                if side is self.rig_side:
+                    self.rig_address = source
+                    self.from_rig.append(data)
+                    self.server_side.sendto(data, self.server_address)
+                    if self.broken and self.answers >= self.after:
+                        for _ in range(2):
+                            self.inject("server", self.broken["inputs"][self.injected["server"] % len(self.broken["inputs"])])
+                    continue
+                self.from_server.append(data)
+                if self.rig_address is None:
+                    continue
+                if status_of(data) & WELCOME:
+                    self.rig_side.sendto(data, self.rig_address)
+                    continue
+                self.answers += 1
+                if self.broken and self.answers >= self.after and self.answers % 10 < 4:
+                    self.inject("rig", self.broken["answers"][self.injected["rig"] % len(self.broken["answers"])])
+                    continue
+                self.rig_side.sendto(data, self.rig_address)
+                if self.answers >= self.after:
+                    if self.to_server:
+                        self.inject("server", self.to_server.pop(0))
+                    if self.to_rig:
+                        self.inject("rig", self.to_rig.pop(0))
+
+    def inject(self, where, data):
+        self.injected[where] += 1
+        if where == "server":
+            self.server_side.sendto(data, self.server_address)
+        else:
+            self.rig_side.sendto(data, self.rig_address)
+
+
+def relayed_session(key_file=None, peer=False, seconds=1.5, **relay):
+    """One closed-loop session through a relay; returns (rig exit, rig JSON, rig stderr, server
+    exit, server JSON, the relay)."""
+    keys = ["--key-file", str(key_file)] if key_file else []
+    probe = Relay(("127.0.0.1", 9))  # only to reserve the relay's server-side port before the server starts
+    extra = ["--peer", probe.address(probe.server_side)] if peer else []
+    server, address = start_server("paper-linear", "--rate", "1000", "--duration", "60", *keys, *extra)
+    try:
+        r = Relay(address, **relay)
+        r.server_side.close()
+        r.server_side = probe.server_side
+        probe.rig_side.close()
+        r.start()
+        rig = subprocess.run(
+            ["catenary-rt", "rig", "--connect", r.address(r.rig_side), "--rate", "1000", "--duration", str(seconds),
+             "--settle", "0.5", "--json", *keys],
+            capture_output=True, text=True, timeout=120,
+        )
+        server.send_signal(signal.SIGINT)
+        out, err = server.communicate(timeout=60)
+        deadline = 200
+        while not any(status_of(d) & STOPPED for d in r.from_server[-3:]) and deadline:
+            threading.Event().wait(0.01)  # the server's last frame, flagged STOPPED, to the relay
+            deadline -= 1
+        r.stop.set()
+        r.join()
+    finally:
+        server.kill()
+    return rig.returncode, json.loads(rig.stdout), rig.stderr, server.returncode, json.loads(out), r
+
+
+@pytest.fixture(scope="module", params=["no key", "key"])
+def capture(request, tmp_path_factory):
+    """Session one, recorded on the wire: the rig's HELLOs and inputs, the server's WELCOMEs,
+    answers and its STOPPED notice."""
+    key_file = None
+    if request.param == "key":
+        key_file = tmp_path_factory.mktemp("key") / "rig.key"
+        key_file.write_text(os.urandom(32).hex() + "\n")
+        key_file.chmod(0o600)
+    rig_code, rig, _, server_code, server, r = relayed_session(key_file)
+    assert rig_code == 0 and server_code == 0 and rig["stopped_by"] == "duration"
+    inputs = [d for d in r.from_rig if not struct.unpack_from("<H", d, 6)[0] & HELLO]
+    hellos = [d for d in r.from_rig if struct.unpack_from("<H", d, 6)[0] & HELLO]
+    answers = [d for d in r.from_server if not status_of(d) & WELCOME]
+    assert hellos and len(inputs) > 1000 and status_of(answers[-1]) & STOPPED
+    return {"key_file": key_file, "hellos": hellos, "inputs": inputs, "answers": answers, "rig": rig}
+
+
+def test_captures_replayed_from_another_socket_never_take_a_new_session(capture):
+    """The first finding: one replayed authenticated frame locked a server without --peer to the
+    sender. Now every captured frame (HELLOs first) from a stranger's socket, before the rig."""
+    replayed = capture["hellos"] + capture["inputs"][:200]
+    stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    key_file = capture["key_file"]
+    keys = ["--key-file", str(key_file)] if key_file else []
+    server, address = start_server("paper-linear", "--rate", "1000", "--duration", "60", *keys)
+    try:
+        for data in replayed:
+            stranger.sendto(data, address)
+            threading.Event().wait(0.0005)
+        threading.Event().wait(0.05)
+        rig = subprocess.run(
+            ["catenary-rt", "rig", "--connect", "%s:%d" % address, "--rate", "1000", "--duration", "1.0",
+             "--settle", "0.5", "--json", *keys], capture_output=True, text=True, timeout=120,
+        )
+        server.send_signal(signal.SIGINT)
+        out, err = server.communicate(timeout=60)
+    finally:
+        server.kill()
+    stats, rig_stats = json.loads(out), json.loads(rig.stdout)
+    assert rig.returncode == 0 and server.returncode == 0, rig.stderr + err
+    assert rig_stats["stopped_by"] == "duration" and rig_stats["session_established"]
+    # Not one replayed input frame was used or locked the session: the rig's is the session.
+    assert stats["frames"]["rejected"]["wrong_session"] == 200, stats["frames"]
+    assert stats["peer"] != "127.0.0.1:%d" % stranger.getsockname()[1]
+    assert stats["frames"]["used"] + stats["frames"]["superseded"] <= rig_stats["periods"]
+    # The stranger was sent WELCOMEs for its replayed HELLOs (as any HELLO is) and nothing else.
+    stranger.setblocking(False)
+    got = []
+    with contextlib.suppress(BlockingIOError):
+        while True:
+            got.append(stranger.recv(256))
+    assert all(status_of(d) & WELCOME for d in got) and len(got) <= len(capture["hellos"])
+
+
+@pytest.mark.parametrize("peer", [False, True], ids=["first sender", "--peer"])
+def test_captures_replayed_as_the_peer_are_rejected_on_both_sides(capture, peer):
+    """The second finding: a replayed input frame with a high sequence number, spoofed to the rig's
+    address, locked the new rig out; a replayed STOPPED answer ended it at once, and both rigs
+    exited 0. Now 20 captured inputs (sequence numbers far ahead) go to the server as the rig's,
+    and 20 captured answers ending in the STOPPED notice go to the rig as the server's."""
+    old_answers = capture["answers"][-20:]
+    rig_code, rig, rig_err, server_code, server, r = relayed_session(
+        capture["key_file"], peer, to_server=capture["inputs"][-20:], to_rig=old_answers
+    )
+    assert r.injected == {"server": 20, "rig": 20}
+    assert rig_code == 0 and server_code == 0, rig_err
+    assert rig["stopped_by"] == "duration", "a replayed STOPPED ended the rig"
+    assert rig["answers_rejected"]["wrong_session"] == 20
+    f = server["frames"]
+    assert f["rejected"]["wrong_session"] == 20 and f["rejected_from_peer"] == 20
+    assert f["lost"] == 0, "a replayed sequence number moved the session's on"
+    assert rig["failure"] is None and server["failure"] is None
+    calm = capture["rig"]["contact_statistics"]["standard_deviation_N"]
+    assert rig["contact_statistics"]["standard_deviation_N"] == pytest.approx(calm, rel=0.03)
+
+
+def test_a_broken_session_is_a_failure_on_both_sides(capture):
+    """An attacker who replaces 4 in 10 answers with captured ones and sends two captured inputs
+    for each of the rig's: the rig never takes a captured answer, and both ends exit 1 naming
+    why instead of reporting the session's figures as a success."""
+    broken = {"inputs": capture["inputs"], "answers": capture["answers"][:-1]}
+    rig_code, rig, rig_err, server_code, server, r = relayed_session(capture["key_file"], broken=broken, after=100)
+    assert rig_code == 1 and server_code == 1
+    assert rig["failure"].startswith("answers_missing") and "the session failed" in rig_err
+    # The relay goes on injecting after the rig has stopped: the rig saw a part of them, every one
+    # rejected for its session (about 4 for each 6 it took).
+    rejected = rig["answers_rejected"]
+    assert sum(rejected.values()) == rejected["wrong_session"] > 0.5 * rig["answers_received"], rejected
+    assert "were rejected" in server["failure"] and server["frames"]["rejected"]["wrong_session"] == r.injected["server"]
+
+
 def test_serve_warns_on_a_wildcard_bind_and_ends_without_a_rig():
     out = cli("serve", "paper-linear", "--bind", "0.0.0.0:0", "--duration", "0.3", "--json")
     assert out.returncode == 0, out.stderr
@@ -158,8 +395,9 @@ def test_serve_warns_on_a_wildcard_bind_and_ends_without_a_rig():
 def test_the_duration_holds_after_a_divergence():
     server, address = start_server("paper-linear", "--rate", "1000", "--duration", "1.5", "--max-force", "1e9")
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        server_nonce = handshake(s, address, rig_nonce=7)
         for k in range(1, 60):
-            s.sendto(input_frame(k, 1e8), address)  # lifts the wire metres: a physical blow-up
+            s.sendto(input_frame(1000 + k, 1e8, 0, 7, server_nonce), address)  # lifts the wire metres: a physical blow-up
     out, err = server.communicate(timeout=60)
     stats = json.loads(out)
     assert server.returncode == 1, err  # a diverged session is a failed one

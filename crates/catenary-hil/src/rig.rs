@@ -19,7 +19,7 @@ use crate::auth::{Authenticator, TAG_SIZE};
 use crate::clock::{now_ns, sleep_until};
 use crate::histogram::{Histogram, Percentiles};
 use crate::protocol::{
-    sequence_distance, status, InputFrame, OutputFrame, Reject, INPUT_SIZE, OUTPUT_SIZE, REJECT_REASONS,
+    sequence_distance, status, InputFrame, OutputFrame, Reject, COMMAND_HELLO, INPUT_SIZE, OUTPUT_SIZE, REJECT_REASONS,
 };
 use crate::realtime::{apply, RealtimeOptions};
 use crate::HilError;
@@ -30,6 +30,19 @@ const MAX_PREDICTED_AGE_PERIODS: f64 = 3.0;
 
 /// Signals recorded per period (the fields of [`RigRecord`]).
 const RECORDED_SIGNALS: usize = 6;
+
+/// A rig session is a failed one (the rig exits non-zero, naming which) when, over the periods it
+/// recorded, more than this share had no new answer (lost, rejected or late answers: the actuator
+/// held a stale command) ...
+pub const MAX_SHARE_WITHOUT_ANSWER: f64 = 0.2;
+/// ... or more than this share of the answers carried WATCHDOG (the server did not hear the rig:
+/// the wire followed the safe ramp, not the rig's force) ...
+pub const MAX_SHARE_WATCHDOG: f64 = 0.05;
+/// ... or more than this share of the datagrams from the server's address were rejected (a replay,
+/// another session's frames, a wrong key) ...
+pub const MAX_SHARE_REJECTED: f64 = 0.1;
+/// ... judged once this many periods were recorded (fewer say nothing either way).
+pub const MIN_PERIODS_JUDGED: u64 = 50;
 
 /// Rig settings.
 #[derive(Clone, Debug)]
@@ -101,6 +114,11 @@ pub struct RigStatistics {
     pub answers_rejected: std::collections::BTreeMap<&'static str, u64>,
     /// Periods without a new answer (the actuator held its last command).
     pub periods_without_answer: u64,
+    /// Periods recorded (after the first answer).
+    pub recorded_periods: u64,
+    /// Periods spent on the handshake (HELLO until the server's WELCOME), and whether it completed.
+    pub handshake_periods: u64,
+    pub session_established: bool,
     pub answers_with_watchdog: u64,
     pub answers_diverged: u64,
     pub compensated: bool,
@@ -109,12 +127,64 @@ pub struct RigStatistics {
     /// "server_silent" (no answer for `answer_timeout_s`) or "no_server" (no answer within
     /// `connect_timeout_s` of the start).
     pub stopped_by: &'static str,
+    /// Why the session failed ([`RigStatistics::session_failure`]), if it did.
+    pub failure: Option<String>,
+}
+
+impl RigStatistics {
+    /// Why this session failed, if it did: no server, a silent server, or a session in which too
+    /// many answers were missing, WATCHDOG or rejected ([`MAX_SHARE_WITHOUT_ANSWER`],
+    /// [`MAX_SHARE_WATCHDOG`], [`MAX_SHARE_REJECTED`], from [`MIN_PERIODS_JUDGED`] periods).
+    pub fn session_failure(&self) -> Option<String> {
+        let rejected: u64 = self.answers_rejected.values().sum();
+        let share = |part: u64, whole: u64| if whole == 0 { 0.0 } else { part as f64 / whole as f64 };
+        let percent = |x: f64| format!("{:.1} %", 100.0 * x);
+        match self.stopped_by {
+            "no_server" => return Some("no_server".to_string()),
+            "server_silent" => return Some("server_silent".to_string()),
+            _ => {}
+        }
+        if self.recorded_periods < MIN_PERIODS_JUDGED {
+            return None;
+        }
+        let missing = share(self.periods_without_answer, self.recorded_periods);
+        let watchdog = share(self.answers_with_watchdog, self.answers_received);
+        let refused = share(rejected, rejected + self.answers_received);
+        if missing > MAX_SHARE_WITHOUT_ANSWER {
+            Some(format!(
+                "answers_missing: {} of {} periods had no new answer ({}, allowed {})",
+                self.periods_without_answer,
+                self.recorded_periods,
+                percent(missing),
+                percent(MAX_SHARE_WITHOUT_ANSWER)
+            ))
+        } else if watchdog > MAX_SHARE_WATCHDOG {
+            Some(format!(
+                "answers_watchdog: {} of {} answers carried WATCHDOG ({}, allowed {}): the server did not hear this rig",
+                self.answers_with_watchdog,
+                self.answers_received,
+                percent(watchdog),
+                percent(MAX_SHARE_WATCHDOG)
+            ))
+        } else if refused > MAX_SHARE_REJECTED {
+            Some(format!(
+                "answers_rejected: {rejected} of {} datagrams from the server's address were rejected ({}, allowed {})",
+                rejected + self.answers_received,
+                percent(refused),
+                percent(MAX_SHARE_REJECTED)
+            ))
+        } else {
+            None
+        }
+    }
 }
 
 pub struct Rig {
     config: RigConfig,
     socket: UdpSocket,
     model: PantographModel,
+    /// This session's nonce (fresh for each run).
+    rig_nonce: u64,
 }
 
 impl Rig {
@@ -157,12 +227,18 @@ impl Rig {
         let socket = UdpSocket::bind(local).map_err(|e| HilError::Io(format!("bind {local}: {e}")))?;
         socket.connect(config.connect).map_err(|e| HilError::Io(format!("connect {}: {e}", config.connect)))?;
         socket.set_nonblocking(true).map_err(|e| HilError::Io(e.to_string()))?;
-        Ok(Rig { config, socket, model })
+        let rig_nonce = crate::protocol::fresh_nonce()?;
+        Ok(Rig { config, socket, model, rig_nonce })
     }
 
     /// Runs the rig until `duration_s` after the first answer, or `stop`. Allocates nothing per
     /// period (the record is sized up front).
     pub fn run(&mut self, stop: &AtomicBool) -> (RigStatistics, RigRecord) {
+        // A second run is a new session: a fresh nonce (the old one, should the source fail,
+        // still differs from every other session's server nonce).
+        if let Ok(n) = crate::protocol::fresh_nonce() {
+            self.rig_nonce = n;
+        }
         let mut l = RigLoop::new(&self.config);
         let period_ns = (1e9 * l.dt).round() as u64;
         let mut deadline = now_ns() + period_ns;
@@ -189,14 +265,34 @@ impl Rig {
         l.stats.wake_latency = l.wake.percentiles();
         l.stats.round_trip = l.round_trip.percentiles();
         l.stats.answers_rejected = Reject::named_counts(&l.rejected);
+        l.stats.recorded_periods = l.record.time.len() as u64;
+        l.stats.session_established = l.server_nonce.is_some();
+        l.stats.failure = l.stats.session_failure();
         (l.stats, l.record)
     }
 
-    /// Takes every answer waiting; returns whether a new one came.
+    /// Takes every answer waiting; returns whether a new one came. A WELCOME echoing this rig's
+    /// nonce completes the handshake; every other frame must carry both of the session's nonces.
     fn receive(&self, l: &mut RigLoop, woke: u64) -> bool {
         let mut fresh = false;
         while let Ok(len) = self.socket.recv(&mut l.buffer) {
-            match self.config.auth.open(&l.buffer[..len], OUTPUT_SIZE).and_then(OutputFrame::decode) {
+            let f = match self.config.auth.open(&l.buffer[..len], OUTPUT_SIZE).and_then(OutputFrame::decode) {
+                Ok(f) if f.rig_nonce != self.rig_nonce => Err(Reject::WrongSession),
+                Ok(f) if f.status & status::WELCOME != 0 => {
+                    match l.server_nonce {
+                        None => {
+                            l.server_nonce = Some(f.server_nonce);
+                            l.stats.handshake_periods = l.stats.periods;
+                        }
+                        Some(n) if n != f.server_nonce => l.rejected[Reject::WrongSession.index()] += 1,
+                        Some(_) => {} // a WELCOME to a repeated HELLO
+                    }
+                    continue;
+                }
+                Ok(f) if l.server_nonce != Some(f.server_nonce) => Err(Reject::WrongSession),
+                other => other,
+            };
+            match f {
                 Ok(f) => {
                     if l.newest.is_some_and(|n| sequence_distance(f.sequence, n.sequence) <= 0) {
                         l.rejected[Reject::OutOfOrder.index()] += 1;
@@ -275,14 +371,21 @@ impl Rig {
         (force + noise, p.head_displacement())
     }
 
-    /// Sends this period's frame: the force and the head's position and velocity.
+    /// Sends this period's frame: a HELLO until the server's WELCOME, then the force and the head's
+    /// position and velocity.
     fn send(&self, l: &mut RigLoop, force: f64, head: f64) {
         l.sequence = l.sequence.wrapping_add(1);
         let head_velocity = l.state.as_ref().map_or(0.0, |p| p.head_velocity());
         let mut frame = [0u8; INPUT_SIZE];
+        let (flags, server_nonce, force, head, head_velocity) = match l.server_nonce {
+            Some(n) => (0, n, force, head, head_velocity),
+            None => (COMMAND_HELLO, 0, 0.0, 0.0, 0.0),
+        };
         InputFrame {
-            flags: 0,
+            flags,
             sequence: l.sequence,
+            rig_nonce: self.rig_nonce,
+            server_nonce,
             send_time_ns: now_ns(),
             contact_force: force,
             head_position: head,
@@ -309,6 +412,8 @@ struct RigLoop {
     wake: Histogram,
     round_trip: Histogram,
     state: Option<PantographState>,
+    /// The server's nonce, from its WELCOME.
+    server_nonce: Option<u64>,
     newest: Option<OutputFrame>,
     actuator: f64,
     sequence: u32,
@@ -344,6 +449,7 @@ impl RigLoop {
             wake: Histogram::new(),
             round_trip: Histogram::new(),
             state: None,
+            server_nonce: None,
             newest: None,
             actuator: 0.0,
             sequence: 0,

@@ -3,19 +3,22 @@
 //! command: the model's reset copies its initial state back) from another thread, and a
 //! stranger's frames from a second socket.
 
-use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
-use catenary_hil::protocol::{InputFrame, COMMAND_RESET, INPUT_SIZE};
+use catenary_hil::auth::Authenticator;
+use catenary_hil::protocol::COMMAND_RESET;
 use catenary_hil::server::{Server, ServerConfig};
 
 #[path = "../../catenary-core/tests/support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
+#[path = "support/rig_socket.rs"]
+mod rig_socket;
+use rig_socket::RigSocket;
 
 #[test]
 fn server_period_does_not_allocate() {
@@ -30,47 +33,28 @@ fn server_period_does_not_allocate() {
     let done = Arc::new(AtomicBool::new(false));
     let client_done = Arc::clone(&done);
     let client = std::thread::spawn(move || {
-        let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
-        socket.connect(address).unwrap();
-        socket.set_nonblocking(true).unwrap();
-        // A stranger on another socket: valid frames the session must drop (counted as foreign).
-        let stranger = UdpSocket::bind("127.0.0.1:0").unwrap();
-        stranger.connect(address).unwrap();
+        let mut rig = RigSocket::new(address, Authenticator::none(), 0xa110c);
+        rig.connect();
+        // A stranger on another socket: valid frames of its own session the server must drop
+        // (counted as foreign).
+        let mut stranger = RigSocket::new(address, Authenticator::none(), 0x0bad);
+        stranger.server_nonce = rig.server_nonce;
         let mut sequence = 0u32;
-        let mut buf = [0u8; 256];
         while !client_done.load(Ordering::Relaxed) {
             sequence += 1;
             // A strong force (droppers slacken: refactorisations) and now and then a bad frame,
             // and a pause long enough for the watchdog.
-            let mut b = [0u8; INPUT_SIZE];
             let force = 400.0 * (sequence as f64 * 0.01).sin().abs();
-            InputFrame {
-                flags: if sequence % 97 == 0 { COMMAND_RESET } else { 0 },
-                sequence,
-                send_time_ns: 0,
-                contact_force: force,
-                head_position: 0.0,
-                head_velocity: 0.0,
-            }
-            .encode(&mut b);
+            let mut b = rig.raw(sequence, force, if sequence % 97 == 0 { COMMAND_RESET } else { 0 });
             if sequence % 7 == 0 {
-                b[20] ^= 1;
+                b[36] ^= 1;
             }
-            let _ = socket.send(&b);
+            rig.send(&b);
             if sequence > 10 && sequence % 3 == 0 {
-                let mut foreign = [0u8; INPUT_SIZE];
-                InputFrame {
-                    flags: 1,
-                    sequence: sequence + 1_000_000,
-                    send_time_ns: 0,
-                    contact_force: 1e5,
-                    head_position: 0.0,
-                    head_velocity: 0.0,
-                }
-                .encode(&mut foreign);
-                let _ = stranger.send(&foreign);
+                stranger.send(&stranger.raw(sequence + 1_000_000, 1e5, COMMAND_RESET));
+                stranger.hello();
             }
-            while socket.recv(&mut buf).is_ok() {}
+            rig.read();
             let pause = if sequence % 500 == 0 { 40 } else { 1 };
             std::thread::sleep(Duration::from_millis(pause));
         }

@@ -3,14 +3,14 @@
 //! a diverging model is reported, answers its static state and recovers on a reset command. Behaviour and counters only: no
 //! latency bound is asserted (shared CI machine).
 
-use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
-use catenary_hil::protocol::{status, InputFrame, OutputFrame, COMMAND_RESET, INPUT_SIZE};
+use catenary_hil::auth::Authenticator;
+use catenary_hil::protocol::{status, COMMAND_RESET, INPUT_SIZE};
 use catenary_hil::server::{Server, ServerConfig};
 
 fn scenario() -> Scenario {
@@ -18,29 +18,21 @@ fn scenario() -> Scenario {
     Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap()
 }
 
+#[path = "support/rig_socket.rs"]
+mod rig_socket;
+use rig_socket::RigSocket;
+
 struct Client {
-    socket: UdpSocket,
-    sequence: u32,
-    seen: Vec<OutputFrame>,
+    rig: RigSocket,
 }
 
 impl Client {
     fn frame(&mut self, force: f64, flags: u16) -> [u8; INPUT_SIZE] {
-        self.sequence += 1;
-        let mut b = [0u8; INPUT_SIZE];
-        InputFrame {
-            flags,
-            sequence: self.sequence,
-            send_time_ns: 0,
-            contact_force: force,
-            head_position: 0.0,
-            head_velocity: 0.0,
-        }
-        .encode(&mut b);
-        b
+        self.rig.sequence += 1;
+        self.rig.raw(self.rig.sequence, force, flags)
     }
     fn send(&self, bytes: &[u8]) {
-        self.socket.send(bytes).unwrap();
+        self.rig.send(bytes);
     }
     /// Valid frames every millisecond for `ms`, reading answers.
     fn stream(&mut self, ms: u64, force: f64) {
@@ -52,12 +44,7 @@ impl Client {
         }
     }
     fn drain(&mut self) {
-        let mut buf = [0u8; 256];
-        while let Ok(n) = self.socket.recv(&mut buf) {
-            if let Ok(f) = OutputFrame::decode(&buf[..n]) {
-                self.seen.push(f);
-            }
-        }
+        self.rig.read();
     }
 }
 
@@ -77,15 +64,13 @@ fn every_fault_is_counted_and_none_is_fatal() {
     let server_stop = Arc::clone(&stop);
     let handle = std::thread::spawn(move || server.run(&server_stop));
 
-    let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
-    socket.connect(address).unwrap();
-    socket.set_nonblocking(true).unwrap();
-    let mut c = Client { socket, sequence: 0, seen: Vec::new() };
+    let mut c = Client { rig: RigSocket::new(address, Authenticator::none(), 0x5eed) };
+    c.rig.connect();
     c.stream(300, 100.0);
     // Each defect three times.
     let good = c.frame(100.0, 0);
     for _ in 0..3 {
-        c.send(&good[..40]); // truncated
+        c.send(&good[..60]); // truncated
         let mut long = good.to_vec();
         long.extend_from_slice(&[0; 8]);
         c.send(&long); // oversized
@@ -93,10 +78,10 @@ fn every_fault_is_counted_and_none_is_fatal() {
         b[0] = b'X';
         c.send(&b); // wrong magic
         let mut b = good;
-        b[4] = 2;
-        c.send(&b); // wrong version
+        b[4] = 1;
+        c.send(&b); // wrong version (1: no longer spoken)
         let mut b = good;
-        b[25] ^= 0x10;
+        b[41] ^= 0x10;
         c.send(&b); // bad CRC
         let nan = c.frame(f64::NAN, 0);
         c.send(&nan); // NaN force
@@ -107,28 +92,26 @@ fn every_fault_is_counted_and_none_is_fatal() {
     for _ in 0..3 {
         c.send(&good); // duplicate
     }
-    let mut old = [0u8; INPUT_SIZE];
-    InputFrame { flags: 0, sequence: 5, send_time_ns: 0, contact_force: 100.0, head_position: 0.0, head_velocity: 0.0 }
-        .encode(&mut old);
+    let old = c.rig.raw(5, 100.0, 0);
     for _ in 0..3 {
         c.send(&old); // out of order
     }
-    c.sequence += 4; // four lost frames
+    c.rig.sequence += 4; // four lost frames
     c.stream(200, 100.0);
     // Silence: the watchdog engages after 50 periods and the force ramps to zero.
     std::thread::sleep(Duration::from_millis(300));
     c.drain();
-    let watchdog_seen = c.seen.iter().any(|f| f.status & status::WATCHDOG != 0);
+    let watchdog_seen = c.rig.seen.iter().any(|f| f.status & status::WATCHDOG != 0);
     c.stream(200, 100.0);
-    let recovered = c.seen.last().is_some_and(|f| f.status & status::WATCHDOG == 0);
+    let recovered = c.rig.seen.last().is_some_and(|f| f.status & status::WATCHDOG == 0);
     // A force that blows the model up: reported, and the loop keeps answering.
     c.stream(50, 1e30);
-    let diverged_seen = c.seen.iter().any(|f| f.status & status::DIVERGED != 0);
-    let answers_while_diverged = c.seen.iter().filter(|f| f.status & status::DIVERGED != 0).count();
+    let diverged_seen = c.rig.seen.iter().any(|f| f.status & status::DIVERGED != 0);
+    let answers_while_diverged = c.rig.seen.iter().filter(|f| f.status & status::DIVERGED != 0).count();
     let reset = c.frame(100.0, COMMAND_RESET);
     c.send(&reset);
     c.stream(200, 100.0);
-    let healthy_again = c.seen.last().is_some_and(|f| f.status & status::DIVERGED == 0);
+    let healthy_again = c.rig.seen.last().is_some_and(|f| f.status & status::DIVERGED == 0);
     c.stream(1500, 100.0); // until the server's duration is reached
                            // Never hang the suite: stop a server that has not reached its duration 3 s later.
     let deadline = Instant::now() + Duration::from_secs(3);

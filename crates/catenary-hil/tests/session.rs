@@ -11,9 +11,9 @@ use std::sync::atomic::AtomicBool;
 use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
 use catenary_hil::auth::{Authenticator, TAG_SIZE};
-use catenary_hil::protocol::{status, InputFrame, OutputFrame, Reject, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE};
+use catenary_hil::protocol::{status, OutputFrame, Reject, COMMAND_HELLO, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE};
 use catenary_hil::rig::{Rig, RigConfig};
-use catenary_hil::server::{Server, ServerConfig, ServerStatistics};
+use catenary_hil::server::{Server, ServerConfig, ServerStatistics, Session};
 
 const RATE: f64 = 2000.0;
 const PERIODS: usize = 600;
@@ -23,36 +23,21 @@ fn scenario() -> Scenario {
     Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap()
 }
 
-fn socket_to(address: SocketAddr) -> UdpSocket {
-    let s = UdpSocket::bind("127.0.0.1:0").unwrap();
-    s.connect(address).unwrap();
-    s.set_nonblocking(true).unwrap();
-    s
-}
+#[path = "support/rig_socket.rs"]
+mod rig_socket;
+use rig_socket::RigSocket;
 
-fn frame(sequence: u32, force: f64, flags: u16) -> [u8; INPUT_SIZE] {
-    let mut b = [0u8; INPUT_SIZE];
-    InputFrame { flags, sequence, send_time_ns: 0, contact_force: force, head_position: 0.0, head_velocity: 0.0 }
-        .encode(&mut b);
-    b
+/// The handshake driven period by period: HELLO, one server period, the WELCOME read.
+fn handshake(rig: &mut RigSocket, server: &mut Server, session: &mut Session) {
+    rig.hello();
+    server.period(session);
+    rig.read();
+    assert!(rig.server_nonce.is_some(), "no WELCOME");
 }
 
 /// The rig's force of period `k` (N): the static uplift with a slow oscillation.
 fn rig_force(k: usize) -> f64 {
     100.0 + 30.0 * (k as f64 * 0.02).sin()
-}
-
-/// Answers received by `socket` (heights, m) and how many datagrams arrived at all.
-fn answers(socket: &UdpSocket, auth: &Authenticator) -> (Vec<OutputFrame>, usize) {
-    let mut buf = [0u8; 256];
-    let (mut frames, mut datagrams) = (Vec::new(), 0);
-    while let Ok(n) = socket.recv(&mut buf) {
-        datagrams += 1;
-        if let Ok(f) = auth.open(&buf[..n], OUTPUT_SIZE).and_then(OutputFrame::decode) {
-            frames.push(f);
-        }
-    }
-    (frames, datagrams)
 }
 
 struct Outcome {
@@ -63,32 +48,36 @@ struct Outcome {
     rig: SocketAddr,
 }
 
-/// `PERIODS` periods with one rig frame each; with `attack`, a stranger sends valid frames of
-/// its own (newer sequence numbers, RESET, 1e12 N) before most periods.
+/// `PERIODS` periods with one rig frame each; with `attack`, a stranger that did the handshake
+/// itself sends valid frames of its own (newer sequence numbers, RESET, 1e12 N) before most periods.
 fn session(attack: bool) -> Outcome {
     let mut server = Server::new(ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE), &scenario()).unwrap();
     let address = server.local_addr();
-    let rig = socket_to(address);
-    let stranger = socket_to(address);
-    let none = Authenticator::none();
+    let mut rig = RigSocket::new(address, Authenticator::none(), 11);
+    let mut stranger = RigSocket::new(address, Authenticator::none(), 12);
     let mut session = server.start();
-    let (mut heights, mut stranger_datagrams, mut stranger_sent) = (Vec::new(), 0, 0);
+    handshake(&mut rig, &mut server, &mut session);
+    if attack {
+        handshake(&mut stranger, &mut server, &mut session);
+    }
+    let (mut heights, mut stranger_sent) = (Vec::new(), 0);
     for k in 0..PERIODS {
-        rig.send(&frame(k as u32 + 1, rig_force(k), 0)).unwrap();
+        let b = rig.next(rig_force(k), 0);
+        rig.send(&b);
         if attack && k > 5 && k % 4 != 0 {
             let flags = if k % 8 == 1 { COMMAND_RESET } else { 0 };
             let force = if k % 8 == 3 { 1e12 } else { 150.0 };
-            stranger.send(&frame(4_000_000_000 + k as u32, force, flags)).unwrap();
+            stranger.send(&stranger.raw(4_000_000_000 + k as u32, force, flags));
             stranger_sent += 1;
         }
         server.period(&mut session);
-        let (got, _) = answers(&rig, &none);
-        heights.extend(got.iter().map(|f| f.height));
-        stranger_datagrams += answers(&stranger, &none).1;
+        heights.extend(rig.read().iter().map(|f| f.height));
+        stranger.read();
     }
     let stats = server.finish(session);
-    stranger_datagrams += answers(&stranger, &none).1;
-    Outcome { stats, heights, stranger_datagrams, stranger_sent, rig: rig.local_addr().unwrap() }
+    stranger.read();
+    let stranger_datagrams = stranger.datagrams - attack as usize; // less its own WELCOME
+    Outcome { stats, heights, stranger_datagrams, stranger_sent, rig: rig.socket.local_addr().unwrap() }
 }
 
 #[test]
@@ -117,27 +106,32 @@ fn a_stranger_cannot_take_over_or_disturb_the_session() {
 
 #[test]
 fn a_named_peer_is_the_only_one_served_even_when_a_stranger_is_first() {
-    let rig = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE);
-    config.peer = Some(rig.local_addr().unwrap());
+    config.peer = Some(socket.local_addr().unwrap());
     let mut server = Server::new(config, &scenario()).unwrap();
     let address = server.local_addr();
-    rig.connect(address).unwrap();
-    rig.set_nonblocking(true).unwrap();
-    let stranger = socket_to(address);
+    let mut rig = RigSocket::from_socket(socket, address, Authenticator::none(), 21);
+    let mut stranger = RigSocket::new(address, Authenticator::none(), 22);
     let mut session = server.start();
     for k in 0..50u32 {
-        stranger.send(&frame(k + 1, 100.0, 0)).unwrap();
+        stranger.hello(); // never answered: not the named peer
+        if k == 9 {
+            handshake(&mut rig, &mut server, &mut session);
+            continue;
+        }
         if k >= 10 {
-            rig.send(&frame(k, 100.0, 0)).unwrap();
+            let b = rig.next(100.0, 0);
+            rig.send(&b);
         }
         server.period(&mut session);
     }
     let stats = server.finish(session);
     assert_eq!(stats.frames.foreign, 50);
     assert_eq!(stats.frames.used, 40);
-    assert_eq!(stats.peer, Some(rig.local_addr().unwrap().to_string()));
-    assert_eq!(answers(&stranger, &Authenticator::none()).1, 0);
+    assert_eq!(stats.peer, Some(rig.socket.local_addr().unwrap().to_string()));
+    stranger.read();
+    assert_eq!(stranger.datagrams, 0);
 }
 
 #[test]
@@ -145,34 +139,48 @@ fn reserved_bits_and_implausible_forces_are_rejected_by_reason() {
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE);
     config.max_contact_force_n = Some(500.0);
     let mut server = Server::new(config, &scenario()).unwrap();
-    let rig = socket_to(server.local_addr());
+    let mut rig = RigSocket::new(server.local_addr(), Authenticator::none(), 31);
     let mut session = server.start();
-    let mut sequence = 0u32;
-    let mut next = || {
-        sequence += 1;
-        sequence
-    };
+    handshake(&mut rig, &mut server, &mut session);
     for _ in 0..20 {
-        rig.send(&frame(next(), 100.0, 0)).unwrap();
+        let b = rig.next(100.0, 0);
+        rig.send(&b);
         server.period(&mut session);
     }
-    // A command bit this version does not define; reserved words set (CRC recomputed).
-    rig.send(&frame(next(), 100.0, 1 << 3)).unwrap();
-    for at in [12usize, 48] {
-        let mut b = frame(next(), 100.0, 0);
+    // A command bit this version does not define; reserved words set (CRC recomputed); a HELLO
+    // with another command, and one with a server nonce.
+    let undefined = rig.next(100.0, 1 << 3);
+    rig.send(&undefined);
+    for at in [12usize, 64] {
+        rig.sequence += 1;
+        let mut b = rig.raw(rig.sequence, 100.0, 0);
         b[at] = 1;
-        let crc = crc32(&b[..INPUT_SIZE - 4]);
-        b[INPUT_SIZE - 4..].copy_from_slice(&crc.to_le_bytes());
-        rig.send(&b).unwrap();
+        reseal(&mut b);
+        rig.send(&b);
     }
-    rig.send(&frame(next(), 501.0, 0)).unwrap();
-    rig.send(&frame(next(), -1e12, COMMAND_RESET)).unwrap();
+    let hello_reset = rig.next(0.0, COMMAND_HELLO | COMMAND_RESET);
+    rig.send(&hello_reset);
+    rig.sequence += 1;
+    let mut hello_nonce = rig.raw(rig.sequence, 0.0, COMMAND_HELLO);
+    hello_nonce[24] = 1;
+    reseal(&mut hello_nonce);
+    rig.send(&hello_nonce);
+    let too_strong = rig.next(501.0, 0);
+    rig.send(&too_strong);
+    let reset = rig.next(-1e12, COMMAND_RESET);
+    rig.send(&reset);
     server.period(&mut session);
     let stats = server.finish(session);
-    assert_eq!(stats.frames.rejected["reserved_bits"], 3, "{stats:?}");
+    assert_eq!(stats.frames.rejected["reserved_bits"], 5, "{stats:?}");
     assert_eq!(stats.frames.rejected["implausible_force"], 2, "{stats:?}");
     assert_eq!((stats.resets, stats.divergences), (0, 0), "a rejected frame's command is not honoured");
     assert_eq!(stats.max_contact_force_n, 500.0);
+}
+
+/// Rewrites the CRC of an altered frame.
+fn reseal(b: &mut [u8; INPUT_SIZE]) {
+    let crc = crc32(&b[..INPUT_SIZE - 4]);
+    b[INPUT_SIZE - 4..].copy_from_slice(&crc.to_le_bytes());
 }
 
 /// CRC-32 (IEEE, reflected), bit by bit: an implementation independent of the crate's.
@@ -212,45 +220,43 @@ fn with_a_key_only_tagged_frames_count_and_answers_carry_tags() {
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE);
     config.auth = auth.clone();
     let mut server = Server::new(config, &scenario()).unwrap();
-    let rig = socket_to(server.local_addr());
+    let mut rig = RigSocket::new(server.local_addr(), auth.clone(), 41);
     let mut session = server.start();
-    let tagged = |sequence: u32, with: &Authenticator| {
+    // A HELLO without a tag, or with another key's, is not answered.
+    let plain_hello = rig.raw(1, 0.0, COMMAND_HELLO);
+    rig.send(&plain_hello);
+    let mut other = RigSocket::new(server.local_addr(), wrong.clone(), 41);
+    other.hello();
+    server.period(&mut session);
+    assert!(rig.read().is_empty() && rig.server_nonce.is_none() && other.read().is_empty());
+    handshake(&mut rig, &mut server, &mut session);
+    let tagged = |rig: &RigSocket, sequence: u32, with: &Authenticator| {
         let mut b = [0u8; INPUT_SIZE + TAG_SIZE];
-        b[..INPUT_SIZE].copy_from_slice(&frame(sequence, 100.0, 0));
+        b[..INPUT_SIZE].copy_from_slice(&rig.raw(sequence, 100.0, 0));
         let n = with.seal(&mut b, INPUT_SIZE);
         b[..n].to_vec()
     };
     for k in 1..=30u32 {
-        rig.send(&frame(1000 + k, 100.0, 0)).unwrap(); // plain: unauthenticated
-        rig.send(&tagged(2000 + k, &wrong)).unwrap(); // another key: bad tag
-        let mut altered = tagged(k, &auth);
-        altered[30] ^= 4; // a valid tag over other bytes
-        rig.send(&altered).unwrap();
-        rig.send(&tagged(k, &auth)).unwrap();
+        rig.send(&rig.raw(1000 + k, 100.0, 0)); // plain: unauthenticated
+        rig.send(&tagged(&rig, 2000 + k, &wrong)); // another key: bad tag
+        let mut altered = tagged(&rig, 10 + k, &auth);
+        altered[44] ^= 4; // a valid tag over other bytes
+        rig.send(&altered);
+        rig.send(&tagged(&rig, 10 + k, &auth));
         server.period(&mut session);
     }
-    let (good, datagrams) = answers(&rig, &auth);
+    rig.read();
     let stats = server.finish(session);
+    rig.read();
     assert!(stats.authenticated);
     assert_eq!(stats.frames.used, 30, "{stats:?}");
-    assert_eq!(stats.frames.rejected["unauthenticated"], 30);
-    assert_eq!(stats.frames.rejected["bad_tag"], 60);
-    assert_eq!(good.len(), datagrams, "every answer carries a valid tag");
-    assert!(good.len() >= 25);
+    assert_eq!(stats.frames.rejected["unauthenticated"], 31);
+    assert_eq!(stats.frames.rejected["bad_tag"], 61);
+    assert_eq!(rig.seen.len() + 1, rig.datagrams, "every answer (and the WELCOME) carries a valid tag");
+    assert!(rig.seen.len() >= 25);
     // Without the key the answers do not decode.
     let mut plain_view = [0u8; OUTPUT_SIZE + TAG_SIZE];
-    let mut probe = OutputFrame {
-        status: 0,
-        sequence: 1,
-        answered_sequence: 1,
-        send_time_ns: 0,
-        answered_send_time_ns: 0,
-        simulated_time: 0.0,
-        height: 0.0,
-        velocity: 0.0,
-        acceleration: 0.0,
-    };
-    probe.sequence = 2;
+    let probe = OutputFrame { sequence: 2, ..rig.seen[0] };
     let mut bytes = [0u8; OUTPUT_SIZE];
     probe.encode(&mut bytes);
     plain_view[..OUTPUT_SIZE].copy_from_slice(&bytes);
@@ -270,14 +276,19 @@ fn the_duration_holds_without_any_rig_and_the_rig_is_told_of_the_stop() {
     assert_eq!((stats.model_steps, stats.frames.received), (0, 0));
 
     let mut server = Server::new(ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE), &scenario()).unwrap();
-    let rig = socket_to(server.local_addr());
+    let mut rig = RigSocket::new(server.local_addr(), Authenticator::none(), 51);
     let mut session = server.start();
-    for k in 1..=5u32 {
-        rig.send(&frame(k, 100.0, 0)).unwrap();
+    handshake(&mut rig, &mut server, &mut session);
+    for _ in 1..=5u32 {
+        let b = rig.next(100.0, 0);
+        rig.send(&b);
         server.period(&mut session);
     }
     let _ = server.finish(session);
-    let (got, _) = answers(&rig, &Authenticator::none());
+    let got = {
+        rig.read();
+        rig.seen.clone()
+    };
     let last = got.last().expect("answers");
     assert_ne!(last.status & status::STOPPED, 0, "the last frame says the server stopped");
     assert!(got[..got.len() - 1].iter().all(|f| f.status & status::STOPPED == 0));

@@ -110,8 +110,8 @@ def serve(
             typer.echo(f"  divergence       {stats['divergence']}")
     if stats["log_error"]:
         _fail(f"the log is incomplete: {stats['log_error']}", EXIT_DIVERGED)
-    if stats["divergences"]:
-        _fail(f"the model diverged {stats['divergences']} time(s); first: {stats['divergence']}", EXIT_DIVERGED)
+    if stats["failure"]:
+        _fail(stats["failure"], EXIT_DIVERGED)
 
 
 #: Why the rig stopped -> (exit code, message) for the ways that are failures.
@@ -174,7 +174,8 @@ def rig(
         _print_rig_or_server("rig", summary)
         r = summary["round_trip"]
         typer.echo(f"  round trip       p50 {r['p50_us']:.0f} us, p99 {r['p99_us']:.0f} us, max {r['max_us']:.0f} us")
-        typer.echo(f"  answers          {summary['answers_received']}, periods without one {summary['periods_without_answer']}")
+        typer.echo(f"  answers          {summary['answers_received']}, periods without one {summary['periods_without_answer']}, "
+                   f"with WATCHDOG {summary['answers_with_watchdog']}, rejected {sum(summary['answers_rejected'].values())}")
         cs = summary["contact_statistics"]
         if "unavailable" in cs:
             typer.echo(f"  contact force    {cs['unavailable']}")
@@ -186,5 +187,9 @@ def rig(
     failure = _RIG_FAILURES.get(summary["stopped_by"])
     if failure:
         _fail(failure.format(connect=connect, timeout=connect_timeout, answer_timeout=answer_timeout), EXIT_DIVERGED)
+    if summary["failure"]:
+        # A session that ran to its end but was not the rig's (docs/hil-protocol.md, "When a session fails").
+        _fail(f"the session failed, {summary['failure']}; the record is kept, but its figures are not the rig's",
+              EXIT_DIVERGED)
 
 

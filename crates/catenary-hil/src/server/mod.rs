@@ -3,10 +3,11 @@
 //! with the contact-wire motion.
 //!
 //! The loop is driven by absolute deadlines (no drift), allocates nothing and runs no Python.
-//! The session (docs/hil-protocol.md, "Session and threat model") locks to one peer: the one
-//! named in the configuration, or the source of the first valid frame. Frames from any other
-//! source are counted as foreign and never answered, so neither their forces nor their commands
-//! reach the model. Every fault is counted and none is fatal: bad frames are rejected by reason,
+//! The session (docs/hil-protocol.md, "Session and threat model") starts with a handshake (the
+//! rig's HELLO, the server's WELCOME with a fresh nonce) and locks to one peer: the one named in
+//! the configuration, or the source of the first valid frame that carries this session's nonce.
+//! Frames from any other source are counted as foreign and never answered, so neither their
+//! forces nor their commands reach the model; frames of another session are rejected. Every fault is counted and none is fatal: bad frames are rejected by reason,
 //! sequence gaps count as lost, frames whose one-way delay exceeds the smallest seen by more than
 //! `late_periods` periods count as late (and are still used if newest), a missing input stream
 //! engages the watchdog, a diverged model answers its static state, flagged, until a RESET or
@@ -35,7 +36,11 @@ mod statistics;
 
 use config::bind_warnings;
 pub use config::{ServerConfig, DEFAULT_FORCE_BOUND_FACTOR, MIN_DEFAULT_FORCE_BOUND_N};
-pub use statistics::{FrameCounts, ServerStatistics};
+pub use statistics::{FrameCounts, ServerStatistics, MAX_PEER_REJECTED_SHARE, MIN_PEER_DATAGRAMS_JUDGED};
+
+/// Most HELLOs answered in one period before the lock: a flood of them costs a bounded number of
+/// sends per period; an unanswered rig repeats its HELLO next period.
+pub const MAX_WELCOMES_PER_PERIOD: u32 = 8;
 
 /// The scenario the server runs: the moving frame at the loop's period, driven by the rig's force.
 /// A single `[pantograph]` in the scenario is the rig's: it is removed and its uplift becomes the
@@ -73,6 +78,8 @@ pub struct Server {
     max_force: f64,
     log: Option<LogWriter>,
     warnings: Vec<String>,
+    /// The session's nonce (fresh for each server: a capture of another session never matches).
+    server_nonce: u64,
 }
 
 impl Server {
@@ -94,7 +101,8 @@ impl Server {
         let socket = UdpSocket::bind(config.bind).map_err(|e| HilError::Io(format!("bind {}: {e}", config.bind)))?;
         socket.set_nonblocking(true).map_err(|e| HilError::Io(e.to_string()))?;
         let warnings = bind_warnings(&config);
-        Ok(Server { sim, socket, max_force, log, warnings, config })
+        let server_nonce = crate::protocol::fresh_nonce()?;
+        Ok(Server { sim, socket, max_force, log, warnings, config, server_nonce })
     }
 
     pub fn local_addr(&self) -> SocketAddr {
@@ -117,6 +125,7 @@ impl Server {
 
     /// Everything the loop keeps between periods, allocated here, before the first period.
     pub fn start(&mut self) -> Session {
+        let server_nonce = self.server_nonce;
         let period_ns = (1e9 / self.config.rate_hz).round() as u64;
         let mut warnings = std::mem::take(&mut self.warnings);
         warnings.extend(apply(&self.config.realtime));
@@ -159,6 +168,9 @@ impl Server {
             buffer: [0; 2048],
             out: [0; OUTPUT_SIZE + TAG_SIZE],
             peer: self.config.peer,
+            server_nonce,
+            rig_nonce: None,
+            welcomes_this_period: 0,
             newest: None,
             last_valid_period: 0,
             watchdog: false,
@@ -189,6 +201,7 @@ impl Server {
                 s.stats.frames.unread_at_stop += 1;
             }
         }
+        // Only to a locked peer: the notice carries the session's nonces, and no other rig's.
         if let Some(input) = s.newest {
             self.answer(&mut s, &input, status::STOPPED);
         }
@@ -212,7 +225,18 @@ impl Server {
         stats.wake_latency = s.wake.percentiles();
         stats.compute = s.compute.percentiles();
         stats.frames.rejected = Reject::named_counts(&s.rejected);
+        stats.failure = stats.session_failure();
         stats
+    }
+}
+
+impl Session {
+    /// Counts a rejected datagram by reason, and as the peer's once the session has one.
+    fn reject(&mut self, reason: Reject) {
+        self.rejected[reason.index()] += 1;
+        if self.peer.is_some() {
+            self.stats.frames.rejected_from_peer += 1;
+        }
     }
 }
 
@@ -229,6 +253,10 @@ pub struct Session {
     buffer: [u8; 2048],
     out: [u8; OUTPUT_SIZE + TAG_SIZE],
     peer: Option<SocketAddr>,
+    /// This session's nonce, sent in every WELCOME and answer; and the locked rig's.
+    server_nonce: u64,
+    rig_nonce: Option<u64>,
+    welcomes_this_period: u32,
     newest: Option<InputFrame>,
     last_valid_period: u64,
     watchdog: bool,

@@ -3,11 +3,13 @@
 
 use catenary_core::simulation::Simulation;
 
-use super::{Server, Session};
+use std::net::SocketAddr;
+
+use super::{Server, Session, MAX_WELCOMES_PER_PERIOD};
 use crate::clock::{now_ns, sleep_until, spin_until};
 use crate::log::LogRecord;
 use crate::protocol::{
-    sequence_distance, status, InputFrame, OutputFrame, Reject, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE,
+    sequence_distance, status, InputFrame, OutputFrame, Reject, COMMAND_HELLO, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE,
 };
 
 impl Server {
@@ -18,11 +20,12 @@ impl Server {
         (m.height, m.velocity, m.acceleration)
     }
 
-    /// Reads every datagram waiting; returns the newest valid frame of the peer and whether any
-    /// of this period's valid frames asked for a reset.
+    /// Reads every datagram waiting; returns the newest valid frame of the session and whether any
+    /// of this period's valid frames asked for a reset. HELLOs are answered here (before the lock).
     fn drain_inputs(&mut self, s: &mut Session, woke: u64) -> (Option<InputFrame>, bool) {
         let mut fresh: Option<InputFrame> = None;
         let mut reset = false;
+        s.welcomes_this_period = 0;
         // WouldBlock (nothing more to read) or a transient error ends the draining.
         while let Ok((len, from)) = self.socket.recv_from(&mut s.buffer) {
             s.stats.frames.received += 1;
@@ -30,29 +33,32 @@ impl Server {
                 s.stats.frames.foreign += 1;
                 continue;
             }
-            let frame = match self.accept(&s.buffer[..len]) {
-                Ok(f) => f,
+            let frame = match self.accept(&s.buffer[..len]).and_then(|f| self.in_session(s, f, from)) {
+                Ok(Some(f)) => f,
+                Ok(None) => continue, // a HELLO, answered or ignored
                 Err(reason) => {
-                    s.rejected[reason.index()] += 1;
+                    s.reject(reason);
                     continue;
                 }
             };
             if let Some(r) = fresh.or(s.newest) {
                 let d = sequence_distance(frame.sequence, r.sequence);
                 if d == 0 {
-                    s.rejected[Reject::Duplicate.index()] += 1;
+                    s.reject(Reject::Duplicate);
                     continue;
                 }
                 if d < 0 {
-                    s.rejected[Reject::OutOfOrder.index()] += 1;
+                    s.reject(Reject::OutOfOrder);
                     continue;
                 }
                 // Sequence numbers skipped since the newest frame seen.
                 s.stats.frames.lost += (d - 1) as u64;
             }
-            if s.peer.is_none() {
-                // The first valid frame locks the session to its source.
+            if s.rig_nonce.is_none() {
+                // The first valid frame of a completed handshake locks the session to its source
+                // and its rig nonce.
                 s.peer = Some(from);
+                s.rig_nonce = Some(frame.rig_nonce);
             }
             let delay = woke as i128 - frame.send_time_ns as i128;
             s.min_delay_ns = s.min_delay_ns.min(delay);
@@ -67,6 +73,52 @@ impl Server {
             fresh = Some(frame);
         }
         (fresh, reset)
+    }
+
+    /// The session's view of a valid frame (docs/hil-protocol.md, "Handshake"): a HELLO before the
+    /// lock is answered with a WELCOME (None); an input frame must carry this session's server
+    /// nonce and, once locked, the locked rig's nonce.
+    fn in_session(&self, s: &mut Session, frame: InputFrame, from: SocketAddr) -> Result<Option<InputFrame>, Reject> {
+        if frame.flags & COMMAND_HELLO != 0 {
+            s.stats.frames.hellos += 1;
+            match s.rig_nonce {
+                None if s.welcomes_this_period < MAX_WELCOMES_PER_PERIOD => self.welcome(s, &frame, from),
+                None => s.stats.frames.hellos_unanswered += 1, // answered next period: the rig repeats it
+                // The locked rig's HELLOs still in flight when its WELCOME arrived.
+                Some(n) if n == frame.rig_nonce => {}
+                Some(_) => return Err(Reject::WrongSession),
+            }
+            return Ok(None);
+        }
+        if frame.server_nonce != s.server_nonce || s.rig_nonce.is_some_and(|n| n != frame.rig_nonce) {
+            return Err(Reject::WrongSession);
+        }
+        Ok(Some(frame))
+    }
+
+    /// Answers a HELLO from `to`: its rig nonce echoed with this session's server nonce.
+    fn welcome(&self, s: &mut Session, hello: &InputFrame, to: SocketAddr) {
+        s.welcomes_this_period += 1;
+        s.stats.frames.welcomes_sent += 1;
+        let (height, velocity, acceleration) = self.contact_wire_motion(false);
+        let mut frame = [0u8; OUTPUT_SIZE];
+        OutputFrame {
+            status: status::WELCOME,
+            sequence: 0,
+            answered_sequence: hello.sequence,
+            rig_nonce: hello.rig_nonce,
+            server_nonce: s.server_nonce,
+            send_time_ns: now_ns(),
+            answered_send_time_ns: hello.send_time_ns,
+            simulated_time: self.sim.time(),
+            height,
+            velocity,
+            acceleration,
+        }
+        .encode(&mut frame);
+        s.out[..OUTPUT_SIZE].copy_from_slice(&frame);
+        let len = self.config.auth.seal(&mut s.out, OUTPUT_SIZE);
+        let _ = self.socket.send_to(&s.out[..len], to); // lost: the rig repeats its HELLO
     }
 
     /// A datagram of the peer as a frame: tag, layout, reserved bits and the force bound.
@@ -190,6 +242,8 @@ impl Server {
             status: flags,
             sequence: s.output_sequence,
             answered_sequence: input.sequence,
+            rig_nonce: input.rig_nonce,
+            server_nonce: s.server_nonce,
             send_time_ns: now_ns(),
             answered_send_time_ns: input.send_time_ns,
             simulated_time: self.sim.time(),

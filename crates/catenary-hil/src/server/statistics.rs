@@ -4,6 +4,12 @@ use serde::Serialize;
 
 use crate::histogram::Percentiles;
 
+/// A session whose peer's datagrams were rejected more often than this share (of those rejected,
+/// used and superseded) is a failed one: the rig was not heard, or something else spoke as it ...
+pub const MAX_PEER_REJECTED_SHARE: f64 = 0.5;
+/// ... judged once the peer sent at least this many datagrams (fewer say nothing either way).
+pub const MIN_PEER_DATAGRAMS_JUDGED: u64 = 20;
+
 /// Frame counters.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct FrameCounts {
@@ -21,8 +27,15 @@ pub struct FrameCounts {
     pub late: u64,
     /// Sequence numbers never seen (gaps).
     pub lost: u64,
-    /// Rejected datagrams of the peer by reason.
+    /// Rejected datagrams by reason: any source's before the session is locked, the peer's after.
     pub rejected: std::collections::BTreeMap<&'static str, u64>,
+    /// Of those, the ones from the session's peer (named with --peer, or locked).
+    pub rejected_from_peer: u64,
+    /// Valid HELLOs received, WELCOMEs sent, and HELLOs left for the next period (more than
+    /// `MAX_WELCOMES_PER_PERIOD` in one period).
+    pub hellos: u64,
+    pub welcomes_sent: u64,
+    pub hellos_unanswered: u64,
 }
 
 /// What the server reports on exit.
@@ -70,6 +83,38 @@ pub struct ServerStatistics {
     pub warnings: Vec<String>,
     /// Why the loop ended: "duration" or "signal".
     pub stopped_by: &'static str,
+    /// Why the session failed although the loop ran to its end ([`ServerStatistics::session_failure`]),
+    /// if it did: `serve` then exits 1.
+    pub failure: Option<String>,
     /// Wall time of the loop (s): with absolute deadlines, (periods + missed) / wall = rate.
     pub wall_time_s: f64,
+}
+
+impl ServerStatistics {
+    /// Why this session failed although the loop ran to its end, if it did: the model diverged,
+    /// or most of the peer's frames were rejected (thresholds: [`MAX_PEER_REJECTED_SHARE`],
+    /// [`MIN_PEER_DATAGRAMS_JUDGED`]). The log's failure is reported beside it (`log_error`).
+    pub fn session_failure(&self) -> Option<String> {
+        if self.divergences > 0 {
+            return Some(format!(
+                "the model diverged {} time(s); first: {}",
+                self.divergences,
+                self.divergence.as_deref().unwrap_or("?")
+            ));
+        }
+        let f = &self.frames;
+        let judged = f.rejected_from_peer + f.used + f.superseded;
+        if judged >= MIN_PEER_DATAGRAMS_JUDGED && f.rejected_from_peer as f64 > MAX_PEER_REJECTED_SHARE * judged as f64
+        {
+            let reasons: Vec<String> =
+                f.rejected.iter().filter(|(_, &n)| n > 0).map(|(k, n)| format!("{k} {n}")).collect();
+            return Some(format!(
+                "{} of the peer's {judged} datagrams were rejected (more than {:.0} %: {}): the session was not the rig's",
+                f.rejected_from_peer,
+                100.0 * MAX_PEER_REJECTED_SHARE,
+                reasons.join(", ")
+            ));
+        }
+        None
+    }
 }
