@@ -426,6 +426,18 @@ def test_a_rig_without_a_server_gives_up_with_a_named_error():
         (["serve", "paper-linear", "--log", "/proc/catenary.csv", "--duration", "0.1"], "--log /proc/catenary.csv"),
         (["serve", "paper-linear", "--key-file", "/nonexistent.key"], "key file /nonexistent.key"),
         (["serve", "paper-linear", "--peer", "nonsense"], "peer = \"nonsense\""),
+        # Every duration-like option bounded: a huge wait never ends, a huge horizon makes every
+        # answer non-finite; an infinite force bound switches the bound off.
+        (["rig", "--connect-timeout", "1e300"], "connect_timeout = 1e300 is out of range: allowed 0 ..= 3600 s"),
+        (["rig", "--answer-timeout", "1e300"], "answer_timeout = 1e300 is out of range"),
+        (["rig", "--delay", "1e6"], "delay = 1000000 is out of range: allowed 0 ..= 1 s"),
+        (["serve", "paper-linear", "--compensate", "1e300"], "compensate = 1e300 is out of range: allowed 0 ..= 0.1 s"),
+        (["serve", "paper-linear", "--safe-ramp", "1e300"], "safe_ramp = 1e300 is out of range"),
+        (["serve", "paper-linear", "--max-force", "inf"], "max_contact_force = inf N is out of range"),
+        (["serve", "paper-linear", "--watchdog-periods", str(2**64)], "--watchdog-periods"),
+        (["serve", "paper-linear", "--peer", "127.0.0.1:0"], "port 0 is no sender's port"),
+        (["serve", "paper-linear", "--peer", "0.0.0.0:5000"], "a wildcard address is no single rig"),
+        (["serve", "paper-linear", "--peer", "[::1]:5000"], "the other address family"),
     ],
 )
 def test_bad_hil_options_are_named_errors(args, needle):
@@ -433,6 +445,25 @@ def test_bad_hil_options_are_named_errors(args, needle):
     assert out.returncode == 2, out.stderr
     assert needle in out.stderr and "Traceback" not in out.stderr and "panicked" not in out.stderr
     assert "serving" not in out.stderr, "refused only after starting"
+
+
+@pytest.mark.parametrize("command", [["serve", "paper-linear", "--duration", "0.1"], ["rig", "--connect-timeout", "0.1"]])
+def test_key_files_are_regular_bounded_and_private(tmp_path, command):
+    """/dev/zero grew `serve` to the whole memory, a FIFO blocked in open() for ever: both refused
+    before anything is read; a key file others can read is a warning."""
+    fifo = tmp_path / "key.fifo"
+    os.mkfifo(fifo)
+    huge = tmp_path / "huge.key"
+    huge.write_text("ab" * 10_000)
+    for path, needle in [("/dev/zero", "not a regular file"), (fifo, "not a regular file"), (tmp_path, "not a regular file"),
+                         (huge, "20000 bytes is too large for a key file: allowed <= 4096 bytes")]:
+        out = subprocess.run(["catenary-rt", *command, "--key-file", str(path)], capture_output=True, text=True, timeout=30)
+        assert needle in one_line_error(out), (path, out.stderr)
+    key = tmp_path / "shared.key"
+    key.write_text(os.urandom(32).hex())
+    key.chmod(0o644)
+    out = cli(*command, "--key-file", str(key))
+    assert "readable or writable by others than its owner (mode 644): chmod 600 it" in out.stderr, out.stderr
 
 
 def test_a_short_key_file_is_refused(tmp_path):

@@ -17,6 +17,9 @@ use crate::HilError;
 pub const TAG_SIZE: usize = 16;
 /// Shortest key accepted (bytes): 128 bits, the tag's strength.
 pub const MIN_KEY_BYTES: usize = 16;
+/// Largest key file read (bytes): a 1024-byte key in hex with room for white space; HMAC-SHA256
+/// hashes any key longer than its 64-byte block down anyway.
+pub const MAX_KEY_FILE_BYTES: u64 = 4096;
 
 type HmacSha256 = Hmac<Sha256>;
 
@@ -52,17 +55,48 @@ impl Authenticator {
     }
 
     /// The key from a file holding it as hexadecimal text (surrounding white space ignored), e.g.
-    /// written by `python3 -c "import secrets; print(secrets.token_hex(32))" > rig.key`.
-    pub fn from_key_file(path: &std::path::Path) -> Result<Self, HilError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| HilError::Io(format!("key file {}: {e}", path.display())))?;
+    /// written by `python3 -c "import secrets; print(secrets.token_hex(32))" > rig.key`. Only a
+    /// regular file is opened (a FIFO would block the start forever, a device never end), and at
+    /// most [`MAX_KEY_FILE_BYTES`] of it read. Returns the authenticator and a warning when the
+    /// file is readable by others than its owner.
+    pub fn from_key_file(path: &std::path::Path) -> Result<(Self, Option<String>), HilError> {
+        use std::io::Read;
+        use std::os::unix::fs::PermissionsExt;
+        let what = |e: String| HilError::Io(format!("key file {}: {e}", path.display()));
+        let meta = std::fs::metadata(path).map_err(|e| what(e.to_string()))?;
+        if !meta.is_file() {
+            return Err(what("not a regular file: write the key into a file of its own".to_string()));
+        }
+        if meta.len() > MAX_KEY_FILE_BYTES {
+            return Err(what(format!(
+                "{} bytes is too large for a key file: allowed <= {MAX_KEY_FILE_BYTES} bytes",
+                meta.len()
+            )));
+        }
+        let mut text = String::new();
+        std::fs::File::open(path)
+            .map_err(|e| what(e.to_string()))?
+            .take(MAX_KEY_FILE_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| what(format!("{e}: write the key as hex digits")))?;
+        if text.len() as u64 > MAX_KEY_FILE_BYTES {
+            return Err(what(format!("too large for a key file: allowed <= {MAX_KEY_FILE_BYTES} bytes")));
+        }
         let key = hex::decode(text.trim()).map_err(|e| {
             HilError::Config(format!(
                 "key file {}: not hexadecimal text ({e}): write the key as hex digits",
                 path.display()
             ))
         })?;
-        Self::with_key(&key)
+        let mode = meta.permissions().mode();
+        let warning = (mode & 0o077 != 0).then(|| {
+            format!(
+                "key file {} is readable or writable by others than its owner (mode {:03o}): chmod 600 it",
+                path.display(),
+                mode & 0o777
+            )
+        });
+        Ok((Self::with_key(&key)?, warning))
     }
 
     /// Whether frames carry a tag.

@@ -48,11 +48,46 @@ pub const MAX_PERIODS: f64 = (1u64 << 40) as f64;
 pub fn check_non_negative(settings: &[(&str, f64, &str)]) -> Result<(), HilError> {
     for &(key, value, unit) in settings {
         if !(value.is_finite() && value >= 0.0) {
-            return Err(HilError::Config(format!("{key} = {value} is out of range: allowed >= 0 {unit}")));
+            return Err(HilError::Config(format!("{key} = {} is out of range: allowed >= 0 {unit}", shown(value))));
         }
     }
     Ok(())
 }
+
+/// A setting's value as a user typed it: plain decimals, or an exponent for very large or small
+/// magnitudes (Rust's `{}` writes 1e300 as 301 digits).
+pub fn shown(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Checks settings that must be finite and within `0 ..= max`, each `(key, value, max, unit)`: the
+/// durations whose huge values would never end a wait, or make every answer non-finite.
+pub fn check_bounded(settings: &[(&str, f64, f64, &str)]) -> Result<(), HilError> {
+    for &(key, value, max, unit) in settings {
+        if !(value.is_finite() && (0.0..=max).contains(&value)) {
+            return Err(HilError::Config(format!(
+                "{key} = {} is out of range: allowed 0 ..= {max} {unit}",
+                shown(value)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Longest a rig waits for a first answer or a next one (s): an hour; a longer wait is a mistake.
+pub const MAX_TIMEOUT_S: f64 = 3600.0;
+/// Longest loop delay the outputs are predicted over (s): the quadratic predictor's error grows as
+/// the cube of the horizon, and rig delays are milliseconds (docs/hil-protocol.md).
+pub const MAX_COMPENSATED_DELAY_S: f64 = 0.1;
+/// Longest watchdog ramp (s), actuator pure delay (s; its delay line is held in memory) and lag
+/// time constant (s).
+pub const MAX_SAFE_RAMP_S: f64 = 60.0;
+pub const MAX_ACTUATOR_DELAY_S: f64 = 1.0;
+pub const MAX_ACTUATOR_LAG_S: f64 = 10.0;
 
 /// Checks that `seconds` at `rate_hz` is a number of periods the runtime can count.
 pub fn check_period_count(key: &str, seconds: f64, rate_hz: f64) -> Result<(), HilError> {

@@ -190,13 +190,12 @@ pub struct Rig {
 impl Rig {
     pub fn new(config: RigConfig) -> Result<Self, HilError> {
         crate::check_rate(config.rate_hz)?;
-        crate::check_non_negative(&[
-            ("duration", config.duration_s, "s"),
-            ("delay", config.actuator_delay_s, "s"),
-            ("lag", config.actuator_lag_s, "s"),
-            ("noise", config.sensor_noise_n, "N"),
-            ("connect_timeout", config.connect_timeout_s, "s"),
-            ("answer_timeout", config.answer_timeout_s, "s"),
+        crate::check_non_negative(&[("duration", config.duration_s, "s"), ("noise", config.sensor_noise_n, "N")])?;
+        crate::check_bounded(&[
+            ("delay", config.actuator_delay_s, crate::MAX_ACTUATOR_DELAY_S, "s"),
+            ("lag", config.actuator_lag_s, crate::MAX_ACTUATOR_LAG_S, "s"),
+            ("connect_timeout", config.connect_timeout_s, crate::MAX_TIMEOUT_S, "s"),
+            ("answer_timeout", config.answer_timeout_s, crate::MAX_TIMEOUT_S, "s"),
         ])?;
         crate::check_period_count("duration", config.duration_s, config.rate_hz)?;
         crate::check_period_count("delay", config.actuator_delay_s, config.rate_hz)?;

@@ -58,10 +58,11 @@ fn realtime(fifo_priority: Option<i32>, lock_memory: bool, cpu: Option<usize>) -
     RealtimeOptions { fifo_priority, lock_memory, cpu }
 }
 
-fn authenticator(py: Python<'_>, key_file: Option<std::path::PathBuf>) -> PyResult<Authenticator> {
+/// The frame authentication of a key file, and the file's permission warning if any.
+fn authenticator(py: Python<'_>, key_file: Option<std::path::PathBuf>) -> PyResult<(Authenticator, Option<String>)> {
     match key_file {
         Some(path) => Authenticator::from_key_file(&path).map_err(|e| hil_error(py, &e)),
-        None => Ok(Authenticator::none()),
+        None => Ok((Authenticator::none(), None)),
     }
 }
 
@@ -103,14 +104,16 @@ pub fn serve(
     config.log_path = log_path;
     config.peer = peer.map(|p| address("peer", p)).transpose()?;
     config.max_contact_force_n = max_contact_force_n;
-    config.auth = authenticator(py, key_file)?;
+    let (auth, key_warning) = authenticator(py, key_file)?;
+    config.auth = auth;
     config.busy_poll = busy_poll;
     config.memory_limit_bytes = memory_limit_bytes;
     let mut server = py.detach(|| Server::new(config, &scenario)).map_err(|e| hil_error(py, &e))?;
     if let Some(callback) = ready {
         callback.call1((server.local_addr().to_string(),))?;
     }
-    let stats = with_stop_signals(py, |stop| server.run(stop))?;
+    let mut stats = with_stop_signals(py, |stop| server.run(stop))?;
+    stats.warnings.extend(key_warning);
     serde_json::to_string(&stats).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
@@ -145,6 +148,7 @@ pub fn rig<'py>(
     let pantograph = scenario.pantograph.clone().ok_or_else(|| {
         PyValueError::new_err("the rig's scenario needs a [pantograph] table (the pantograph on the rig)")
     })?;
+    let (auth, key_warning) = authenticator(py, key_file)?;
     let config = RigConfig {
         connect: address("connect", connect)?,
         local: bind.map(|b| address("bind", b)).transpose()?,
@@ -159,13 +163,14 @@ pub fn rig<'py>(
         sensor_noise_n,
         seed,
         realtime: realtime(fifo_priority, lock_memory, cpu),
-        auth: authenticator(py, key_file)?,
+        auth,
         connect_timeout_s,
         answer_timeout_s,
         memory_limit_bytes,
     };
     let mut rig = Rig::new(config).map_err(|e| hil_error(py, &e))?;
-    let (stats, record) = with_stop_signals(py, |stop| rig.run(stop))?;
+    let (mut stats, record) = with_stop_signals(py, |stop| rig.run(stop))?;
+    stats.warnings.extend(key_warning);
     let json = serde_json::to_string(&stats).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let d = PyDict::new(py);
     set_arrays(

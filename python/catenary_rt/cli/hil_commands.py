@@ -60,7 +60,7 @@ def serve(
     peer: Annotated[Optional[str], typer.Option("--peer", help="Accept frames only from this HOST:PORT (default: the source of the first valid frame).")] = None,
     max_force: Annotated[Optional[float], typer.Option("--max-force", help="Reject input forces above this (N); default 10x the scenario's static contact force, at least 1000 N.")] = None,
     key_file: KeyFileOption = None,
-    watchdog_periods: Annotated[int, typer.Option("--watchdog-periods", min=1, help="Periods without valid input before the safe behaviour.")] = 50,
+    watchdog_periods: Annotated[int, typer.Option("--watchdog-periods", min=1, max=2**40, help="Periods without valid input before the safe behaviour.")] = 50,
     safe_ramp: Annotated[float, typer.Option("--safe-ramp", min=0.0, help="Safe behaviour: contact force ramps to zero over this time (s).")] = 0.5,
     compensate: Annotated[float, typer.Option("--compensate", min=0.0, help="Predict the outputs over this loop delay (s).")] = 0.0,
     busy_poll: Annotated[bool, typer.Option("--busy-poll", metavar="", help="Spin to each deadline instead of sleeping (a dedicated core; uses all of it).")] = False,

@@ -73,20 +73,32 @@ impl ServerConfig {
         crate::check_rate(self.rate_hz)?;
         crate::check_non_negative(&[
             ("duration", self.duration_s.unwrap_or(0.0), "s"),
-            ("safe_ramp", self.safe_ramp_s, "s"),
-            ("compensate", self.compensate_delay_s, "s"),
             ("late_periods", self.late_periods, "periods"),
+        ])?;
+        crate::check_bounded(&[
+            ("safe_ramp", self.safe_ramp_s, crate::MAX_SAFE_RAMP_S, "s"),
+            ("compensate", self.compensate_delay_s, crate::MAX_COMPENSATED_DELAY_S, "s"),
         ])?;
         if let Some(d) = self.duration_s {
             crate::check_period_count("duration", d, self.rate_hz)?;
         }
         if let Some(f) = self.max_contact_force_n {
-            if f.is_nan() || f <= 0.0 {
-                return Err(HilError::Config(format!("max_contact_force = {f} N is out of range: allowed > 0 N")));
+            // Infinity would switch the bound off and then print a non-number in the statistics.
+            if !(f.is_finite() && f > 0.0) {
+                return Err(HilError::Config(format!(
+                    "max_contact_force = {f} N is out of range: allowed > 0 N and finite"
+                )));
             }
         }
-        if self.watchdog_periods == 0 {
-            return Err(HilError::Config("watchdog_periods = 0 is out of range: allowed >= 1".to_string()));
+        if self.watchdog_periods == 0 || self.watchdog_periods as f64 > crate::MAX_PERIODS {
+            return Err(HilError::Config(format!(
+                "watchdog_periods = {} is out of range: allowed 1 ..= {}",
+                self.watchdog_periods,
+                crate::MAX_PERIODS
+            )));
+        }
+        if let Some(peer) = self.peer {
+            check_peer(peer, self.bind)?;
         }
         self.realtime.check()
     }
@@ -109,4 +121,23 @@ pub(super) fn bind_warnings(config: &ServerConfig) -> Vec<String> {
         ));
     }
     warnings
+}
+
+/// A peer is one rig's address: a port, a host, and the family the server listens on.
+fn check_peer(peer: SocketAddr, bind: SocketAddr) -> Result<(), HilError> {
+    let why = if peer.port() == 0 {
+        Some("port 0 is no sender's port")
+    } else if peer.ip().is_unspecified() {
+        Some("a wildcard address is no single rig")
+    } else if peer.is_ipv4() != bind.is_ipv4() {
+        Some("the server listens on the other address family and would never hear it")
+    } else {
+        None
+    };
+    match why {
+        Some(why) => Err(HilError::Config(format!(
+            "peer = {peer} is out of range: {why}; allowed: the rig's HOST:PORT, of the --bind address's family ({bind})"
+        ))),
+        None => Ok(()),
+    }
 }
