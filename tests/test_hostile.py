@@ -33,8 +33,8 @@ import catenary_rt as crt
 SHORT = ["--set", "catenary.spans=5", "--set", "load.start_position=60", "--set", "integrator.duration=0.2"]
 
 
-def cli(*args, **kwargs):
-    return subprocess.run(["catenary-rt", *args], capture_output=True, text=True, timeout=300, **kwargs)
+def cli(*args, timeout=300, **kwargs):
+    return subprocess.run(["catenary-rt", *args], capture_output=True, text=True, timeout=timeout, **kwargs)
 
 
 def one_line_error(out, code=2):
@@ -686,3 +686,81 @@ def test_existing_log_needs_force(tmp_path):
     # a rig: tests/test_hil.py).
     assert record.period.size == record.statistics["model_steps"] == 0
     assert not list(tmp_path.glob(".*periods.csv")), "the temporary period lines are removed"
+
+
+# --- Sweeps: bounded plans, one study per store, a scheduler that is not Dask ----------------------
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--vary", "load.speed=40:80:100000000"], "COUNT 1 ..= 100000"),
+        (["--vary", "load.speed=40:80", "--samples", "100000000"], "--samples 100000000 is out of range"),
+        (["--vary", "load.speed=40:80:400", "--vary", "load.force=1:2:400"], "the grid has 160000 points: allowed <= 100000"),
+        (["--vary", "load.speed=40,50", "--vary", "load.speed=60"], "the key is varied twice"),
+        (["--vary", "load.speed=40,50", "--workers", "100000"], "--workers 100000 is out of range"),
+        (["--vary", "load.speed=nan:80:3"], "START and STOP finite"),
+    ],
+)
+def test_sweep_plans_are_bounded_and_keys_never_dropped(tmp_path, args, needle):
+    out = cli("sweep", "paper-linear", *args, "-o", str(tmp_path / "study.zarr"), timeout=60)
+    assert needle in one_line_error(out)
+    assert not (tmp_path / "study.zarr").exists()
+
+
+def test_sweep_output_paths_are_checked_before_the_cluster(tmp_path):
+    (tmp_path / "file").write_text("keep")
+    (tmp_path / "dangling.zarr").symlink_to(tmp_path / "nowhere")
+    readonly = tmp_path / "readonly"
+    readonly.mkdir()
+    readonly.chmod(0o555)
+    cases = [
+        (tmp_path / "dangling.zarr", "is a symbolic link"),
+        (tmp_path / "file", "is not a folder"),
+        (tmp_path / "file" / "study.zarr", "cannot be examined"),
+        ("/proc/study.zarr", "is not writable"),
+    ]
+    if os.geteuid() != 0:  # root writes into a read-only folder
+        cases.append((readonly / "study.zarr", "is not writable"))
+    for path, needle in cases:
+        out = cli("sweep", "paper-linear", "--vary", "load.speed=40,50", "-o", str(path), timeout=60)
+        assert needle in one_line_error(out), path
+    assert (tmp_path / "file").read_text() == "keep"
+
+
+def test_two_sweeps_on_one_store_are_locked_out_of_each_other(tmp_path):
+    from catenary_rt.sweep.store import StoreBusyError, store_lock
+
+    store = tmp_path / "study.zarr"
+    held = store_lock(store)  # as a running study holds it
+    try:
+        out = cli("sweep", "paper-linear", "--vary", "load.speed=40,50", "-o", str(store), timeout=60)
+        assert f"pid {os.getpid()}" in one_line_error(out) and "another study is writing this store" in out.stderr
+        with pytest.raises(StoreBusyError):
+            store_lock(store)
+    finally:
+        held.close()
+    store_lock(store).close()  # free again once the first study ends
+
+
+@pytest.mark.parametrize("reply", [b"", b"\xff" * 64], ids=["silent listener", "garbage length"])
+def test_a_scheduler_that_is_not_dask_is_a_named_error_within_its_timeout(tmp_path, reply):
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    listener.listen()
+    held = []
+
+    def serve():
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = listener.accept()
+                held.append(connection)  # kept open: a silent peer
+                connection.send(reply)
+
+    threading.Thread(target=serve, daemon=True).start()
+    address = "tcp://127.0.0.1:%d" % listener.getsockname()[1]
+    out = cli("sweep", "paper-linear", "--vary", "load.speed=40,50", "-o", str(tmp_path / "s.zarr"), "--scheduler",
+              address, timeout=60)
+    err = one_line_error(out)
+    assert f"cannot reach the Dask scheduler at {address} within 5 s" in err
+    listener.close()

@@ -47,6 +47,34 @@ def check_output_path(path: Path | str, *, force: bool = False, inputs: Iterable
                 continue
         if not force:
             raise OutputPathError(f"{option} {path}: exists; pass --force to replace it, or choose another path")
+    _writable_folder(path, option)
+    return path
+
+
+def check_store_path(path: Path | str, *, option: str = "-o") -> Path:
+    """Checks that a study's store (a Zarr folder, resumed when it exists) may be written at
+    ``path``, with the same rule as a file for everything but the folder itself: not a link,
+    not a file, device or pipe; its parent creatable and writable. Returns it."""
+    path = Path(path)
+    if not str(path) or "\0" in str(path):
+        raise OutputPathError(f"{option} {str(path)!r}: not a folder name")
+    try:
+        info = path.lstat()
+    except FileNotFoundError:
+        info = None
+    except OSError as err:
+        raise OutputPathError(f"{option} {path}: cannot be examined ({err.strerror})") from None
+    if info is not None:
+        if stat.S_ISLNK(info.st_mode):
+            raise OutputPathError(f"{option} {path}: is a symbolic link; name the store it points to, or another path")
+        if not stat.S_ISDIR(info.st_mode):
+            raise OutputPathError(f"{option} {path}: is not a folder; a study's store is a folder (Zarr): name a new path")
+    _writable_folder(path, option)
+    return path
+
+
+def _writable_folder(path: Path, option: str) -> None:
+    """Creates the folder ``path`` goes in and proves a file can be created there."""
     folder = path.parent
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -60,7 +88,6 @@ def check_output_path(path: Path | str, *, force: bool = False, inputs: Iterable
             pass
     except OSError as err:
         raise OutputPathError(f"{option} {path}: its folder {folder} is not writable ({err.strerror})") from None
-    return path
 
 
 @contextmanager

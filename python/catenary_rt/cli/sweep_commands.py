@@ -34,17 +34,18 @@ def sweep(
     as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print a JSON summary on stdout.")] = False,
 ) -> None:
     """Run a parameter study: one simulation per point on Dask workers, results in a Zarr store."""
-    from ..sweep import StoreMismatchError, grid, parse_spec, run_plan
+    from ..outputs import OutputPathError, check_store_path
+    from ..sweep import StoreMismatchError, grid, run_plan
     from ..sweep import samples as random_samples
+    from ..sweep.plan import parse_specs
 
     base = _scenario(scenario, set_)
     try:
-        specs = dict(parse_spec(v, sampled=samples is not None) for v in vary)
+        output = check_store_path(output)  # before the plan and the cluster
+        specs = parse_specs(vary, sampled=samples is not None)
         plan = random_samples(specs, samples, seed) if samples is not None else grid(specs)
-    except ValueError as err:
+    except (ValueError, OutputPathError) as err:
         _fail(str(err), EXIT_BAD_INPUT)
-    if workers is not None and workers < 1:
-        _fail(f"--workers {workers}: must be at least 1", EXIT_BAD_INPUT)
     try:
         summary = run_plan(base, plan, output, series=tuple(series or ()), scheduler=scheduler, workers=workers,
                            progress=False if quiet else "lines")

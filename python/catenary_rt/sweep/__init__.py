@@ -18,9 +18,9 @@ from ..scenario import Scenario, pantograph_distances
 from . import plan as plans
 from .plan import Plan, cases, grid, parse_spec, samples
 from .point import WindowRule, failed_result, run_point
-from .store import StoreMismatchError, Writer, create, pending_points
+from .store import StoreBusyError, StoreMismatchError, Writer, create, pending_points, store_lock
 
-__all__ = ["Plan", "StoreMismatchError", "SweepSummary", "cases", "grid", "parse_spec", "run_plan", "samples", "sweep"]
+__all__ = ["Plan", "StoreBusyError", "StoreMismatchError", "SweepSummary", "cases", "grid", "parse_spec", "run_plan", "samples", "sweep"]
 
 #: How long connecting to a scheduler may take before the study gives up (s).
 CONNECT_TIMEOUT_S = 5.0
@@ -78,14 +78,41 @@ def _client(client: Any, scheduler: str | None, workers: int | None):
     if client is not None:
         return client, False
     if scheduler:
-        try:
-            return Client(scheduler, timeout=CONNECT_TIMEOUT_S), True
-        except (OSError, TimeoutError) as err:
-            raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler} within {CONNECT_TIMEOUT_S:.0f} s "
-                                  f"({err}); is `dask scheduler` running there?") from err
-    n = workers or os.cpu_count() or 1
+        return _connect(scheduler), True
+    cores = os.cpu_count() or 1
+    if workers is not None and not 1 <= workers <= cores:
+        raise ValueError(f"--workers {workers} is out of range: allowed 1 ..= {cores} (this machine's cores; each "
+                         f"worker runs one simulation at a time)")
+    n = workers or cores
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
     return Client(cluster), True
+
+
+def _connect(scheduler: str):
+    """A client of the Dask scheduler at ``scheduler``, or a ConnectionError within
+    ``CONNECT_TIMEOUT_S`` (+1 s): the connection and handshake run in a thread the study waits for,
+    since a listener that is not Dask can stall the handshake or answer it with a garbage length
+    (a 3 EiB MemoryError)."""
+    import threading
+
+    from distributed import Client
+
+    outcome: dict[str, Any] = {}
+
+    def connect():
+        try:
+            outcome["client"] = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except BaseException as err:  # anything a non-Dask peer provokes, MemoryError included
+            outcome["error"] = err
+
+    thread = threading.Thread(target=connect, daemon=True, name="catenary-dask-connect")
+    thread.start()
+    thread.join(CONNECT_TIMEOUT_S + 1.0)
+    if "client" in outcome:
+        return outcome["client"]
+    why = "no Dask handshake" if thread.is_alive() else f"{type(outcome['error']).__name__}: {outcome['error']}"
+    raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler} within {CONNECT_TIMEOUT_S:.0f} s ({why}); "
+                          f"is `dask scheduler` running there?")
 
 
 def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str, ...] = (),
@@ -94,9 +121,17 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
     """Runs the pending points of ``plan`` into ``store``; see :func:`sweep`."""
     store = Path(store)
     scenarios = plans.validate(base, plan)  # every point's errors, before anything runs
-    pantographs = max(len(pantograph_distances(s.data)) for s in scenarios)
     shapes = _series_shapes(scenarios, tuple(series))
     windows = _windows(window, plan, scenarios)
+    lock = store_lock(store)  # two studies on one store would write the same points
+    try:
+        return _run_locked(base, plan, store, scenarios, series, windows, shapes, client, scheduler, workers, progress)
+    finally:
+        lock.close()
+
+
+def _run_locked(base, plan, store, scenarios, series, windows, shapes, client, scheduler, workers, progress):
+    pantographs = max(len(pantograph_distances(s.data)) for s in scenarios)
     pending = pending_points(store, plan, base.toml, shapes)
     # The engine before the store: an unreachable scheduler leaves nothing behind.
     engine, owned = _client(client, scheduler, workers) if pending else (None, False)

@@ -20,6 +20,10 @@ import numpy as np
 from ..errors import ScenarioError
 from ..scenario import Scenario
 
+#: Most points one study may have: each point is a simulation and a row of the store, and a plan
+#: is built in memory before anything runs (10^8 points took gigabytes and minutes with no output).
+MAX_POINTS = 100_000
+
 #: The dimension of a study of random samples, or of named cases.
 SAMPLE_DIMENSION = "sample"
 CASE_DIMENSION = "case"
@@ -74,6 +78,8 @@ def parse_spec(spec: str, sampled: bool = False) -> tuple[str, Any]:
     key = key.strip()
     if not sep or not key or not values.strip():
         raise ValueError(f"--vary {spec!r}: expected KEY=SPEC, like load.speed=55:97:8 or pantograph.count=1,2")
+    if len(values) > 1_000_000:
+        raise ValueError(f"--vary {key}: {len(values)} characters of values: allowed <= 1000000")
     if ":" in values and not values.strip().startswith(("[", '"', "'")):
         parts = values.split(":")
         try:
@@ -81,11 +87,13 @@ def parse_spec(spec: str, sampled: bool = False) -> tuple[str, Any]:
         except ValueError:
             raise ValueError(f"--vary {spec!r}: a range is START:STOP:COUNT with numbers") from None
         if sampled:
-            if len(numbers) != 2 or not numbers[0] < numbers[1]:
+            if len(numbers) != 2 or not numbers[0] < numbers[1] or not all(np.isfinite(numbers)):
                 raise ValueError(f"--vary {spec!r}: with --samples a range is LOW:HIGH with LOW < HIGH")
             return key, (numbers[0], numbers[1])
         if len(numbers) != 3 or numbers[2] < 1 or not float(numbers[2]).is_integer():
             raise ValueError(f"--vary {spec!r}: a range is START:STOP:COUNT, COUNT a whole number >= 1")
+        if not all(np.isfinite(numbers)) or numbers[2] > MAX_POINTS:
+            raise ValueError(f"--vary {spec!r}: START and STOP finite, COUNT 1 ..= {MAX_POINTS} (the most points a study has)")
         return key, [float(v) for v in np.linspace(numbers[0], numbers[1], int(numbers[2]))]
     return key, [_toml_scalar(v) for v in values.split(",")]
 
@@ -100,6 +108,9 @@ def grid(vary: dict[str, list]) -> Plan:
             raise ValueError(f"{key}: no values to vary over")
         if len(set(map(repr, values))) != len(values):
             raise ValueError(f"{key}: a value is repeated in {values}")
+    count = int(np.prod([len(v) for v in dimensions.values()], dtype=object))
+    if count > MAX_POINTS:
+        raise ValueError(f"the grid has {count} points: allowed <= {MAX_POINTS}; split the study into several stores")
     points = [
         Point(index, {key: dimensions[key][i] for key, i in zip(dimensions, index)})
         for index in itertools.product(*(range(len(v)) for v in dimensions.values()))
@@ -118,8 +129,8 @@ def cases(named: dict[str, dict[str, Any]]) -> Plan:
 def samples(vary: dict[str, Any], count: int, seed: int) -> Plan:
     """``count`` random points: each key uniform in its (low, high) range, or drawn among its list
     of values, with numpy's PCG64 seeded by ``seed`` (the same seed, the same points)."""
-    if count < 1:
-        raise ValueError(f"--samples {count}: must be at least 1")
+    if not 1 <= count <= MAX_POINTS:
+        raise ValueError(f"--samples {count} is out of range: allowed 1 ..= {MAX_POINTS}")
     if not vary:
         raise ValueError("nothing to vary: give at least one key and its range or values")
     rng = np.random.default_rng(seed)
@@ -146,3 +157,14 @@ def validate(base: Scenario, plan: Plan) -> list[Scenario]:
             named.key = getattr(err, "key", "")
             raise named from err
     return scenarios
+
+
+def parse_specs(specs: list[str], sampled: bool = False) -> dict[str, Any]:
+    """Every ``--vary KEY=SPEC``, key -> values; a key varied twice is refused (not dropped)."""
+    vary: dict[str, Any] = {}
+    for spec in specs:
+        key, values = parse_spec(spec, sampled)
+        if key in vary:
+            raise ValueError(f"--vary {key}: the key is varied twice; give all its values in one --vary")
+        vary[key] = values
+    return vary

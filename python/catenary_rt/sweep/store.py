@@ -10,6 +10,8 @@ refused, never mixed.
 
 from __future__ import annotations
 
+import os
+
 import json
 from pathlib import Path
 from typing import Any
@@ -136,3 +138,30 @@ class Writer:
         g["warnings"][index] = result.get("warnings", "")[:ERROR_WIDTH]
         g["error"][index] = result["error"][:ERROR_WIDTH]
         g["status"][index] = result["status"]
+
+
+class StoreBusyError(ValueError):
+    """Another study is writing the same store."""
+
+
+def store_lock(path: Path):
+    """An exclusive lock on the store at ``path`` for the whole run (a hidden file beside it,
+    ``.NAME.lock``, kept afterwards: removing it would let two studies lock two files); a second
+    study on the same store is refused at once, never left to write the same points."""
+    import fcntl
+
+    lock_path = path.with_name(f".{path.name}.lock")
+    handle = open(lock_path, "a+")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.seek(0)
+        holder = handle.read().strip() or "another process"
+        handle.close()
+        raise StoreBusyError(f"{path}: another study is writing this store ({holder}); wait for it, or name "
+                             f"another store") from None
+    handle.seek(0)
+    handle.truncate()
+    handle.write(f"pid {os.getpid()}\n")
+    handle.flush()
+    return handle
