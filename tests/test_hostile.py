@@ -764,3 +764,80 @@ def test_a_scheduler_that_is_not_dask_is_a_named_error_within_its_timeout(tmp_pa
     err = one_line_error(out)
     assert f"cannot reach the Dask scheduler at {address} within 5 s" in err
     listener.close()
+
+
+# --- Named errors, second pass ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", [["simulate", "paper-linear", *LONG], ["elasticity", "en50318-2002"]])
+def test_an_unsupported_plot_suffix_is_refused_before_the_run(tmp_path, command):
+    out = cli(*command, "--plot", str(tmp_path / "figure.xyz"), timeout=60)
+    err = one_line_error(out)
+    assert "the suffix '.xyz' is not a figure format: allowed" in err and ".png" in err
+    assert "started" not in err and not (tmp_path / "figure.xyz").exists()
+
+
+def test_deeply_nested_toml_is_a_named_error(tmp_path):
+    deep = tmp_path / "deep.toml"
+    deep.write_text("x = " + "[" * 100_000 + "]" * 100_000 + "\n")
+    err = one_line_error(cli("simulate", str(deep), timeout=60))
+    assert "RecursionError" not in err and "TOML parse error at line 1, column" in err and "recursion" in err
+    assert len(err) < 1000, "the 200 000-character line is not quoted whole"
+    with pytest.raises(crt.ScenarioError):
+        crt.Scenario.load(deep)
+    out = cli("sweep", "paper-linear", "--vary", "load.speed=" + "[" * 50_000, "-o", str(tmp_path / "s.zarr"), timeout=60)
+    assert "RecursionError" not in one_line_error(out)
+
+
+def test_scenario_load_of_a_binary_file_or_a_directory_is_a_named_error(tmp_path):
+    binary = tmp_path / "model.toml"
+    binary.write_bytes(bytes(range(256)) * 8)
+    with pytest.raises(crt.ScenarioError, match="not UTF-8 text"):
+        crt.Scenario.load(binary)
+    with pytest.raises(crt.ScenarioError, match="is a directory"):
+        crt.Scenario.load(tmp_path)
+
+
+def test_result_load_refuses_damaged_or_inconsistent_files(tmp_path):
+    import h5py
+
+    result = crt.simulate(crt.Scenario.builtin("paper-linear").with_overrides({"integrator.duration": 0.05}))
+    good = result.save(tmp_path / "good.h5")
+    truncated = tmp_path / "truncated.h5"
+    truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    with pytest.raises(crt.ResultFormatError, match="truncated.h5"):
+        crt.Result.load(truncated)
+    corrupted = tmp_path / "corrupted.h5"
+    data = bytearray(good.read_bytes())
+    data[len(data) // 3 : len(data) // 3 + 4096] = os.urandom(4096)
+    corrupted.write_bytes(bytes(data))
+    try:
+        crt.Result.load(corrupted)  # the damage may miss every part read: then it loads whole
+    except crt.ResultFormatError:
+        pass
+
+    def altered(name, change):
+        path = tmp_path / f"{name}.h5"
+        path.write_bytes(good.read_bytes())
+        with h5py.File(path, "a") as f:
+            change(f)
+        return path
+
+    def replace(f, where, values):
+        attrs = dict(f[where].attrs)
+        del f[where]
+        f[where] = values
+        f[where].attrs.update(attrs)
+
+    signal = next(n for n in result.signals)
+    time = result.time.copy()
+    cases = {
+        "short_signal": (lambda f: replace(f, f"signals/{signal}", result.signals[signal][:-3]), f"the signal {signal!r} has"),
+        "nan_time": (lambda f: f["signals/time"].__setitem__(3, np.nan), "non-finite value at sample 3"),
+        "backwards_time": (lambda f: f["signals/time"].__setitem__(5, time[2]), "not increasing at sample"),
+        "unknown_status": (lambda f: f.attrs.__setitem__("status", "fine"), "the status 'fine'"),
+        "text_time": (lambda f: replace(f, "signals/time", np.array([b"a"] * time.size)), "not a 1-D series of numbers"),
+    }
+    for name, (change, needle) in cases.items():
+        with pytest.raises(crt.ResultFormatError, match=re.escape(needle)):
+            crt.Result.load(altered(name, change))

@@ -52,8 +52,8 @@ def profile_overrides(text: str, base: Path) -> dict[str, object]:
     """The overrides that put a scenario's profile file inline (empty without one)."""
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError:
-        return {}  # the schema reports the syntax error with its own message
+    except (tomllib.TOMLDecodeError, RecursionError):
+        return {}  # the schema reports the syntax error (or the nesting too deep) with its own message
     name = data.get("catenary", {}).get("irregularity", {}).get("file")
     if not isinstance(name, str):
         return {}

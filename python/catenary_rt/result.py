@@ -219,11 +219,27 @@ class Result:
     def load(cls, path: str | Path) -> Result:
         """Reads a file written by :meth:`save` (this format version or an older one). A file that
         is not one, of a newer format version, or with a part missing raises ``ResultFormatError``
-        naming what it cannot read."""
+        naming what it cannot read, and so does a damaged file or one whose parts do not fit
+        together (see :meth:`_check_consistent`)."""
+        from .errors import ResultFormatError
+
+        path = Path(path)
+        try:
+            result = cls._open(path)
+        except ResultFormatError:
+            raise
+        except (OSError, KeyError, ValueError, TypeError, RuntimeError, UnicodeDecodeError) as err:
+            # h5py's own errors for a truncated or overwritten file, a dataset of another type
+            raise ResultFormatError(f"{path}: a damaged results file ({type(err).__name__}: {err})") from None
+        result._check_consistent(path)
+        return result
+
+    @classmethod
+    def _open(cls, path: Path) -> Result:
+        """The file's format checks and parts (h5py's errors pass up to :meth:`load`)."""
         from .errors import ResultFormatError
         from .records import open_for_reading
 
-        path = Path(path)
         with open_for_reading(path, "a readable HDF5 results file") as f:
             version = f.attrs.get("format_version")
             if version is None and "kind" in f.attrs:
@@ -239,28 +255,52 @@ class Result:
             for part in ("scenario_toml", time_path, "signals", "model", "statistics"):
                 if part not in f:
                     raise ResultFormatError(f"{path}: the results file has no /{part}")
-            scales = {"time", *COLUMN_DIMENSIONS.values()}
-            signal_names = [n for n in f["signals"] if not (int(version) >= 2 and n in scales)]
-            unit_key = "unit" if int(version) == 1 else "units"
-            for attribute in ("scenario_name", "frame", "status"):
-                if attribute not in f.attrs:
-                    raise ResultFormatError(f"{path}: the results file has no {attribute!r} attribute")
-            model = {name: f["model"][name][()] for name in f["model"]}
-            model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
-            toml = f["scenario_toml"][()]
-            return cls(
-                scenario_name=str(f.attrs["scenario_name"]),
-                frame=str(f.attrs["frame"]),
-                scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
-                time=f[time_path][()],
-                signals={name: f["signals"][name][()] for name in signal_names},
-                units={name: str(f["signals"][name].attrs.get(unit_key, "")) for name in signal_names},
-                model=model,
-                statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
-                status=str(f.attrs["status"]),
-                failure=str(f.attrs.get("failure", "")) or None,
-                saved_contact_statistics=_saved_contact_statistics(f),
-            )
+            return cls._read(f, int(version), time_path)
+
+    @classmethod
+    def _read(cls, f, version: int, time_path: str) -> Result:
+        """The parts of an open results file (h5py's errors pass up to :meth:`load`)."""
+        scales = {"time", *COLUMN_DIMENSIONS.values()}
+        signal_names = [n for n in f["signals"] if not (version >= 2 and n in scales)]
+        unit_key = "unit" if version == 1 else "units"
+        for attribute in ("scenario_name", "frame", "status"):
+            if attribute not in f.attrs:
+                raise ValueError(f"the results file has no {attribute!r} attribute")
+        model = {name: f["model"][name][()] for name in f["model"]}
+        model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
+        toml = f["scenario_toml"][()]
+        return cls(
+            scenario_name=str(f.attrs["scenario_name"]),
+            frame=str(f.attrs["frame"]),
+            scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
+            time=f[time_path][()],
+            signals={name: f["signals"][name][()] for name in signal_names},
+            units={name: str(f["signals"][name].attrs.get(unit_key, "")) for name in signal_names},
+            model=model,
+            statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
+            status=str(f.attrs["status"]),
+            failure=str(f.attrs.get("failure", "")) or None,
+            saved_contact_statistics=_saved_contact_statistics(f),
+        )
+
+    def _check_consistent(self, path: Path) -> None:
+        """A file whose parts do not fit together is refused, never read as ``complete``: the time
+        a finite, increasing 1-D series, every signal one row per sample, a known status."""
+        from .errors import ResultFormatError
+
+        time = np.asarray(self.time)
+        if time.ndim != 1 or not np.issubdtype(time.dtype, np.number):
+            raise ResultFormatError(f"{path}: the time is not a 1-D series of numbers (shape {time.shape})")
+        if not np.isfinite(time).all():
+            raise ResultFormatError(f"{path}: the time has a non-finite value at sample {int(np.flatnonzero(~np.isfinite(time))[0])}")
+        if time.size > 1 and not (np.diff(time) > 0).all():
+            raise ResultFormatError(f"{path}: the time is not increasing at sample {int(np.flatnonzero(np.diff(time) <= 0)[0]) + 1}")
+        for name, values in self.signals.items():
+            rows = np.shape(values)[0] if np.ndim(values) else 0
+            if rows != time.size:
+                raise ResultFormatError(f"{path}: the signal {name!r} has {rows} samples, the time {time.size}")
+        if self.status not in ("complete", "diverged", "interrupted", "failed"):
+            raise ResultFormatError(f"{path}: the status {self.status!r} is not one a run ends with")
 
     def plot(self, path: str | Path | None = None):
         """Contact-point displacement over load position (and dropper slack, if recorded).

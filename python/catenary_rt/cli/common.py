@@ -93,6 +93,31 @@ def _output(path: Path | None, force: bool, inputs: tuple[str, ...] = (), option
         _fail(str(err), EXIT_BAD_INPUT)
 
 
+def _plot_path(path: Path | None, force: bool, inputs: tuple[str, ...] = ()) -> Path | None:
+    """``--plot``'s path checked like an output, and its suffix one that matplotlib writes, before
+    the run (an unknown suffix failed after a whole run, with a traceback)."""
+    path = _output(path, force, inputs, option="--plot")
+    if path is None:
+        return None
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = FigureCanvasBase.get_supported_filetypes()
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in formats:
+        _fail(f"--plot {path}: the suffix {path.suffix or '(none)'!r} is not a figure format: allowed "
+              + ", ".join(f".{f}" for f in sorted(formats)), EXIT_BAD_INPUT)
+    return path
+
+
+def _write_plot(draw, path: Path) -> str | None:
+    """Draws into ``path``; returns why it failed (the run's results and ``--json`` are kept)."""
+    try:
+        draw(path)
+    except (OSError, ValueError, RuntimeError) as err:
+        return f"the plot {path} could not be written: {err}"
+    return None
+
+
 @contextmanager
 def _terminate_like_interrupt():
     """While the block runs, SIGTERM stops it as Ctrl-C does (a KeyboardInterrupt where the run

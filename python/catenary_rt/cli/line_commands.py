@@ -8,7 +8,10 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
-from .common import EXIT_BAD_INPUT, ForceOption, SetOption, _exit_codes, _fail, _output, _print_json, _scenario, app
+from .common import (
+    EXIT_BAD_INPUT, EXIT_DIVERGED, ForceOption, SetOption, _exit_codes, _fail, _output, _plot_path, _print_json, _scenario,
+    _write_plot, app,
+)
 
 
 def _write_csv(profile, path: Path) -> None:
@@ -39,7 +42,7 @@ def elasticity(
     from ..elasticity import elasticity as compute
 
     chosen = _scenario(scenario, set_)
-    plot = _output(plot, force, (scenario,), option="--plot")
+    plot = _plot_path(plot, force, (scenario,))
     output = _output(output, force, (scenario,))
     with _exit_codes():
         try:
@@ -48,8 +51,7 @@ def elasticity(
             _fail(str(err), EXIT_BAD_INPUT)
     if output is not None:
         _write_csv(profile, output)
-    if plot is not None:
-        profile.plot(plot)
+    plot_failure = _write_plot(profile.plot, plot) if plot is not None else None
     summary = profile.summary()
     if as_json:
         summary["positions_m"] = profile.positions.tolist()
@@ -57,6 +59,8 @@ def elasticity(
         summary["plot"] = str(plot) if plot else None
         summary["output"] = str(output) if output else None
         _print_json(summary)
+        if plot_failure:
+            _fail(plot_failure, EXIT_DIVERGED)
         return
     typer.echo(
         f"{chosen.name}: static elasticity under {summary['uplift_force_N']:g} N over {summary['spans']} span(s), "
@@ -69,3 +73,5 @@ def elasticity(
     for label, path in (("plot", plot), ("profile", output)):
         if path is not None:
             typer.echo(f"  {label}: {path}")
+    if plot_failure:
+        _fail(plot_failure, EXIT_DIVERGED)

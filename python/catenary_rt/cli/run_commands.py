@@ -20,9 +20,11 @@ from .common import (
     _exit_codes,
     _fail,
     _output,
+    _plot_path,
     _print_json,
     _scenario,
     _terminate_like_interrupt,
+    _write_plot,
     app,
 )
 
@@ -93,7 +95,7 @@ def simulate(
     chosen = _scenario(scenario, set_)
     evaluation_window = _window(window)
     output = _output(output, force, (scenario,))
-    plot = _output(plot, force, (scenario,), option="--plot")
+    plot = _plot_path(plot, force, (scenario,))
     if output is not None and plot is not None and output.resolve() == plot.resolve():
         _fail(f"-o and --plot name the same file {output}", EXIT_BAD_INPUT)
     with _exit_codes(), _terminate_like_interrupt() as received, TerminalProgress(f"simulating {chosen.name}", enabled=not quiet) as progress:
@@ -105,8 +107,7 @@ def simulate(
     per_pantograph = result.pantograph_contact_statistics(evaluation_window)
     if output is not None:
         result.save(output, per_pantograph)
-    if plot is not None and result.time.size > 1:
-        result.plot(plot)
+    plot_failure = _write_plot(result.plot, plot) if plot is not None and result.time.size > 1 else None
     summary = result.summary()
     summary["output"] = str(output) if output is not None else None
     if per_pantograph:
@@ -118,6 +119,8 @@ def simulate(
         _print_summary(summary, output)
     if result.status == "diverged":
         _fail(f"{result.failure}" + (f"; results up to the failure saved in {output}" if output else ""), EXIT_DIVERGED)
+    if plot_failure:
+        _fail(plot_failure + (f"; the results are in {output}" if output else ""), EXIT_DIVERGED)
     if result.status == "interrupted":
         what = "terminated (SIGTERM)" if terminated else "interrupted"
         _fail(what + (f"; results so far saved in {output}" if output else ""), EXIT_TERMINATED if terminated else EXIT_INTERRUPTED)

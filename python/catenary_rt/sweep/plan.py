@@ -68,7 +68,7 @@ def _toml_scalar(text: str) -> Any:
 
     try:
         return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+    except (tomllib.TOMLDecodeError, RecursionError):  # the scenario's own check then names the key
         return text
 
 

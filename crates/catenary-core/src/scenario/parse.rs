@@ -4,10 +4,8 @@ use super::Scenario;
 use crate::ScenarioError;
 
 pub(super) fn parse(text: &str, overrides: &[(String, String)]) -> Result<Scenario, ScenarioError> {
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| ScenarioError::Invalid {
-        key: "(toml syntax)".into(),
-        message: e.to_string().trim().to_string(),
-    })?;
+    let mut table: toml::Table = toml::from_str(text)
+        .map_err(|e| ScenarioError::Invalid { key: "(toml syntax)".into(), message: syntax_message(text, &e) })?;
     for (key, value) in overrides {
         set_dotted(&mut table, key, value)?;
     }
@@ -18,6 +16,23 @@ pub(super) fn parse(text: &str, overrides: &[(String, String)]) -> Result<Scenar
             message: e.inner().message().to_string(),
         }
     })
+}
+
+/// Most characters of the offending line quoted in a syntax error: a 100 000-character line
+/// (deeply nested arrays) would otherwise be printed whole.
+const QUOTED_LINE_CHARS: usize = 80;
+
+/// A TOML syntax error as one line: where, what, and the start of the line it is on.
+fn syntax_message(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else { return e.message().trim().to_string() };
+    let before = &text[..span.start.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    let whole = text[line_start..].lines().next().unwrap_or("");
+    let quoted: String = whole.chars().take(QUOTED_LINE_CHARS).collect();
+    let more = if whole.chars().count() > QUOTED_LINE_CHARS { " ..." } else { "" };
+    format!("TOML parse error at line {line}, column {column}: {} (the line: {quoted:?}{more})", e.message().trim())
 }
 
 pub(super) fn parse_json(text: &str) -> Result<Scenario, ScenarioError> {
