@@ -841,3 +841,43 @@ def test_result_load_refuses_damaged_or_inconsistent_files(tmp_path):
     for name, (change, needle) in cases.items():
         with pytest.raises(crt.ResultFormatError, match=re.escape(needle)):
             crt.Result.load(altered(name, change))
+
+
+@pytest.mark.parametrize(("key", "needle"), [("load.speed=50", "from --speed"), ("integrator.duration=3", "evaluation window")])
+def test_validate_refuses_a_value_it_would_overwrite(key, needle):
+    err = one_line_error(cli("validate", "en50318", "--set", key, timeout=60))
+    assert f"validate en50318 sets {key.split('=')[0]} itself" in err and needle in err
+
+
+def test_a_killed_servers_record_is_never_overwritten_and_can_be_recovered(tmp_path):
+    log = tmp_path / "session.h5"
+    server = subprocess.Popen(["catenary-rt", "serve", "paper-linear", "--bind", "127.0.0.1:0", "--log", str(log),
+                               "--duration", "600"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    match = re.search(r"on (\S+):(\d+)", server.stderr.readline())
+    record_line = server.stderr.readline()
+    record = tmp_path / ".session.h5.periods.csv"
+    assert str(record) in record_line and "recover-log" in record_line
+    address = (match.group(1), int(match.group(2)))
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        nonce = handshake(s, address, rig_nonce=5)
+        for k in range(1, 400):
+            s.sendto(input_frame(1000 + k, 100.0, 0, 5, nonce), address)
+            threading.Event().wait(0.001)
+    deadline = 500
+    while record.stat().st_size < 2000 and deadline:  # the log thread's buffer reaches the file
+        threading.Event().wait(0.01)
+        deadline -= 1
+    server.kill()  # SIGKILL: no HDF5 log, only the streamed lines
+    server.communicate(timeout=60)
+    assert record.exists() and not log.exists()
+    kept = record.read_bytes()
+    for extra in ([], ["--force"]):
+        out = cli("serve", "paper-linear", "--log", str(log), "--duration", "0.1", *extra, timeout=60)
+        assert "an earlier session that did not end" in one_line_error(out) and "recover-log" in out.stderr
+        assert record.read_bytes() == kept
+    out = cli("recover-log", str(record), "--rate", "1000", "-o", str(log), timeout=60)
+    assert out.returncode == 0, out.stderr
+    recovered = crt.load_record(log)
+    rows = kept.count(b"\n") - 1  # complete lines less the header (a cut last line is dropped)
+    assert recovered.kind == "server_log" and recovered.period.size == rows > 0
+    assert np.allclose(recovered.time, recovered.period / 1000.0)

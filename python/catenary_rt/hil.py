@@ -66,7 +66,13 @@ def serve(
         scenario = Scenario.resolve(scenario)
     # The loop's log thread writes plain lines (cheap, appendable, nothing lost if the process
     # dies); they become the HDF5 log when the session ends.
-    periods_csv = None if log_path is None else Path(log_path).with_name(f".{Path(log_path).name}.periods.csv")
+    periods_csv = None if log_path is None else crash_record_path(log_path)
+    if periods_csv is not None and periods_csv.exists():
+        raise FileExistsError(
+            f"{periods_csv} holds the per-period record of an earlier session that did not end (killed or crashed): "
+            f"turn it into an HDF5 log with `catenary-rt recover-log {periods_csv} --rate RATE -o LOG.h5`, or move it "
+            f"away; it is never overwritten"
+        )
     try:
         with _signals_to_rust():
             text = core().serve(
@@ -78,7 +84,8 @@ def serve(
                 memory_limit_bytes=available_bytes(),
             )
     except BaseException:
-        if periods_csv is not None:
+        # A start that failed leaves the header alone: nothing to keep. Recorded periods are kept.
+        if periods_csv is not None and _header_only(periods_csv):
             periods_csv.unlink(missing_ok=True)
         raise
     statistics = json.loads(text)
@@ -87,6 +94,45 @@ def serve(
         save_record(log_path, "server_log", time, signals, scenario.toml, statistics)
         periods_csv.unlink()
     return statistics
+
+
+def crash_record_path(log_path: str | Path) -> Path:
+    """Where the server streams the per-period lines of ``--log LOG`` while it runs:
+    ``.LOG.periods.csv`` beside it, removed once the HDF5 log is written, left by a killed server."""
+    log_path = Path(log_path)
+    return log_path.with_name(f".{log_path.name}.periods.csv")
+
+
+def _header_only(path: Path) -> bool:
+    try:
+        with open(path, "rb") as f:
+            return f.read(4096).count(b"\n") <= 1
+    except OSError:
+        return False
+
+
+def recover_log(record_path: str | Path, rate_hz: float, log_path: str | Path) -> Path:
+    """The HDF5 server log (docs/results.md, "HiL records") from the per-period lines a killed
+    server left (``.LOG.periods.csv``); ``rate_hz`` is the server's ``--rate`` (the lines count
+    periods). The lines are kept: remove them once the log is checked."""
+    record_path = Path(record_path)
+    if not record_path.is_file():
+        raise FileNotFoundError(f"{record_path}: no such per-period record")
+    if not (np.isfinite(rate_hz) and 1 <= rate_hz <= 100_000):
+        raise ValueError(f"--rate = {rate_hz} Hz is out of range: allowed 1 ..= 100000 Hz (the server's --rate)")
+    text = record_path.read_text(encoding="utf-8", errors="replace")
+    # The kill can land inside a line (the log thread writes in buffered blocks): a line without
+    # its end is dropped, the complete ones kept.
+    complete = text[: text.rfind("\n") + 1]
+    lines = complete.splitlines(keepends=True)
+    try:
+        time, signals = server_log_signals(lines, rate_hz)
+    except ValueError as err:
+        raise ValueError(f"{record_path}: not a server's per-period record ({err})") from None
+    statistics = {"recovered_from": str(record_path), "model_steps": int(time.size), "rate_hz": float(rate_hz),
+                  "partial_line_dropped": len(complete) < len(text)}
+    save_record(log_path, "server_log", time, signals, "", statistics)
+    return Path(log_path)
 
 
 @dataclass

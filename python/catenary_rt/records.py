@@ -130,9 +130,9 @@ def load_record(path: str | Path) -> Record:
         )
 
 
-def server_log_signals(csv_path: str | Path, rate_hz: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The server loop's per-period CSV (written by its non-real-time thread) as time (s) and
-    signals in SI units."""
+def server_log_signals(csv_path, rate_hz: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The server loop's per-period CSV (written by its non-real-time thread; a path, or its
+    lines) as time (s) and signals in SI units."""
     table = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2)
     if table.size == 0:
         table = np.zeros((0, 7))

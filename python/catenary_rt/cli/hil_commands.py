@@ -78,6 +78,13 @@ def serve(
     if rig_pantograph is not None:
         chosen = _with_rig_pantograph(chosen, rig_pantograph)
     log = _output(log, force, (scenario,), option="--log")
+
+    def ready(address: str) -> None:
+        typer.echo(f"serving {chosen.name} on {address} at {rate:g} Hz", err=True)
+        if log is not None:
+            typer.echo(f"per-period record: {hil.crash_record_path(log)} (the HDF5 log is written from it at the end; "
+                       f"if the server is killed: catenary-rt recover-log)", err=True)
+
     with _exit_codes():
         try:
             stats = hil.serve(
@@ -85,7 +92,7 @@ def serve(
                 compensate_delay_s=compensate, fifo_priority=80 if realtime else None, lock_memory=realtime,
                 cpu=cpu, log_path=str(log) if log else None, peer=peer, max_contact_force_n=max_force,
                 key_file=str(key_file) if key_file else None, busy_poll=busy_poll,
-                ready=lambda addr: typer.echo(f"serving {chosen.name} on {addr} at {rate:g} Hz", err=True),
+                ready=ready,
             )
         except (ValueError, OSError) as err:
             _fail(str(err), EXIT_BAD_INPUT)
@@ -112,6 +119,24 @@ def serve(
         _fail(f"the log is incomplete: {stats['log_error']}", EXIT_DIVERGED)
     if stats["failure"]:
         _fail(stats["failure"], EXIT_DIVERGED)
+
+
+@app.command("recover-log")
+def recover_log(
+    record: Annotated[Path, typer.Argument(help="The per-period record a killed `serve --log LOG` left: .LOG.periods.csv beside LOG.")],
+    rate: Annotated[float, typer.Option("--rate", help="The server's --rate (Hz): the record counts periods.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="The HDF5 server log to write.")],
+    force: ForceOption = False,
+) -> None:
+    """Turn the per-period record of a server that was killed into its HDF5 log."""
+    from .. import hil
+
+    output = _output(output, force, (str(record),))
+    try:
+        path = hil.recover_log(record, rate, output)
+    except (ValueError, OSError) as err:
+        _fail(str(err), EXIT_BAD_INPUT)
+    typer.echo(f"{path}: server log recovered from {record} (kept; remove it once the log is checked)")
 
 
 #: Why the rig stopped -> (exit code, message) for the ways that are failures.

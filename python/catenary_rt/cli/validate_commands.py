@@ -30,6 +30,11 @@ def validate_en50318(
     for v in speeds:
         if v not in en50318.SPEEDS_KMH:
             _fail(f"--speed = {v} km/h: the reference model defines 250 and 300 km/h only", EXIT_BAD_INPUT)
+    for item in set_ or []:
+        key = item.partition("=")[0].strip()
+        if key in en50318.KEYS_SET:
+            _fail(f"--set {key}: validate en50318 sets {key} itself, from {en50318.KEYS_SET[key]}; the value given "
+                  f"would be ignored", EXIT_BAD_INPUT)
     # The run's duration follows from the evaluation window; until then a short one keeps a moved
     # start or an added pantograph from failing the preset's own duration.
     base = _scenario(en50318.PRESET, ["integrator.duration=0.05", *(set_ or [])])

@@ -97,6 +97,11 @@ LABELS = {
 }
 
 
+#: The keys a validation run sets itself, and what it sets them from: a user's value for one would
+#: be overwritten, so it is refused (``validate en50318 --set``).
+KEYS_SET = {"load.speed": "--speed (km/h: 250 or 300)", "integrator.duration": "the evaluation window's end"}
+
+
 def scenario(speed_kmh: float, base: Scenario | None = None, **overrides) -> Scenario:
     """The reference model at `speed_kmh`, running from the first mast to ``RUN_END_M``."""
     base = base if base is not None else Scenario.builtin(PRESET)
