@@ -11,7 +11,7 @@ PIP := PIP_DISABLE_PIP_VERSION_CHECK=1 $(VPYTHON) -m pip
 # What the extension is built from: a change to any of these rebuilds it.
 RUST_SOURCES := $(shell find crates -type f \( -name '*.rs' -o -name 'Cargo.toml' -o -name '*.toml' \) -not -path '*/target/*') Cargo.lock pyproject.toml
 
-.PHONY: install demo test test-rust test-python bench bench-fmu bench-sweep bench-lines bench-ends bench-hil lint wheel lock clean
+.PHONY: install demo test test-rust test-python bench bench-fmu bench-sweep bench-lines bench-ends bench-hil bench-flood lint wheel lock clean
 
 # The FMU's binary (crates/catenary-fmu), packaged with catenary_rt for `catenary-rt export-fmu`.
 FMU_BINARY := python/catenary_rt/_fmu/catenary_rt.so
@@ -72,6 +72,11 @@ bench-ends: install
 # A 16-point study with 1 and 2 local Dask workers (docs/benchmarks/sweep-scaling.md).
 bench-sweep: install
 	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(VPYTHON) tools/sweep_scaling.py --out docs/benchmarks/sweep-scaling.md
+
+# The HiL server under 100 000 foreign datagrams a second, foreign frames read or dropped in the
+# kernel (docs/benchmarks/hil-flood.md; about 2 minutes).
+bench-flood: install
+	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(VPYTHON) tools/hil_flood.py --seconds 10 --out docs/benchmarks/hil-flood.md
 
 # The HiL latency study (about 12 minutes): 1, 5, 10 kHz, sleeping vs busy-polling, 60 s each;
 # regenerates docs/benchmarks/hil-latency.md. Root switches real-time throttling off per case.

@@ -249,3 +249,24 @@ def test_the_domain_ends_section_quotes_its_study():
     assert f"{longer[0]:.2f} % and {longer[1]:.2f} % ({longer[2]:.2f}x the step time)" in section
     longest = accuracy[("clamped, 240 m layers of 0.75 m, outer 80 m bare", 180)]
     assert f"80 m bare, {longest[0]:.2f} % and {longest[1]:.2f} %" in section
+
+
+def test_the_flooding_section_quotes_the_flood_page():
+    """docs/hil-protocol.md, "Flooding", quotes docs/benchmarks/hil-flood.md (make bench-flood)."""
+    rows = {}
+    for line in (ROOT / "docs" / "benchmarks" / "hil-flood.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 8 and cells[0].endswith("/s"):
+            p50, p99, _ = cells[4].split(" / ")
+            overruns = cells[5].split(" / ")[0]
+            rows[(cells[0] != "0/s", cells[1])] = (p50, p99, overruns, cells[6])
+    section = (ROOT / "docs" / "hil-protocol.md").read_text().split("## Flooding")[1].split("\n## ")[0]
+    (calm_read, flood_read), (calm_kernel, flood_kernel) = (
+        (rows[(False, d)], rows[(True, d)]) for d in ("read", "kernel")
+    )
+    assert f"p50 {calm_read[0]} to {flood_read[0]} us, p99 {calm_read[1]}\n  to {flood_read[1]} us" in section
+    assert f"overruns {calm_read[2]} to {flood_read[2]}" in section
+    assert f"p50 {calm_kernel[0]} and\n  {flood_kernel[0]} us, p99 {calm_kernel[1]} and {flood_kernel[1]} us" in section
+    assert f"Overruns still rise, {calm_kernel[2]} to {flood_kernel[2]}" in section
+    sigmas = sorted(float(r[3]) for r in rows.values())
+    assert f"sigma {sigmas[0]:.2f} to {sigmas[-1]:.2f} N" in section

@@ -143,8 +143,8 @@ def closed_loop(stranger: bool, seconds=4.0):
     """The rig sends from a fixed port named as the server's --peer, so that the stranger can be
     running before the rig's first frame."""
     rig_address = f"127.0.0.1:{free_port()}"
-    server, address = start_server(
-        "en50318-2002-moving", "--rate", "1000", "--duration", str(seconds + 20), "--peer", rig_address
+    server, address = start_server(  # --foreign read: the stranger's frames reach the loop, to be counted
+        "en50318-2002-moving", "--rate", "1000", "--duration", str(seconds + 20), "--peer", rig_address, "--foreign", "read"
     )
     intruder = None
     try:
@@ -881,3 +881,38 @@ def test_a_killed_servers_record_is_never_overwritten_and_can_be_recovered(tmp_p
     rows = kept.count(b"\n") - 1  # complete lines less the header (a cut last line is dropped)
     assert recovered.kind == "server_log" and recovered.period.size == rows > 0
     assert np.allclose(recovered.time, recovered.period / 1000.0)
+
+
+# --- Physically absurd inputs: a check or a warning that names the key and the physics -----------
+
+
+@pytest.mark.parametrize(
+    ("overrides", "needle"),
+    [
+        # The element, not the interior it spoils, is named.
+        (["mesh.target_element_length=100"], "mesh.target_element_length = 100 is out of range: allowed <= the smallest dropper spacing"),
+        # No layer at all: the layer's length is named, with the parts that describe one.
+        (["moving_frame.sponge_length=0"], "moving_frame.sponge_length: = 0 m leaves no absorbing layer"),
+        # A dropper as long as the system height hangs the contact wire below its supports.
+        (["catenary.droppers.unstretched_lengths=[1.845, 0.625, 0.515, 0.515, 0.625, 0.845]"],
+         "catenary.droppers.unstretched_lengths[0] = 1.845 is out of range"),
+        # 37 m a step at 60 m/s: the pantograph passes droppers between steps.
+        (["integrator.time_step=0.625"], "a step moves 37.500 m, more than the smallest dropper spacing 5 m"),
+        # A bending stiffness that makes the static stiffness singular, a wire with no mass.
+        (["catenary.carrier_wire.bending_stiffness=1e30"], "catenary.carrier_wire.bending_stiffness = 1e30 is out of range"),
+        (["catenary.contact_wire.mass_per_length=1e-300"], "catenary.contact_wire.mass_per_length = 1e-300 is out of range"),
+    ],
+)
+def test_physically_absurd_inputs_are_refused_naming_the_key(overrides, needle):
+    args = [a for o in overrides for a in ("--set", o)]
+    err = one_line_error(cli("simulate", "paper-linear", *args, "--set", "integrator.duration=1", timeout=60))
+    assert needle in err and "started" not in err
+
+
+def test_absurd_damping_and_coarse_steps_are_warned_about():
+    out = cli("simulate", "paper-linear", "--set", "catenary.contact_wire.damping=1e12", "--set", "integrator.duration=0.05",
+              "--quiet", timeout=60)
+    assert "catenary.contact_wire.damping = 1000000000000 kg/(s m) damps the span's fundamental mode" in out.stderr
+    out = cli("simulate", "paper-linear", "--set", "integrator.time_step=0.01", "--set", "integrator.duration=0.05", "--quiet",
+              timeout=60)
+    assert "the pantograph moves 0.600 m a step" in out.stderr and "mesh.target_element_length = 0.3 m" in out.stderr

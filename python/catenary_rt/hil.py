@@ -57,11 +57,14 @@ def serve(
     max_contact_force_n: float | None = None,
     key_file: str | None = None,
     busy_poll: bool = False,
+    foreign: str = "kernel",
 ) -> dict:
     """Runs the server for ``duration_s`` (s, from its start) or until SIGINT/SIGTERM; returns its
-    statistics. The session locks to ``peer`` (HOST:PORT) or the first valid frame's source; see
+    statistics. The session locks to ``peer`` (HOST:PORT) or the first rig to complete the handshake; see
     docs/hil-protocol.md for the session and threat model. ``log_path``: an HDF5 file of one row per
-    period (docs/results.md, "HiL records"), written when the session ends."""
+    period (docs/results.md, "HiL records"), written when the session ends. ``foreign``: how
+    datagrams of other sources are dropped once the session has its peer, ``"kernel"`` (the socket
+    connected to the peer: no cost, not counted) or ``"read"`` (read and counted)."""
     if not isinstance(scenario, Scenario):
         scenario = Scenario.resolve(scenario)
     # The loop's log thread writes plain lines (cheap, appendable, nothing lost if the process
@@ -81,7 +84,7 @@ def serve(
                 fifo_priority=fifo_priority, lock_memory=lock_memory, cpu=cpu,
                 log_path=None if periods_csv is None else str(periods_csv), ready=ready,
                 peer=peer, max_contact_force_n=max_contact_force_n, key_file=key_file, busy_poll=busy_poll,
-                memory_limit_bytes=available_bytes(),
+                memory_limit_bytes=available_bytes(), foreign=foreign,
             )
     except BaseException:
         # A start that failed leaves the header alone: nothing to keep. Recorded periods are kept.

@@ -49,8 +49,8 @@ pub enum ModelError {
     /// An analysis asked for with an argument out of its range (names it, its value, the range).
     #[error("{what} = {value} is out of range: {range}")]
     Request { what: String, value: String, range: String },
-    /// A system matrix could not be factored.
-    #[error("{matrix}: {source}")]
+    /// A system matrix could not be factored (the message names the settings that make it).
+    #[error("{matrix}: {source}; {}", factor_hint(matrix))]
     Factor { matrix: &'static str, source: crate::linalg::FactorError },
     /// A model the scenario describes but this frame does not simulate yet (names the key).
     #[error("{key}: {reason}")]
@@ -58,6 +58,22 @@ pub enum ModelError {
     /// The run needs more memory than is available.
     #[error("the run needs about {:.3} GB of memory, more than the {:.3} GB available: {advice}", needed_bytes * 1e-9, *available_bytes as f64 * 1e-9)]
     Memory { needed_bytes: f64, available_bytes: u64, advice: String },
+}
+
+/// The settings a system matrix is made of, for the message when it cannot be factored.
+fn factor_hint(matrix: &str) -> &'static str {
+    match matrix {
+        "static stiffness" => {
+            "it is made of catenary.carrier_wire / contact_wire .tension and .bending_stiffness, catenary.masts.stiffness \
+             and catenary.droppers (stiffness or axial_rigidity): a bending stiffness many orders above the tension's \
+             stiffness over an element (EI >> T h^2), or supports too weak to hold the wires, make it singular to round-off"
+        }
+        "mass matrix" => {
+            "it is made of catenary.carrier_wire / contact_wire .mass_per_length, the droppers' and clamps' masses and the \
+             steady arms: a wire with almost no mass makes it singular to round-off"
+        }
+        _ => "check the scenario's stiffnesses and masses",
+    }
 }
 
 /// A time step that failed.

@@ -1,10 +1,29 @@
 //! The boundary every exported function passes: a Rust panic never crosses it, and an error
 //! becomes the version's status with the message logged through the importer's logger.
 
+use std::collections::BTreeSet;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::{Mutex, MutexGuard};
 
 use crate::instance::Instance;
 use crate::phase::{Failure, Severity};
+
+/// The addresses of the instances alive now. Every call looks its instance up here before it
+/// touches it, so a freed, double-freed or foreign pointer is an Error status, never a crash.
+/// (A guard word inside the instance would have to be read from freed memory to be checked,
+/// itself undefined behaviour; the set never dereferences a pointer it does not hold.) A lookup
+/// takes an uncontended lock and allocates nothing; an insert (at instantiation) may.
+static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn live() -> MutexGuard<'static, BTreeSet<usize>> {
+    // A panic while the lock was held cannot leave the set half-changed: keep using it.
+    LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Whether `pointer` is an instance this library made and has not freed.
+pub fn is_live(pointer: *mut std::ffi::c_void) -> bool {
+    live().contains(&(pointer as usize))
+}
 
 /// How a call ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,7 +64,11 @@ pub fn instantiate(
     make: impl FnOnce() -> Result<Instance, Failure>,
 ) -> *mut std::ffi::c_void {
     match catch_unwind(AssertUnwindSafe(make)) {
-        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as *mut std::ffi::c_void,
+        Ok(Ok(instance)) => {
+            let pointer = Box::into_raw(Box::new(instance)) as *mut std::ffi::c_void;
+            live().insert(pointer as usize);
+            pointer
+        }
         Ok(Err(message)) => {
             log(Severity::Error, &format!("{what}: {message}"));
             std::ptr::null_mut()
@@ -57,12 +80,13 @@ pub fn instantiate(
     }
 }
 
-/// Frees an instance made by [`instantiate`] (NULL is ignored).
+/// Frees an instance made by [`instantiate`]; NULL, a pointer freed before and one this library
+/// never made are ignored (FMI's free function has no status to report them with).
 ///
 /// # Safety
-/// `pointer` is NULL or came from [`instantiate`] and is not used afterwards.
+/// `pointer` is anything; only a live instance is freed.
 pub unsafe fn free(pointer: *mut std::ffi::c_void) {
-    if !pointer.is_null() {
+    if live().remove(&(pointer as usize)) {
         let _ = catch_unwind(|| drop(Box::from_raw(pointer as *mut Instance)));
     }
 }
@@ -76,16 +100,19 @@ pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown".to_string())
 }
 
-/// Runs `body` on the instance behind `pointer` (NULL: an error nobody can be told about).
+/// Runs `body` on the instance behind `pointer` (NULL, freed or foreign: an Error nobody can be
+/// told about, since the logger is the instance's).
 ///
 /// # Safety
-/// `pointer` is NULL or an instance made by this library's instantiate functions, used by one
-/// thread at a time (FMI's rule).
+/// A live `pointer` is used by one thread at a time (FMI's rule); any other value is refused.
 pub unsafe fn with_instance(
     pointer: *mut std::ffi::c_void,
     what: &str,
     body: impl FnOnce(&mut Instance) -> Result<(), Failure>,
 ) -> Outcome {
+    if !is_live(pointer) {
+        return Outcome::Error;
+    }
     let Some(instance) = (pointer as *mut Instance).as_mut() else { return Outcome::Error };
     match catch_unwind(AssertUnwindSafe(|| body(instance))) {
         Ok(Ok(())) => Outcome::Ok,

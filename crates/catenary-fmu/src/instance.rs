@@ -17,6 +17,11 @@ use crate::options::{prepare, ExportOptions, InputMode, OPTIONS_FILE, SCENARIO_F
 pub use crate::phase::{Failure, Logger, Phase, Severity};
 use crate::variables::{self, vr, Causality};
 
+/// Most internal steps one `doStep` may take: a million (at the presets' 30 us a step, half a
+/// minute of compute without a return to the tool). A longer communication step is a mistake
+/// (1e9 s would run for months), refused with the bound in the message.
+pub const MAX_STEPS_PER_COMMUNICATION_STEP: u64 = 1_000_000;
+
 /// The outputs at the last communication point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Outputs {
@@ -312,8 +317,8 @@ impl Instance {
         let dt = b.sim.time_step();
         let now = start_time + b.sim.time();
         // The tool's clock and ours agree to far better than a step: 1e-6 dt allows the round-off
-        // of a sum of 1e9 steps, and catches any skipped or repeated step.
-        if (t - now).abs() > 1e-6 * dt {
+        // of a sum of 1e9 steps, and catches any skipped or repeated step (and NaN).
+        if !t.is_finite() || !((t - now).abs() <= 1e-6 * dt) {
             return Err(format!(
                 "communication point t = {t} s, but the model is at {now} s: steps must follow each other \
                  (set an FMU state to go back)"
@@ -324,6 +329,13 @@ impl Instance {
             return Err(format!(
                 "communication step h = {h} s is not a whole multiple of the internal step dt = {dt} s \
                  (the scenario's integrator.time_step)"
+            ));
+        }
+        if steps > MAX_STEPS_PER_COMMUNICATION_STEP as f64 {
+            return Err(format!(
+                "communication step h = {h} s is {steps:e} internal steps of dt = {dt} s: allowed at most \
+                 {MAX_STEPS_PER_COMMUNICATION_STEP} (h <= {:e} s); co-simulate with shorter steps",
+                MAX_STEPS_PER_COMMUNICATION_STEP as f64 * dt
             ));
         }
         for i in 1..=steps as u64 {

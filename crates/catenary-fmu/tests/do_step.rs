@@ -170,3 +170,29 @@ fn errors_are_status_and_messages_never_aborts() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn freed_pointers_nan_points_and_huge_steps_are_errors_not_crashes() {
+    let (dir, token) = resources("paper-linear", InputMode::Force, &[]);
+    unsafe {
+        let i = initialised(&dir, &token);
+        // A NaN or infinite communication point, and a step of a billion seconds (months of compute).
+        assert_eq!(step(i, f64::NAN, 0.0025), 3);
+        assert_eq!(step(i, f64::INFINITY, 0.0025), 3);
+        assert_eq!(step(i, 0.0, 1e9), 3);
+        assert!(MESSAGES.lock().unwrap().iter().any(|m| m.contains("allowed at most 1000000")));
+        assert_eq!(step(i, 0.0, 0.0025), 0, "still usable");
+        fmi3FreeInstance(i);
+        // The freed instance, freed twice, and a pointer this library never made: Error, no crash.
+        assert_eq!(step(i, 0.0025, 0.0025), 3);
+        let mut x = 0.0;
+        assert_eq!(fmi3GetFloat64(i, [vr::HEIGHT].as_ptr(), 1, &mut x, 1), 3);
+        fmi3FreeInstance(i);
+        let mut foreign = [0u64; 64];
+        let stranger = foreign.as_mut_ptr() as fmi3Instance;
+        assert_eq!(step(stranger, 0.0, 0.0025), 3);
+        fmi3FreeInstance(stranger);
+        assert!(foreign.iter().all(|&w| w == 0), "a foreign pointer was written through");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -11,7 +11,7 @@ use catenary_core::scenario::builtin;
 use catenary_core::Scenario;
 use catenary_hil::auth::Authenticator;
 use catenary_hil::protocol::COMMAND_RESET;
-use catenary_hil::server::{Server, ServerConfig};
+use catenary_hil::server::{ForeignDrop, Server, ServerConfig};
 
 #[path = "../../catenary-core/tests/support/counting_allocator.rs"]
 mod counting_allocator;
@@ -26,6 +26,7 @@ fn server_period_does_not_allocate() {
     let scenario = Scenario::from_toml_with_overrides(builtin::text("paper-nonlinear").unwrap(), &o).unwrap();
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), 1000.0);
     config.watchdog_periods = 20;
+    config.foreign_drop = ForeignDrop::Read; // the stranger's frames reach the loop: read, counted, never allocating
     let dir = std::env::temp_dir().join(format!("catenary-hil-log-{}.csv", std::process::id()));
     config.log_path = Some(dir.clone());
     let mut server = Server::new(config, &scenario).unwrap();

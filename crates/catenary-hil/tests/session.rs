@@ -13,7 +13,7 @@ use catenary_core::Scenario;
 use catenary_hil::auth::{Authenticator, TAG_SIZE};
 use catenary_hil::protocol::{status, OutputFrame, Reject, COMMAND_HELLO, COMMAND_RESET, INPUT_SIZE, OUTPUT_SIZE};
 use catenary_hil::rig::{Rig, RigConfig};
-use catenary_hil::server::{Server, ServerConfig, ServerStatistics, Session};
+use catenary_hil::server::{ForeignDrop, Server, ServerConfig, ServerStatistics, Session};
 
 const RATE: f64 = 2000.0;
 const PERIODS: usize = 600;
@@ -50,8 +50,10 @@ struct Outcome {
 
 /// `PERIODS` periods with one rig frame each; with `attack`, a stranger that did the handshake
 /// itself sends valid frames of its own (newer sequence numbers, RESET, 1e12 N) before most periods.
-fn session(attack: bool) -> Outcome {
-    let mut server = Server::new(ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE), &scenario()).unwrap();
+fn session(attack: bool, drop: ForeignDrop) -> Outcome {
+    let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE);
+    config.foreign_drop = drop;
+    let mut server = Server::new(config, &scenario()).unwrap();
     let address = server.local_addr();
     let mut rig = RigSocket::new(address, Authenticator::none(), 11);
     let mut stranger = RigSocket::new(address, Authenticator::none(), 12);
@@ -82,8 +84,8 @@ fn session(attack: bool) -> Outcome {
 
 #[test]
 fn a_stranger_cannot_take_over_or_disturb_the_session() {
-    let calm = session(false);
-    let attacked = session(true);
+    let calm = session(false, ForeignDrop::Read);
+    let attacked = session(true, ForeignDrop::Read);
     let (c, a) = (&calm.stats, &attacked.stats);
     println!("calm {c:#?}\nattacked {a:#?}");
     // Every stranger frame counted foreign, none answered, none reached the model.
@@ -105,9 +107,26 @@ fn a_stranger_cannot_take_over_or_disturb_the_session() {
 }
 
 #[test]
+fn dropped_in_the_kernel_a_strangers_frames_never_reach_the_loop() {
+    // The default: once locked, the socket is connected to the rig, and the stranger's frames
+    // (sent after the lock) are refused before the loop reads them: not counted, not answered,
+    // the session's answers those of an undisturbed run.
+    let calm = session(false, ForeignDrop::Kernel);
+    let attacked = session(true, ForeignDrop::Kernel);
+    let a = &attacked.stats;
+    assert!(attacked.stranger_sent > 400);
+    assert_eq!(a.frames.foreign, 0, "{a:?}");
+    assert_eq!(attacked.stranger_datagrams, 0, "the stranger was answered");
+    assert_eq!((a.resets, a.divergences, a.frames.used), (0, 0, calm.stats.frames.used));
+    assert_eq!(attacked.heights, calm.heights);
+    assert_eq!(ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE).foreign_drop, ForeignDrop::Kernel);
+}
+
+#[test]
 fn a_named_peer_is_the_only_one_served_even_when_a_stranger_is_first() {
     let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
     let mut config = ServerConfig::new("127.0.0.1:0".parse().unwrap(), RATE);
+    config.foreign_drop = ForeignDrop::Read; // to count the stranger's frames
     config.peer = Some(socket.local_addr().unwrap());
     let mut server = Server::new(config, &scenario()).unwrap();
     let address = server.local_addr();

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use catenary_hil::auth::Authenticator;
 use catenary_hil::realtime::RealtimeOptions;
 use catenary_hil::rig::{Rig, RigConfig};
-use catenary_hil::server::{Server, ServerConfig};
+use catenary_hil::server::{ForeignDrop, Server, ServerConfig};
 use catenary_hil::HilError;
 use pyo3::exceptions::{PyMemoryError, PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -71,7 +71,7 @@ fn authenticator(py: Python<'_>, key_file: Option<std::path::PathBuf>) -> PyResu
 #[pyfunction]
 #[pyo3(signature = (text, overrides, bind, rate_hz, duration_s=None, watchdog_periods=50, safe_ramp_s=0.5,
     compensate_delay_s=0.0, fifo_priority=None, lock_memory=false, cpu=None, log_path=None, ready=None, peer=None,
-    max_contact_force_n=None, key_file=None, busy_poll=false, memory_limit_bytes=None))]
+    max_contact_force_n=None, key_file=None, busy_poll=false, memory_limit_bytes=None, foreign="kernel"))]
 #[allow(clippy::too_many_arguments)] // the command line's options, one each
 pub fn serve(
     py: Python<'_>,
@@ -93,6 +93,7 @@ pub fn serve(
     key_file: Option<std::path::PathBuf>,
     busy_poll: bool,
     memory_limit_bytes: Option<u64>,
+    foreign: &str,
 ) -> PyResult<String> {
     let scenario = parse(py, text, overrides)?;
     let mut config = ServerConfig::new(address("bind", bind)?, rate_hz);
@@ -107,6 +108,11 @@ pub fn serve(
     let (auth, key_warning) = authenticator(py, key_file)?;
     config.auth = auth;
     config.busy_poll = busy_poll;
+    config.foreign_drop = match foreign {
+        "kernel" => ForeignDrop::Kernel,
+        "read" => ForeignDrop::Read,
+        other => return Err(PyValueError::new_err(format!("foreign = {other:?}: allowed \"kernel\" or \"read\""))),
+    };
     config.memory_limit_bytes = memory_limit_bytes;
     let mut server = py.detach(|| Server::new(config, &scenario)).map_err(|e| hil_error(py, &e))?;
     if let Some(callback) = ready {

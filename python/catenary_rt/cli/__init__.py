@@ -21,4 +21,27 @@ from .common import app
 
 
 def main() -> None:
-    app()
+    """The ``catenary-rt`` command: a usage error (an unknown option, a value of the wrong type or
+    out of an option's range) is one ``error:`` line and exit 2, like every other bad input."""
+    import sys
+
+    import typer
+
+    # Typer's own copy of click: its exceptions are reached through the public ones' classes.
+    usage_error = typer.BadParameter.__mro__[1]
+    click_exception = typer.BadParameter.__mro__[2]
+    try:
+        code = app(standalone_mode=False)
+    except usage_error as err:
+        where = f"catenary-rt {err.ctx.command_path.partition(' ')[2]}".strip() if err.ctx else "catenary-rt"
+        message = " ".join(err.format_message().split())
+        if message:  # none when no arguments were given: the help was printed instead
+            print(f"error: {message} (see `{where} --help`)", file=sys.stderr)
+        sys.exit(err.exit_code)
+    except typer.Abort:  # Ctrl-C at a prompt or before a command's own handling
+        print("error: interrupted", file=sys.stderr)
+        sys.exit(130)
+    except click_exception as err:
+        print(f"error: {' '.join(err.format_message().split())}", file=sys.stderr)
+        sys.exit(err.exit_code)
+    sys.exit(code if isinstance(code, int) else 0)

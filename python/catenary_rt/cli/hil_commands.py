@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -9,6 +10,13 @@ import typer
 
 from ..scenario import pantograph_distances
 from .common import EXIT_BAD_INPUT, EXIT_DIVERGED, ForceOption, SetOption, _exit_codes, _fail, _output, _print_json, _scenario, app
+
+
+class ForeignDrop(str, Enum):
+    """How the server drops datagrams of other sources once the session has its peer."""
+
+    kernel = "kernel"
+    read = "read"
 
 
 RealtimeOption = Annotated[
@@ -57,12 +65,13 @@ def serve(
     rate: Annotated[float, typer.Option("--rate", help="Loop rate (Hz); the model's time step is one period.")] = 1000.0,
     duration: Annotated[Optional[float], typer.Option("--duration", help="Stop this long (s) after the start, whatever happens; default: until SIGINT/SIGTERM.")] = None,
     as_json: Annotated[bool, typer.Option("--json", metavar="", help="Print the statistics as one JSON object on stdout.")] = False,
-    peer: Annotated[Optional[str], typer.Option("--peer", help="Accept frames only from this HOST:PORT (default: the source of the first valid frame).")] = None,
+    peer: Annotated[Optional[str], typer.Option("--peer", help="Accept frames only from this HOST:PORT (default: the first rig to complete the handshake).")] = None,
     max_force: Annotated[Optional[float], typer.Option("--max-force", help="Reject input forces above this (N); default 10x the scenario's static contact force, at least 1000 N.")] = None,
     key_file: KeyFileOption = None,
     watchdog_periods: Annotated[int, typer.Option("--watchdog-periods", min=1, max=2**40, help="Periods without valid input before the safe behaviour.")] = 50,
     safe_ramp: Annotated[float, typer.Option("--safe-ramp", min=0.0, help="Safe behaviour: contact force ramps to zero over this time (s).")] = 0.5,
     compensate: Annotated[float, typer.Option("--compensate", min=0.0, help="Predict the outputs over this loop delay (s).")] = 0.0,
+    foreign: Annotated[ForeignDrop, typer.Option("--foreign", help="Once the session has its peer, drop other sources' datagrams in the kernel (kernel: a connected socket, no cost to the loop, not counted) or read and count them (read).")] = ForeignDrop.kernel,
     busy_poll: Annotated[bool, typer.Option("--busy-poll", metavar="", help="Spin to each deadline instead of sleeping (a dedicated core; uses all of it).")] = False,
     realtime: RealtimeOption = False,
     cpu: CpuOption = None,
@@ -91,7 +100,7 @@ def serve(
                 chosen, bind, rate, duration, watchdog_periods=watchdog_periods, safe_ramp_s=safe_ramp,
                 compensate_delay_s=compensate, fifo_priority=80 if realtime else None, lock_memory=realtime,
                 cpu=cpu, log_path=str(log) if log else None, peer=peer, max_contact_force_n=max_force,
-                key_file=str(key_file) if key_file else None, busy_poll=busy_poll,
+                key_file=str(key_file) if key_file else None, busy_poll=busy_poll, foreign=foreign.value,
                 ready=ready,
             )
         except (ValueError, OSError) as err:
@@ -142,7 +151,8 @@ def recover_log(
 #: Why the rig stopped -> (exit code, message) for the ways that are failures.
 _RIG_FAILURES = {
     "no_server": "no answer from the server at {connect} within {timeout:g} s: is `catenary-rt serve` running there, "
-    "is this rig its session's peer (the first to send, or its --peer), and do the --key-file keys match?",
+    "is this rig its session's peer (the first to complete the handshake, or its --peer), and do the --key-file keys "
+    "match?",
     "server_silent": "the server at {connect} stopped answering for {answer_timeout:g} s; the record so far is kept",
 }
 

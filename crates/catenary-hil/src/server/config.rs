@@ -13,6 +13,18 @@ pub const DEFAULT_FORCE_BOUND_FACTOR: f64 = 10.0;
 /// peaks stay below 500 N, so a larger reading is a fault, not a pantograph.
 pub const MIN_DEFAULT_FORCE_BOUND_N: f64 = 1000.0;
 
+/// How datagrams from sources other than the session's peer are dropped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForeignDrop {
+    /// Every datagram is read and its source compared: each foreign one costs the loop a read
+    /// and is counted (`frames.foreign`).
+    Read,
+    /// Once the session has its peer (named, or locked), the socket is connected to it and the
+    /// kernel refuses every other source before the loop sees it: no cost to the loop, not counted
+    /// (docs/hil-protocol.md, "Flooding").
+    Kernel,
+}
+
 /// Server settings.
 #[derive(Clone, Debug)]
 pub struct ServerConfig {
@@ -41,6 +53,8 @@ pub struct ServerConfig {
     pub auth: Authenticator,
     /// Spin on the clock to each deadline instead of sleeping (for a dedicated core).
     pub busy_poll: bool,
+    /// How foreign datagrams are dropped.
+    pub foreign_drop: ForeignDrop,
     pub realtime: RealtimeOptions,
     /// Optional per-period log (CSV), written by a non-real-time thread; opened before the loop.
     pub log_path: Option<std::path::PathBuf>,
@@ -62,6 +76,7 @@ impl ServerConfig {
             max_contact_force_n: None,
             auth: Authenticator::none(),
             busy_poll: false,
+            foreign_drop: ForeignDrop::Kernel,
             realtime: RealtimeOptions::default(),
             log_path: None,
             memory_limit_bytes: None,

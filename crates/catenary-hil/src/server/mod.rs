@@ -35,7 +35,7 @@ mod period;
 mod statistics;
 
 use config::bind_warnings;
-pub use config::{ServerConfig, DEFAULT_FORCE_BOUND_FACTOR, MIN_DEFAULT_FORCE_BOUND_N};
+pub use config::{ForeignDrop, ServerConfig, DEFAULT_FORCE_BOUND_FACTOR, MIN_DEFAULT_FORCE_BOUND_N};
 pub use statistics::{FrameCounts, ServerStatistics, MAX_PEER_REJECTED_SHARE, MIN_PEER_DATAGRAMS_JUDGED};
 
 /// Most HELLOs answered in one period before the lock: a flood of them costs a bounded number of
@@ -105,6 +105,14 @@ impl Server {
         Ok(Server { sim, socket, max_force, log, warnings, config, server_nonce })
     }
 
+    /// With [`ForeignDrop::Kernel`], connects the socket to the session's peer: the kernel then
+    /// delivers only its datagrams. A refusal leaves the loop reading and comparing (as `Read`).
+    pub(super) fn drop_foreign_in_kernel(&self, peer: SocketAddr) {
+        if self.config.foreign_drop == ForeignDrop::Kernel {
+            let _ = self.socket.connect(peer);
+        }
+    }
+
     pub fn local_addr(&self) -> SocketAddr {
         self.socket.local_addr().expect("a bound socket has an address")
     }
@@ -145,6 +153,9 @@ impl Server {
             }
             None => (None, None),
         };
+        if let Some(peer) = self.config.peer {
+            self.drop_foreign_in_kernel(peer);
+        }
         let now = now_ns();
         Session {
             stats: ServerStatistics {

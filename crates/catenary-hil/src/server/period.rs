@@ -57,6 +57,9 @@ impl Server {
             if s.rig_nonce.is_none() {
                 // The first valid frame of a completed handshake locks the session to its source
                 // and its rig nonce.
+                if s.peer.is_none() {
+                    self.drop_foreign_in_kernel(from);
+                }
                 s.peer = Some(from);
                 s.rig_nonce = Some(frame.rig_nonce);
             }

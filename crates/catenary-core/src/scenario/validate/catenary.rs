@@ -5,9 +5,17 @@ use crate::scenario::SteadyArm;
 use crate::scenario::{Frame, Scenario, WireSpec};
 use crate::ScenarioError;
 
+/// Lightest and heaviest wire (kg/m): contact and carrier wires weigh 0.5 to 1.5 kg/m; below a
+/// gram per metre the mass matrix is singular to round-off beside the clamps' masses.
+const WIRE_MASS_PER_LENGTH: (f64, f64) = (1e-3, 1e3);
+/// Stiffest wire in bending (N m^2): a contact wire has 100 to 200, a rigid conductor rail's profile
+/// 2e5; at 1e30 the static stiffness lost the tension to round-off (a singular matrix).
+const MAX_WIRE_BENDING_STIFFNESS: f64 = 1e6;
+
 pub(super) fn wire(prefix: &str, w: &WireSpec) -> Check {
-    positive(&format!("{prefix}.mass_per_length"), w.mass_per_length, "kg/m")?;
-    non_negative(&format!("{prefix}.bending_stiffness"), w.bending_stiffness, "N m^2")?;
+    let (lightest, heaviest) = WIRE_MASS_PER_LENGTH;
+    within(&format!("{prefix}.mass_per_length"), w.mass_per_length, lightest, heaviest, "kg/m")?;
+    within(&format!("{prefix}.bending_stiffness"), w.bending_stiffness, 0.0, MAX_WIRE_BENDING_STIFFNESS, "N m^2")?;
     positive(&format!("{prefix}.tension"), w.tension, "N")?;
     non_negative(&format!("{prefix}.damping"), w.damping, "kg/(s m)")?;
     within(&format!("{prefix}.stiffness_damping"), w.stiffness_damping, 0.0, 0.1, "s")
@@ -177,7 +185,20 @@ fn dropper_lengths(c: &crate::scenario::Catenary) -> Check {
         one_per_dropper("catenary.droppers.unstretched_lengths", lengths, n)?;
         for (i, &l) in lengths.iter().enumerate() {
             let key = format!("catenary.droppers.unstretched_lengths[{i}]");
-            within(&key, l, 1e-3, 2.0 * c.encumbrance, "m (up to twice the encumbrance)")?;
+            // Between masts of equal height the carrier wire sags below its support under its own
+            // weight, so a dropper spans less than the system height: one as long as the
+            // encumbrance or longer hangs the contact wire below its own supports.
+            if !(l.is_finite() && l >= 1e-3 && l < c.encumbrance) {
+                return Err(ScenarioError::out_of_range(
+                    &key,
+                    l,
+                    format!(
+                        "1e-3 .. < catenary.encumbrance = {} m (the carrier wire sags below its supports, so a dropper is \
+                         shorter than the system height)",
+                        c.encumbrance
+                    ),
+                ));
+            }
         }
     }
     if let Some(pre_sag) = d.pre_sag {
@@ -214,7 +235,9 @@ pub(super) fn steady_arm_bar(arm: &SteadyArm) -> Check {
     }
 }
 
-pub(super) fn mesh(s: &Scenario) -> Check {
+/// The element length against the droppers: checked before the moving frame's domain, whose
+/// ranges follow from it (an element of 100 m was reported as a too-short interior).
+pub(super) fn mesh_element(s: &Scenario) -> Check {
     let spacing = s.catenary.smallest_dropper_spacing();
     let h = s.mesh.target_element_length;
     positive("mesh.target_element_length", h, "m")?;
@@ -225,6 +248,12 @@ pub(super) fn mesh(s: &Scenario) -> Check {
             format!("<= the smallest dropper spacing {spacing} m"),
         ));
     }
+    Ok(())
+}
+
+pub(super) fn mesh(s: &Scenario) -> Check {
+    mesh_element(s)?;
+    let h = s.mesh.target_element_length;
     let length = match (s.frame, &s.moving_frame) {
         (Frame::Moving, Some(_)) => s.moving_domain().expect("the moving frame").length(),
         _ => s.catenary.length(),
@@ -337,6 +366,18 @@ fn one_per(key: &str, values: usize, count: usize, of: &str) -> Check {
 /// not with far-field ends; `moving_frame.bare_length`: within the layer, and not with far-field
 /// ends (their exterior carries supports up to the end).
 fn sponge_layers(s: &Scenario, m: &crate::scenario::MovingFrameSpec) -> Check {
+    // No layer at all: its parts are what is left over, not what is wrong.
+    if m.sponge_length == 0.0 && (m.bare_length > 0.0 || m.sponge_element_length.is_some()) {
+        return Err(ScenarioError::inconsistent(
+            "moving_frame.sponge_length",
+            format!(
+                "= 0 m leaves no absorbing layer, but moving_frame.bare_length = {} m and moving_frame.sponge_element_length \
+                 = {} describe one: give the layer a length (>= bare_length), or remove those keys as well",
+                m.bare_length,
+                m.sponge_element_length.map_or("(none)".to_string(), |h| format!("{h} m"))
+            ),
+        ));
+    }
     within(
         "moving_frame.bare_length",
         m.bare_length,

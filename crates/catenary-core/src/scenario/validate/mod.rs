@@ -103,6 +103,7 @@ pub fn validate(s: &Scenario) -> Check {
     catenary::irregularity(s)?;
     // After the tables it refuses beside it, so that their own ranges are named first.
     tension_sections::tension_sections(s)?;
+    catenary::mesh_element(s)?;
     catenary::frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
@@ -153,6 +154,31 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
                 spot.mass
             ));
         }
+    }
+    let c = &s.catenary;
+    for (key, wire) in
+        [("catenary.carrier_wire.damping", &c.carrier_wire), ("catenary.contact_wire.damping", &c.contact_wire)]
+    {
+        // The damping ratio of the span's fundamental string mode, c / (2 rhoA omega_1) with
+        // omega_1 = (pi / L) sqrt(T / rhoA): above 1 the wire cannot oscillate at all.
+        let omega = std::f64::consts::PI / c.span_length * wire.wave_speed();
+        let ratio = wire.damping / (2.0 * wire.mass_per_length * omega);
+        if ratio > 1.0 {
+            out.push(format!(
+                "{key} = {} kg/(s m) damps the span's fundamental mode ({:.2} Hz) {ratio:.3e} times critically: the wire \
+                 cannot oscillate (measured wire damping is a few per cent of critical)",
+                wire.damping,
+                omega / std::f64::consts::TAU
+            ));
+        }
+    }
+    let travel = s.load.speed * s.integrator.time_step;
+    if travel > s.mesh.target_element_length {
+        out.push(format!(
+            "integrator.time_step = {} s: the pantograph moves {travel:.3} m a step at load.speed = {} m/s, more than one \
+             element (mesh.target_element_length = {} m); the contact force is sampled coarser than the mesh resolves",
+            s.integrator.time_step, s.load.speed, s.mesh.target_element_length
+        ));
     }
     if let Scheme::Custom = s.integrator.scheme {
         let n = s.integrator.newmark();

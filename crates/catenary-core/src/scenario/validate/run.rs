@@ -43,6 +43,21 @@ pub(super) fn load(s: &Scenario) -> Check {
 pub(super) fn integrator(s: &Scenario) -> Check {
     let i = &s.integrator;
     within("integrator.time_step", i.time_step, 1e-7, 1.0, "s")?;
+    // The pantograph must not pass a dropper between two steps: the contact force could not see
+    // the span's dropper pattern at all (0.625 s at 60 m/s is 37 m a step).
+    let spacing = s.catenary.smallest_dropper_spacing();
+    if s.load.speed > 0.0 && s.load.speed * i.time_step > spacing {
+        return Err(ScenarioError::out_of_range(
+            "integrator.time_step",
+            i.time_step,
+            format!(
+                "<= {:.4e} s: at load.speed = {} m/s a step moves {:.3} m, more than the smallest dropper spacing {spacing} m",
+                spacing / s.load.speed,
+                s.load.speed,
+                s.load.speed * i.time_step
+            ),
+        ));
+    }
     positive("integrator.duration", i.duration, "s")?;
     if i.duration < i.time_step {
         return Err(ScenarioError::out_of_range(
