@@ -27,6 +27,8 @@ VALUE_LINE = re.compile(r"^(\s*[A-Za-z_][\w.\-]*\s*=\s*)(.+)$")
 REPLACEMENTS = [
     "0", "-1", "1", "1e300", "-1e300", "nan", "inf", "-inf", "1e-300", "2147483648", "18446744073709551616",
     '"x"', '""', "true", "[]", "[1, 2]", "{ a = 1 }", '"one_sided"', '"clamped"', "1979-05-27", "[[1], [2]]",
+    # Nested deeper than any parser's recursion allows (a RecursionError before the fix).
+    "[" * 3000 + "]" * 3000,
 ]
 #: Signals padded with NaN by design (the moving frame's dropper slots not in the domain).
 PADDED = {"dropper_force", "dropper_slack", "dropper_position", "pantograph_head_displacement"}

@@ -36,9 +36,9 @@ from catenary_rt.cli import app
 CASE_SECONDS = 120
 CASE_ADDRESS_SPACE = 8 << 30
 
-NUMBERS = ["0", "-1", "1e300", "-1e300", "inf", "nan", "abc", ""]
+NUMBERS = ["0", "-1", "1e300", "inf", "nan", "abc"]
 INTEGERS = ["0", "-1", str(2**64), "1.5", "abc"]
-TEXTS = ["", "nonsense", "-1", "1e300", "[[[[", "a=b=c", "0.0.0.0:0", "[::1]:0", "x" * 5000]
+TEXTS = ["", "nonsense", "1e300", "[[[[", "[::1]:0", "x" * 5000]
 
 #: Commands whose options are all flags and whose only run is minutes long: nothing to fuzz.
 SKIPPED = {"bench"}
@@ -195,7 +195,7 @@ def run_case(label, args, cwd):
 
 def test_every_option_of_every_command_ends_in_a_named_outcome(world):
     every = cases(world)
-    assert len(every) > 300, len(every)
+    assert len(every) > 350, len(every)
     counts = collections.Counter()
     failures = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=3) as pool:

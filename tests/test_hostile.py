@@ -694,9 +694,9 @@ def test_existing_log_needs_force(tmp_path):
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (["--vary", "load.speed=40:80:100000000"], "COUNT 1 ..= 100000"),
+        (["--vary", "load.speed=40:80:100000000"], "COUNT 1 ..= 20000"),
         (["--vary", "load.speed=40:80", "--samples", "100000000"], "--samples 100000000 is out of range"),
-        (["--vary", "load.speed=40:80:400", "--vary", "load.force=1:2:400"], "the grid has 160000 points: allowed <= 100000"),
+        (["--vary", "load.speed=40:80:400", "--vary", "load.force=1:2:400"], "the grid has 160000 points: allowed <= 20000"),
         (["--vary", "load.speed=40,50", "--vary", "load.speed=60"], "the key is varied twice"),
         (["--vary", "load.speed=40,50", "--workers", "100000"], "--workers 100000 is out of range"),
         (["--vary", "load.speed=nan:80:3"], "START and STOP finite"),

@@ -91,6 +91,11 @@ def default_uplift_force(scenario: Scenario) -> float:
     return float(force)
 
 
+#: Most spans one profile reports: the core's bound (crates/catenary-core/src/elasticity.rs), checked
+#: here too, before the count becomes the core's unsigned integer.
+MAX_SPANS = 1000
+
+
 def elasticity(
     scenario: Scenario | str, *, force: float | None = None, spans: int = 1, spacing: float = 0.5
 ) -> Elasticity:
@@ -104,6 +109,8 @@ def elasticity(
     if isinstance(scenario, str):
         scenario = Scenario.resolve(scenario)
     uplift_force = default_uplift_force(scenario) if force is None else float(force)
+    if not 1 <= int(spans) <= MAX_SPANS:  # before the conversion to the core's unsigned count
+        raise ValueError(f"spans = {spans} is out of range: allowed 1 ..= {MAX_SPANS}")
     d = core().static_elasticity(scenario.toml, uplift_force, int(spans), float(spacing))
     return Elasticity(
         scenario=scenario,

@@ -55,7 +55,7 @@ fn non_physical_values_name_key_value_and_range() {
     expect(
         &[("catenary.carrier_wire.mass_per_length", "-0.6")],
         "catenary.carrier_wire.mass_per_length",
-        "= -0.6 is out of range: allowed > 0 kg/m",
+        "= -0.6 is out of range: allowed 0.001 ..= 1000 kg/m",
     );
     expect(&[("catenary.contact_wire.tension", "-15000")], "catenary.contact_wire.tension", "> 0 N");
     expect(&[("integrator.time_step", "0")], "integrator.time_step", "= 0 is out of range");
@@ -157,4 +157,36 @@ fn json_values_become_toml_override_text() {
     let parsed: toml::Table = toml::from_str(&format!("v = {table}")).unwrap();
     assert_eq!(parsed["v"]["mass"].as_float(), Some(0.5));
     assert!(toml_value_from_json("null").is_err());
+}
+
+#[test]
+fn physically_absurd_values_name_the_key_and_the_physics() {
+    // A dropper as long as the encumbrance (1 m) or longer hangs the contact wire below its supports.
+    expect(
+        &[("catenary.droppers.unstretched_lengths", "[1.0, 0.625, 0.515, 0.515, 0.625, 0.845]")],
+        "catenary.droppers.unstretched_lengths[0]",
+        "< catenary.encumbrance = 1 m",
+    );
+    // 0.625 s at 60 m/s is 37.5 m a step: droppers (5 m apart across a mast) pass between steps.
+    expect(&[("integrator.time_step", "0.625")], "integrator.time_step", "more than the smallest dropper spacing 5 m");
+    // A bending stiffness that leaves the static stiffness singular to round-off.
+    expect(
+        &[("catenary.carrier_wire.bending_stiffness", "1e30")],
+        "catenary.carrier_wire.bending_stiffness",
+        "allowed 0 ..= 1e6 N m^2",
+    );
+}
+
+#[test]
+fn the_moving_frames_parts_are_blamed_for_themselves() {
+    let moving = |overrides: &[(&str, &str)]| {
+        let o: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Scenario::from_toml_with_overrides(builtin::text("paper-linear").unwrap(), &o).unwrap_err()
+    };
+    // The element, not the interior it is too long for.
+    assert_eq!(moving(&[("mesh.target_element_length", "100")]).key(), "mesh.target_element_length");
+    // No layer: the layer's length, not the bare part it can no longer hold.
+    let err = moving(&[("moving_frame.sponge_length", "0")]);
+    assert_eq!(err.key(), "moving_frame.sponge_length", "{err}");
+    assert!(err.to_string().contains("bare_length = 40 m"), "{err}");
 }

@@ -22,7 +22,7 @@ class ForeignDrop(str, Enum):
 RealtimeOption = Annotated[
     bool, typer.Option("--realtime", metavar="", help="Ask for SCHED_FIFO (priority 80) and locked memory; a warning, not a failure, where refused.")
 ]
-CpuOption = Annotated[Optional[int], typer.Option("--cpu", min=0, help="Pin the loop thread to this CPU.")]
+CpuOption = Annotated[Optional[int], typer.Option("--cpu", min=0, max=2**31 - 1, help="Pin the loop thread to this CPU (one this machine has).")]
 KeyFileOption = Annotated[
     Optional[Path],
     typer.Option("--key-file", help="Authenticate every frame (HMAC-SHA256) with the hexadecimal key in this file; both ends need it."),

@@ -20,9 +20,11 @@ import numpy as np
 from ..errors import ScenarioError
 from ..scenario import Scenario
 
-#: Most points one study may have: each point is a simulation and a row of the store, and a plan
-#: is built in memory before anything runs (10^8 points took gigabytes and minutes with no output).
-MAX_POINTS = 100_000
+#: Most points one study may have: each point is a simulation and a row of the store, and every
+#: point's scenario is built and validated in memory before anything runs: about 9 kB and 0.25 ms
+#: a point (2000 points of paper-linear: 18 MB, 0.5 s), so 20 000 hold under 200 MB for 5 s, where
+#: 10^8 took gigabytes and minutes with no output. A larger study is several stores.
+MAX_POINTS = 20_000
 
 #: The dimension of a study of random samples, or of named cases.
 SAMPLE_DIMENSION = "sample"

@@ -20,6 +20,10 @@ pub enum Scheme {
     GeneralizedAlpha,
 }
 
+/// Longest time step (s): five steps a period of the 20 Hz band EN 50318 evaluates the contact
+/// force in (the schema's bound on `integrator.time_step` says the same number).
+pub const MAX_TIME_STEP_S: f64 = 0.01;
+
 /// Time integration settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -39,8 +43,9 @@ pub struct Integrator {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "1"), range(min = 0.0, max = 1.0))]
     pub spectral_radius: Option<f64>,
-    /// Time step dt (s).
-    #[schemars(extend("x-unit" = "s"), range(min = 1e-7, max = 1.0))]
+    /// Time step dt (s): at most 10 ms (`MAX_TIME_STEP_S`), five steps a period of the 20 Hz band
+    /// EN 50318 evaluates; and the pantograph may not pass a dropper between two steps.
+    #[schemars(extend("x-unit" = "s", "x-range" = "1e-7 ..= 0.01, and load.speed x time_step <= the smallest dropper spacing"), range(min = 1e-7, max = 0.01))]
     pub time_step: f64,
     /// Simulated time (s).
     #[schemars(extend("x-unit" = "s", "exclusiveMinimum" = 0.0, "x-range" = ">= integrator.time_step, at most 1e9 steps; resting frame: the load stays on the section"))]

@@ -49,6 +49,14 @@ pub const MAX_WELCOMES_PER_PERIOD: u32 = 8;
 /// --rig-pantograph`); the server simulates the others (docs/hil-protocol.md, "Virtual pantographs").
 pub fn prepare_scenario(scenario: &Scenario, rate_hz: f64, duration_s: Option<f64>) -> Result<Scenario, HilError> {
     crate::check_rate(rate_hz)?;
+    let longest = catenary_core::scenario::integrator::MAX_TIME_STEP_S;
+    if 1.0 / rate_hz > longest {
+        return Err(HilError::Config(format!(
+            "rate = {rate_hz} Hz is out of range: allowed >= {} Hz (the model steps one period, and \
+             integrator.time_step is at most {longest} s)",
+            1.0 / longest
+        )));
+    }
     if scenario.frame != catenary_core::scenario::Frame::Moving {
         return Err(HilError::Config(
             "the HiL server runs the moving-frame model: the scenario needs frame = \"moving\"".to_string(),
