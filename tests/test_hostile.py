@@ -896,8 +896,11 @@ def test_a_killed_servers_record_is_never_overwritten_and_can_be_recovered(tmp_p
         # A dropper as long as the system height hangs the contact wire below its supports.
         (["catenary.droppers.unstretched_lengths=[1.845, 0.625, 0.515, 0.515, 0.625, 0.845]"],
          "catenary.droppers.unstretched_lengths[0] = 1.845 is out of range"),
-        # 37 m a step at 60 m/s: the pantograph passes droppers between steps.
-        (["integrator.time_step=0.625"], "a step moves 37.500 m, more than the smallest dropper spacing 5 m"),
+        # 37 m a step at 60 m/s: no resolution of the contact force's 20 Hz band at all.
+        (["integrator.time_step=0.625"], "integrator.time_step = 0.625 is out of range: allowed 1e-7 ..= 0.01 s (five steps"),
+        # Within that bound, droppers 0.5 m apart at 100 m/s still pass between two steps.
+        (["catenary.droppers.positions=[5.0, 5.5, 25.0, 35.0, 45.0, 55.0]", "load.speed=100", "integrator.time_step=0.01"],
+         "a step moves 1.000 m, more than the smallest dropper spacing 0.5 m"),
         # A bending stiffness that makes the static stiffness singular, a wire with no mass.
         (["catenary.carrier_wire.bending_stiffness=1e30"], "catenary.carrier_wire.bending_stiffness = 1e30 is out of range"),
         (["catenary.contact_wire.mass_per_length=1e-300"], "catenary.contact_wire.mass_per_length = 1e-300 is out of range"),
@@ -914,5 +917,5 @@ def test_absurd_damping_and_coarse_steps_are_warned_about():
               "--quiet", timeout=60)
     assert "catenary.contact_wire.damping = 1000000000000 kg/(s m) damps the span's fundamental mode" in out.stderr
     out = cli("simulate", "paper-linear", "--set", "integrator.time_step=0.01", "--set", "integrator.duration=0.05", "--quiet",
-              timeout=60)
+              timeout=60)  # 0.6 m a step: two elements
     assert "the pantograph moves 0.600 m a step" in out.stderr and "mesh.target_element_length = 0.3 m" in out.stderr

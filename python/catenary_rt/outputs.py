@@ -24,17 +24,8 @@ class OutputPathError(ValueError):
 def check_output_path(path: Path | str, *, force: bool = False, inputs: Iterable[Path | str] = (), option: str = "-o") -> Path:
     """Checks that ``path`` may be written (see the module's rule); returns it. Creates its folder."""
     path = Path(path)
-    if not str(path) or "\0" in str(path):
-        raise OutputPathError(f"{option} {str(path)!r}: not a file name")
-    try:
-        info = path.lstat()
-    except FileNotFoundError:
-        info = None
-    except OSError as err:
-        raise OutputPathError(f"{option} {path}: cannot be examined ({err.strerror})") from None
+    info = _examined(path, option, "file")
     if info is not None:
-        if stat.S_ISLNK(info.st_mode):
-            raise OutputPathError(f"{option} {path}: is a symbolic link; name the file it points to, or another path")
         if stat.S_ISDIR(info.st_mode):
             raise OutputPathError(f"{option} {path}: is a directory; name a file in it, e.g. {path / 'run.h5'}")
         if not stat.S_ISREG(info.st_mode):
@@ -56,21 +47,27 @@ def check_store_path(path: Path | str, *, option: str = "-o") -> Path:
     ``path``, with the same rule as a file for everything but the folder itself: not a link,
     not a file, device or pipe; its parent creatable and writable. Returns it."""
     path = Path(path)
+    info = _examined(path, option, "store")
+    if info is not None and not stat.S_ISDIR(info.st_mode):
+        raise OutputPathError(f"{option} {path}: is not a folder; a study's store is a folder (Zarr): name a new path")
+    _writable_folder(path, option)
+    return path
+
+
+def _examined(path: Path, option: str, what: str) -> os.stat_result | None:
+    """What stands at ``path`` (None: nothing), never followed through a link: a name that cannot
+    be one, a path that cannot be examined, and a symbolic link are refused."""
     if not str(path) or "\0" in str(path):
-        raise OutputPathError(f"{option} {str(path)!r}: not a folder name")
+        raise OutputPathError(f"{option} {str(path)!r}: not a {what} name")
     try:
         info = path.lstat()
     except FileNotFoundError:
-        info = None
+        return None
     except OSError as err:
         raise OutputPathError(f"{option} {path}: cannot be examined ({err.strerror})") from None
-    if info is not None:
-        if stat.S_ISLNK(info.st_mode):
-            raise OutputPathError(f"{option} {path}: is a symbolic link; name the store it points to, or another path")
-        if not stat.S_ISDIR(info.st_mode):
-            raise OutputPathError(f"{option} {path}: is not a folder; a study's store is a folder (Zarr): name a new path")
-    _writable_folder(path, option)
-    return path
+    if stat.S_ISLNK(info.st_mode):
+        raise OutputPathError(f"{option} {path}: is a symbolic link; name the {what} it points to, or another path")
+    return info
 
 
 def _writable_folder(path: Path, option: str) -> None:

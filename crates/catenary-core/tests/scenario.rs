@@ -167,8 +167,22 @@ fn physically_absurd_values_name_the_key_and_the_physics() {
         "catenary.droppers.unstretched_lengths[0]",
         "< catenary.encumbrance = 1 m",
     );
-    // 0.625 s at 60 m/s is 37.5 m a step: droppers (5 m apart across a mast) pass between steps.
-    expect(&[("integrator.time_step", "0.625")], "integrator.time_step", "more than the smallest dropper spacing 5 m");
+    // 0.625 s (37.5 m a step at 60 m/s) cannot resolve the contact force's 20 Hz band.
+    expect(
+        &[("integrator.time_step", "0.625")],
+        "integrator.time_step",
+        "allowed 1e-7 ..= 0.01 s (five steps a period",
+    );
+    // Within it, droppers 0.5 m apart at 100 m/s still pass between 10 ms steps (1 m a step).
+    expect(
+        &[
+            ("catenary.droppers.positions", "[5.0, 5.5, 25.0, 35.0, 45.0, 55.0]"),
+            ("load.speed", "100.0"),
+            ("integrator.time_step", "0.01"),
+        ],
+        "integrator.time_step",
+        "a step moves 1.000 m, more than the smallest dropper spacing 0.5 m",
+    );
     // A bending stiffness that leaves the static stiffness singular to round-off.
     expect(
         &[("catenary.carrier_wire.bending_stiffness", "1e30")],

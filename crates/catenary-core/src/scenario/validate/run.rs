@@ -42,7 +42,13 @@ pub(super) fn load(s: &Scenario) -> Check {
 
 pub(super) fn integrator(s: &Scenario) -> Check {
     let i = &s.integrator;
-    within("integrator.time_step", i.time_step, 1e-7, crate::scenario::integrator::MAX_TIME_STEP_S, "s")?;
+    within(
+        "integrator.time_step",
+        i.time_step,
+        1e-7,
+        crate::scenario::integrator::MAX_TIME_STEP_S,
+        "s (five steps a period of the 20 Hz band EN 50318 evaluates the contact force in)",
+    )?;
     // The pantograph must not pass a dropper between two steps: the contact force could not see
     // the span's dropper pattern at all (0.625 s at 60 m/s is 37 m a step).
     let spacing = s.catenary.smallest_dropper_spacing();
