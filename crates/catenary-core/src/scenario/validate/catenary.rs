@@ -151,7 +151,7 @@ pub(super) fn droppers(s: &Scenario) -> Check {
     }
     non_negative("catenary.droppers.clamp_mass_carrier", d.clamp_mass_carrier, "kg")?;
     non_negative("catenary.droppers.clamp_mass_contact", d.clamp_mass_contact, "kg")?;
-    dropper_lengths(c)
+    dropper_lengths(c, s.load.gravity)
 }
 
 /// One per dropper: `values` has as many entries as there are dropper positions.
@@ -160,7 +160,7 @@ fn one_per_dropper(key: &str, values: &[f64], droppers: usize) -> Check {
 }
 
 /// Exactly one of the given lengths and the two pre-sag designs, each in its range.
-fn dropper_lengths(c: &crate::scenario::Catenary) -> Check {
+fn dropper_lengths(c: &crate::scenario::Catenary, gravity: bool) -> Check {
     let d = &c.droppers;
     let given = [d.unstretched_lengths.is_some(), d.pre_sag.is_some(), d.pre_sag_at_droppers.is_some()];
     match given.iter().filter(|&&g| g).count() {
@@ -186,15 +186,18 @@ fn dropper_lengths(c: &crate::scenario::Catenary) -> Check {
         for (i, &l) in lengths.iter().enumerate() {
             let key = format!("catenary.droppers.unstretched_lengths[{i}]");
             // Between masts of equal height the carrier wire sags below its support under its own
-            // weight, so a dropper spans less than the system height: one as long as the
-            // encumbrance or longer hangs the contact wire below its own supports.
-            if !(l.is_finite() && l >= 1e-3 && l < c.encumbrance) {
+            // weight, so a dropper spans less than the system height: one longer than the
+            // encumbrance hangs the contact wire below its own supports, and with gravity one as
+            // long as it too (without gravity the carrier is straight: equal is the limit).
+            let too_long = if gravity { l >= c.encumbrance } else { l > c.encumbrance };
+            if !(l.is_finite() && l >= 1e-3) || too_long {
+                let bound = if gravity { "<" } else { "<=" };
                 return Err(ScenarioError::out_of_range(
                     &key,
                     l,
                     format!(
-                        "1e-3 .. < catenary.encumbrance = {} m (the carrier wire sags below its supports, so a dropper is \
-                         shorter than the system height)",
+                        "1e-3 .. {bound} catenary.encumbrance = {} m (between masts the carrier wire sags below its \
+                         supports, so a dropper is shorter than the system height)",
                         c.encumbrance
                     ),
                 ));
