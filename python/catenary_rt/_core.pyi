@@ -51,6 +51,7 @@ def serve(
     key_file: str | None = None,
     busy_poll: bool = False,
     memory_limit_bytes: int | None = None,
+    foreign: str = "kernel",
 ) -> str: ...
 def rig(
     text: str,

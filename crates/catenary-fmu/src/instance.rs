@@ -318,7 +318,7 @@ impl Instance {
         let now = start_time + b.sim.time();
         // The tool's clock and ours agree to far better than a step: 1e-6 dt allows the round-off
         // of a sum of 1e9 steps, and catches any skipped or repeated step (and NaN).
-        if !t.is_finite() || !((t - now).abs() <= 1e-6 * dt) {
+        if !t.is_finite() || (t - now).abs() > 1e-6 * dt {
             return Err(format!(
                 "communication point t = {t} s, but the model is at {now} s: steps must follow each other \
                  (set an FMU state to go back)"

@@ -1,8 +1,10 @@
 //! Physical range and consistency checks of a parsed scenario. Each failure names the dotted key,
-//! the value and the allowed range. The catenary's checks are in `catenary.rs`, the run's (load,
+//! the value and the allowed range. The catenary's checks are in `catenary.rs`, the frame's and its
+//! domain's in `domain.rs`, the run's (load,
 //! pantograph, integrator, outputs) in `run.rs`; this module holds the order and the shared helpers.
 
 mod catenary;
+mod domain;
 mod line;
 mod pantograph;
 mod run;
@@ -104,7 +106,7 @@ pub fn validate(s: &Scenario) -> Check {
     // After the tables it refuses beside it, so that their own ranges are named first.
     tension_sections::tension_sections(s)?;
     catenary::mesh_element(s)?;
-    catenary::frame(s)?;
+    domain::frame(s)?;
     if let Some(arm) = &c.steady_arm {
         non_negative("catenary.steady_arm.mass", arm.mass, "kg")?;
         // Zero is allowed: a hinged steady arm registers the wire laterally and adds its mass only.

@@ -40,6 +40,25 @@ pub(super) fn load(s: &Scenario) -> Check {
     Ok(())
 }
 
+/// The pantograph must not pass a dropper between two steps: the contact force could not see the
+/// span's dropper pattern at all (droppers 0.5 m apart at 100 m/s in 10 ms steps).
+fn step_within_dropper_spacing(s: &Scenario) -> Check {
+    let (dt, v) = (s.integrator.time_step, s.load.speed);
+    let spacing = s.catenary.smallest_dropper_spacing();
+    if v > 0.0 && v * dt > spacing {
+        return Err(ScenarioError::out_of_range(
+            "integrator.time_step",
+            dt,
+            format!(
+                "<= {:.4e} s: at load.speed = {v} m/s a step moves {:.3} m, more than the smallest dropper spacing {spacing} m",
+                spacing / v,
+                v * dt
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn integrator(s: &Scenario) -> Check {
     let i = &s.integrator;
     within(
@@ -49,21 +68,7 @@ pub(super) fn integrator(s: &Scenario) -> Check {
         crate::scenario::integrator::MAX_TIME_STEP_S,
         "s (five steps a period of the 20 Hz band EN 50318 evaluates the contact force in)",
     )?;
-    // The pantograph must not pass a dropper between two steps: the contact force could not see
-    // the span's dropper pattern at all (0.625 s at 60 m/s is 37 m a step).
-    let spacing = s.catenary.smallest_dropper_spacing();
-    if s.load.speed > 0.0 && s.load.speed * i.time_step > spacing {
-        return Err(ScenarioError::out_of_range(
-            "integrator.time_step",
-            i.time_step,
-            format!(
-                "<= {:.4e} s: at load.speed = {} m/s a step moves {:.3} m, more than the smallest dropper spacing {spacing} m",
-                spacing / s.load.speed,
-                s.load.speed,
-                s.load.speed * i.time_step
-            ),
-        ));
-    }
+    step_within_dropper_spacing(s)?;
     positive("integrator.duration", i.duration, "s")?;
     if i.duration < i.time_step {
         return Err(ScenarioError::out_of_range(
