@@ -11,12 +11,12 @@ stiffness).
 from __future__ import annotations
 
 import os
-import tempfile
 import zipfile
 from pathlib import Path
 from typing import Literal
 
 from ._native import core
+from .outputs import new_file_beside
 from .scenario import Scenario
 
 #: The FMU binary inside the installed package (copied there by ``make install`` / ``make wheel``).
@@ -58,9 +58,10 @@ def export_fmu(
             "and wheels made by `make wheel` carry it"
         )
     description, scenario_toml, options = core().fmu_files(scenario.toml, inputs, fmi)
-    # Written next to the target and renamed into place: a failed export leaves no partial FMU.
-    handle, scratch = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
+    # Written next to the target and renamed into place: a failed export leaves no partial FMU. The
+    # scratch file is created as any file is (the umask's permissions: mkstemp's 0600 made the FMU
+    # unreadable to a colleague or a co-simulation server running as another user).
+    scratch = new_file_beside(path, ".tmp")
     try:
         with zipfile.ZipFile(scratch, "w", compression=zipfile.ZIP_DEFLATED) as fmu:
             fmu.writestr("modelDescription.xml", description)

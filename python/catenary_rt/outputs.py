@@ -10,6 +10,7 @@ temporary name beside the target and renamed over it only when complete.
 from __future__ import annotations
 
 import os
+import secrets
 import stat
 import tempfile
 from collections.abc import Iterable, Iterator
@@ -85,6 +86,19 @@ def _writable_folder(path: Path, option: str) -> None:
             pass
     except OSError as err:
         raise OutputPathError(f"{option} {path}: its folder {folder} is not writable ({err.strerror})") from None
+
+
+def new_file_beside(path: Path, suffix: str) -> Path:
+    """A new, empty, hidden file beside ``path`` with a name no other file has, created with the
+    permissions the umask gives every file (not ``tempfile``'s owner-only 0600)."""
+    for _ in range(100):
+        scratch = path.with_name(f".{path.name}.{secrets.token_hex(6)}{suffix}")
+        try:
+            with open(scratch, "xb"):
+                return scratch
+        except FileExistsError:
+            continue
+    raise OSError(f"no free scratch name beside {path}")
 
 
 @contextmanager
