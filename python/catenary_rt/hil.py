@@ -121,8 +121,8 @@ def recover_log(record_path: str | Path, rate_hz: float, log_path: str | Path) -
     record_path = Path(record_path)
     if not record_path.is_file():
         raise FileNotFoundError(f"{record_path}: no such per-period record")
-    if not (np.isfinite(rate_hz) and 1 <= rate_hz <= 100_000):
-        raise ValueError(f"--rate = {rate_hz} Hz is out of range: allowed 1 ..= 100000 Hz (the server's --rate)")
+    if not (np.isfinite(rate_hz) and rate_hz > 0):  # the server's own --rate was checked when it ran
+        raise ValueError(f"--rate = {rate_hz} Hz is out of range: allowed > 0 Hz (the server's --rate)")
     text = record_path.read_text(encoding="utf-8", errors="replace")
     # The kill can land inside a line (the log thread writes in buffered blocks): a line without
     # its end is dropped, the complete ones kept.

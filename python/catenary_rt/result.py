@@ -236,52 +236,48 @@ class Result:
 
     @classmethod
     def _open(cls, path: Path) -> Result:
-        """The file's format checks and parts (h5py's errors pass up to :meth:`load`)."""
+        """The file's format checks and parts (h5py's own errors pass up to :meth:`load`)."""
         from .errors import ResultFormatError
         from .records import open_for_reading
 
         with open_for_reading(path, "a readable HDF5 results file") as f:
             version = f.attrs.get("format_version")
+            version = None if version is None else int(version)
             if version is None and "kind" in f.attrs:
                 raise ResultFormatError(f"{path}: a HiL {f.attrs['kind']}, not a simulation result: read it with catenary_rt.load_record")
             if version is None:
                 raise ResultFormatError(f"{path}: no format_version attribute: not a catenary-rt results file")
-            if int(version) > FORMAT_VERSION:
+            if version > FORMAT_VERSION:
                 raise ResultFormatError(
-                    f"{path}: results format version {int(version)}, newer than this catenary-rt reads "
+                    f"{path}: results format version {version}, newer than this catenary-rt reads "
                     f"(up to {FORMAT_VERSION}): upgrade catenary-rt to read it"
                 )
-            time_path = "time" if int(version) == 1 else "signals/time"
+            time_path = "time" if version == 1 else "signals/time"
             for part in ("scenario_toml", time_path, "signals", "model", "statistics"):
                 if part not in f:
                     raise ResultFormatError(f"{path}: the results file has no /{part}")
-            return cls._read(f, int(version), time_path)
-
-    @classmethod
-    def _read(cls, f, version: int, time_path: str) -> Result:
-        """The parts of an open results file (h5py's errors pass up to :meth:`load`)."""
-        scales = {"time", *COLUMN_DIMENSIONS.values()}
-        signal_names = [n for n in f["signals"] if not (version >= 2 and n in scales)]
-        unit_key = "unit" if version == 1 else "units"
-        for attribute in ("scenario_name", "frame", "status"):
-            if attribute not in f.attrs:
-                raise ValueError(f"the results file has no {attribute!r} attribute")
-        model = {name: f["model"][name][()] for name in f["model"]}
-        model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
-        toml = f["scenario_toml"][()]
-        return cls(
-            scenario_name=str(f.attrs["scenario_name"]),
-            frame=str(f.attrs["frame"]),
-            scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
-            time=f[time_path][()],
-            signals={name: f["signals"][name][()] for name in signal_names},
-            units={name: str(f["signals"][name].attrs.get(unit_key, "")) for name in signal_names},
-            model=model,
-            statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
-            status=str(f.attrs["status"]),
-            failure=str(f.attrs.get("failure", "")) or None,
-            saved_contact_statistics=_saved_contact_statistics(f),
-        )
+            scales = {"time", *COLUMN_DIMENSIONS.values()}
+            signal_names = [n for n in f["signals"] if not (version >= 2 and n in scales)]
+            unit_key = "unit" if version == 1 else "units"
+            for attribute in ("scenario_name", "frame", "status"):
+                if attribute not in f.attrs:
+                    raise ResultFormatError(f"{path}: the results file has no {attribute!r} attribute")
+            model = {name: f["model"][name][()] for name in f["model"]}
+            model.update({k: v.item() if hasattr(v, "item") else v for k, v in f["model"].attrs.items()})
+            toml = f["scenario_toml"][()]
+            return cls(
+                scenario_name=str(f.attrs["scenario_name"]),
+                frame=str(f.attrs["frame"]),
+                scenario_toml=toml.decode() if isinstance(toml, bytes) else str(toml),
+                time=f[time_path][()],
+                signals={name: f["signals"][name][()] for name in signal_names},
+                units={name: str(f["signals"][name].attrs.get(unit_key, "")) for name in signal_names},
+                model=model,
+                statistics={k: v.item() if hasattr(v, "item") else v for k, v in f["statistics"].attrs.items()},
+                status=str(f.attrs["status"]),
+                failure=str(f.attrs.get("failure", "")) or None,
+                saved_contact_statistics=_saved_contact_statistics(f),
+            )
 
     def _check_consistent(self, path: Path) -> None:
         """A file whose parts do not fit together is refused, never read as ``complete``: the time

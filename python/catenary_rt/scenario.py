@@ -58,12 +58,6 @@ def _toml_value(key: str, value: Any) -> str:
     return core().toml_value_from_json(text)
 
 
-def _named(error: ScenarioError, key: str) -> ScenarioError:
-    """``error`` with the setting it is about (empty: the file as a whole)."""
-    error.key = key
-    return error
-
-
 @dataclass(frozen=True)
 class Scenario:
     """A validated scenario. ``text`` is the TOML it came from; ``toml`` the normalised TOML."""
@@ -91,12 +85,12 @@ class Scenario:
 
         path = Path(path)
         if path.is_dir():
-            raise _named(ScenarioError(f"cannot read {path}: is a directory; name a scenario file (TOML)"), "")
+            raise ScenarioError(f"cannot read {path}: is a directory; name a scenario file (TOML)")
         try:
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError as err:
-            raise _named(ScenarioError(f"cannot read {path}: not UTF-8 text (byte {err.start}: {err.reason}); a "
-                                       f"scenario is a TOML text file, saved as UTF-8"), "") from None
+            raise ScenarioError(f"cannot read {path}: not UTF-8 text (byte {err.start}: {err.reason}); a scenario is "
+                                f"a TOML text file, saved as UTF-8") from None
         inline = profile_overrides(text, path.parent)  # an irregularity profile file, read here
         extra = tuple((k, "" if v is None else _toml_value(k, v)) for k, v in inline.items())
         return cls(text, extra, source=str(path))

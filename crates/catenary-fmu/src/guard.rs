@@ -21,7 +21,7 @@ fn live() -> MutexGuard<'static, BTreeSet<usize>> {
 }
 
 /// Whether `pointer` is an instance this library made and has not freed.
-pub fn is_live(pointer: *mut std::ffi::c_void) -> bool {
+fn is_live(pointer: *mut std::ffi::c_void) -> bool {
     live().contains(&(pointer as usize))
 }
 

@@ -27,21 +27,17 @@ def main() -> None:
 
     import typer
 
-    # Typer's own copy of click: its exceptions are reached through the public ones' classes.
-    usage_error = typer.BadParameter.__mro__[1]
-    click_exception = typer.BadParameter.__mro__[2]
     try:
         code = app(standalone_mode=False)
-    except usage_error as err:
-        where = f"catenary-rt {err.ctx.command_path.partition(' ')[2]}".strip() if err.ctx else "catenary-rt"
-        message = " ".join(err.format_message().split())
-        if message:  # none when no arguments were given: the help was printed instead
-            print(f"error: {message} (see `{where} --help`)", file=sys.stderr)
-        sys.exit(err.exit_code)
     except typer.Abort:  # Ctrl-C at a prompt or before a command's own handling
         print("error: interrupted", file=sys.stderr)
         sys.exit(130)
-    except click_exception as err:
-        print(f"error: {' '.join(err.format_message().split())}", file=sys.stderr)
+    except typer.exceptions.TyperException as err:  # click's usage and other errors, typer's copy
+        message = " ".join(err.format_message().split())
+        context = getattr(err, "ctx", None)  # a usage error's command: point at its help
+        if context is not None:
+            message += f" (see `{' '.join(['catenary-rt', *context.command_path.split()[1:]])} --help`)"
+        if err.format_message().strip():  # none when no arguments were given: the help was printed
+            print(f"error: {message}", file=sys.stderr)
         sys.exit(err.exit_code)
     sys.exit(code if isinstance(code, int) else 0)

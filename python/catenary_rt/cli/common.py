@@ -77,8 +77,6 @@ def _scenario(name_or_path: str, overrides: list[str] | None) -> Scenario:
         return scenario.with_toml_overrides(_parse_overrides(overrides)) if overrides else scenario
     except OSError as err:
         _fail(f"cannot read {name_or_path}: {err.strerror}", EXIT_BAD_INPUT)
-    except UnicodeDecodeError as err:
-        _fail(f"cannot read {name_or_path}: not UTF-8 text (byte {err.start}: {err.reason}); save the scenario as UTF-8", EXIT_BAD_INPUT)
     except ScenarioError as err:
         _fail(str(err), EXIT_BAD_INPUT)
 

@@ -123,64 +123,57 @@ def run_plan(base: Scenario, plan: Plan, store: str | Path, *, series: tuple[str
     scenarios = plans.validate(base, plan)  # every point's errors, before anything runs
     shapes = _series_shapes(scenarios, tuple(series))
     windows = _windows(window, plan, scenarios)
-    lock = store_lock(store)  # two studies on one store would write the same points
-    try:
-        return _run_locked(base, plan, store, scenarios, series, windows, shapes, client, scheduler, workers, progress)
-    finally:
-        lock.close()
+    with store_lock(store):  # two studies on one store would write the same points
+        pantographs = max(len(pantograph_distances(s.data)) for s in scenarios)
+        pending = pending_points(store, plan, base.toml, shapes)
+        # The engine before the store: an unreachable scheduler leaves nothing behind.
+        engine, owned = _client(client, scheduler, workers) if pending else (None, False)
+        create(store, plan, base.toml, max(pantographs, 1), shapes)
+        summary = SweepSummary(points=len(plan.points), computed=0, skipped=len(plan.points) - len(pending),
+                               store=str(store))
+        bar = _progress(progress, len(plan.points))
+        done, failed = summary["skipped"], 0
+        if bar:
+            bar(done, len(plan.points), failed)
+        if pending:
+            owner = engine if owned else None
+            writer = Writer(store, max(pantographs, 1), shapes)
+            try:
+                from distributed import as_completed
 
+                futures = {}
+                for i in pending:
+                    point = plan.points[i]
+                    future = engine.submit(run_point, base.text, base.overrides, point.overrides, tuple(series), windows[i],
+                                           pure=False, key=f"catenary-point-{i}-{time.time_ns()}")
+                    futures[future] = point
+                for future in as_completed(futures):
+                    point = futures[future]
+                    if future.status == "error":
+                        result = failed_result(f"worker: {future.exception()!r}")
+                    else:
+                        result = future.result()
+                    writer.write(point.index, result)
+                    summary["computed"] += 1
+                    done += 1
+                    failed += result["status"] != "complete"
+                    if bar:
+                        bar(done, len(plan.points), failed)
+                    future.release()
+            finally:
+                if owner is not None:
+                    cluster = getattr(owner, "cluster", None)
+                    owner.close()
+                    if cluster is not None:
+                        cluster.close()
+        if bar:
+            bar.close()
+        import xarray as xr
 
-def _run_locked(base, plan, store, scenarios, series, windows, shapes, client, scheduler, workers, progress):
-    pantographs = max(len(pantograph_distances(s.data)) for s in scenarios)
-    pending = pending_points(store, plan, base.toml, shapes)
-    # The engine before the store: an unreachable scheduler leaves nothing behind.
-    engine, owned = _client(client, scheduler, workers) if pending else (None, False)
-    create(store, plan, base.toml, max(pantographs, 1), shapes)
-    summary = SweepSummary(points=len(plan.points), computed=0, skipped=len(plan.points) - len(pending),
-                           store=str(store))
-    bar = _progress(progress, len(plan.points))
-    done, failed = summary["skipped"], 0
-    if bar:
-        bar(done, len(plan.points), failed)
-    if pending:
-        owner = engine if owned else None
-        writer = Writer(store, max(pantographs, 1), shapes)
-        try:
-            from distributed import as_completed
-
-            futures = {}
-            for i in pending:
-                point = plan.points[i]
-                future = engine.submit(run_point, base.text, base.overrides, point.overrides, tuple(series), windows[i],
-                                       pure=False, key=f"catenary-point-{i}-{time.time_ns()}")
-                futures[future] = point
-            for future in as_completed(futures):
-                point = futures[future]
-                if future.status == "error":
-                    result = failed_result(f"worker: {future.exception()!r}")
-                else:
-                    result = future.result()
-                writer.write(point.index, result)
-                summary["computed"] += 1
-                done += 1
-                failed += result["status"] != "complete"
-                if bar:
-                    bar(done, len(plan.points), failed)
-                future.release()
-        finally:
-            if owner is not None:
-                cluster = getattr(owner, "cluster", None)
-                owner.close()
-                if cluster is not None:
-                    cluster.close()
-    if bar:
-        bar.close()
-    import xarray as xr
-
-    status = xr.open_zarr(store, consolidated=True)["status"].values
-    summary["complete"] = int((status == "complete").sum())
-    summary["failed"] = int(((status == "failed") | (status == "diverged")).sum())
-    return summary
+        status = xr.open_zarr(store, consolidated=True)["status"].values
+        summary["complete"] = int((status == "complete").sum())
+        summary["failed"] = int(((status == "failed") | (status == "diverged")).sum())
+        return summary
 
 
 def sweep(base: Scenario | str, vary: dict[str, Any] | None = None, *, store: str | Path,

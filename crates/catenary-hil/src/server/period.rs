@@ -104,8 +104,7 @@ impl Server {
         s.welcomes_this_period += 1;
         s.stats.frames.welcomes_sent += 1;
         let (height, velocity, acceleration) = self.contact_wire_motion(false);
-        let mut frame = [0u8; OUTPUT_SIZE];
-        OutputFrame {
+        let frame = OutputFrame {
             status: status::WELCOME,
             sequence: 0,
             answered_sequence: hello.sequence,
@@ -117,11 +116,18 @@ impl Server {
             height,
             velocity,
             acceleration,
-        }
-        .encode(&mut frame);
-        s.out[..OUTPUT_SIZE].copy_from_slice(&frame);
+        };
+        self.send_output(s, &frame, to); // lost: the rig repeats its HELLO
+    }
+
+    /// Encodes `frame`, tags it (with a key) and sends it to `to`; a full socket buffer drops it
+    /// (the rig counts what it misses).
+    fn send_output(&self, s: &mut Session, frame: &OutputFrame, to: SocketAddr) {
+        let mut bytes = [0u8; OUTPUT_SIZE];
+        frame.encode(&mut bytes);
+        s.out[..OUTPUT_SIZE].copy_from_slice(&bytes);
         let len = self.config.auth.seal(&mut s.out, OUTPUT_SIZE);
-        let _ = self.socket.send_to(&s.out[..len], to); // lost: the rig repeats its HELLO
+        let _ = self.socket.send_to(&s.out[..len], to);
     }
 
     /// A datagram of the peer as a frame: tag, layout, reserved bits and the force bound.
@@ -240,8 +246,7 @@ impl Server {
             flags |= status::OVERRUN;
         }
         s.output_sequence = s.output_sequence.wrapping_add(1);
-        let mut frame = [0u8; OUTPUT_SIZE];
-        OutputFrame {
+        let frame = OutputFrame {
             status: flags,
             sequence: s.output_sequence,
             answered_sequence: input.sequence,
@@ -253,12 +258,9 @@ impl Server {
             height: z,
             velocity: zd,
             acceleration: zdd,
-        }
-        .encode(&mut frame);
-        s.out[..OUTPUT_SIZE].copy_from_slice(&frame);
-        let len = self.config.auth.seal(&mut s.out, OUTPUT_SIZE);
+        };
         if let Some(p) = s.peer {
-            let _ = self.socket.send_to(&s.out[..len], p); // a full socket buffer drops the frame: the rig counts it
+            self.send_output(s, &frame, p);
         }
         flags
     }

@@ -187,8 +187,8 @@ pub(super) fn mesh_element(s: &Scenario) -> Check {
     Ok(())
 }
 
+/// The element count on the domain (after [`mesh_element`] and the domain's own checks).
 pub(super) fn mesh(s: &Scenario) -> Check {
-    mesh_element(s)?;
     let h = s.mesh.target_element_length;
     let length = match (s.frame, &s.moving_frame) {
         (Frame::Moving, Some(_)) => s.moving_domain().expect("the moving frame").length(),
